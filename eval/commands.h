@@ -1,0 +1,11 @@
+// Subcommands of the `armature` command line tool. Each adds itself to the app and runs when
+// chosen; errors reach main() as armature::Error and become a message and exit status 1.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace armature::cli {
+
+void add_extract_command(CLI::App& app);
+
+}  // namespace armature::cli

@@ -1,0 +1,24 @@
+// `armature`: extract articulated models from 2D trajectories, and the harness around it.
+#include "commands.h"
+
+#include "armature/types.h"
+
+#include <iostream>
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "armature — rigid parts, joints and kinematic trees from 2D feature-point trajectories\n"
+      "(Artner, Ion & Kropatsch, \"Spatio-Temporal Extraction of Articulated Models in a Graph\n"
+      "Pyramid\", GbRPR 2011). Lengths are pixels, angles radians, time frames."};
+  app.require_subcommand(1);
+  armature::cli::add_extract_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const armature::Error& e) {
+    std::cerr << "armature: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,20 @@
+# armature::core — the extraction library: one header per stage, extract() composing them.
+add_library(armature_core
+  src/extract.cc
+  src/filter.cc
+  src/hypotheses.cc
+  src/io.cc
+  src/orientation.cc
+  src/parts.cc
+  src/pyramid.cc
+  src/tree.cc
+  src/triangulate.cc
+  src/types.cc
+  src/verify.cc
+)
+add_library(armature::core ALIAS armature_core)
+target_include_directories(armature_core PUBLIC include PRIVATE src)
+target_link_libraries(armature_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE opencv_core opencv_imgproc)
+target_compile_options(armature_core PRIVATE ${ARMATURE_WARNINGS})

@@ -1,0 +1,65 @@
+// The whole method: trajectories → rigid parts, joints, kinematic tree.
+//
+// extract() only composes the stages, each in its own header:
+//   triangulate → filter → orientation → pyramid → parts → hypotheses → verify → tree.
+#pragma once
+
+#include "armature/filter.h"
+#include "armature/hypotheses.h"
+#include "armature/pyramid.h"
+#include "armature/types.h"
+#include "armature/verify.h"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace armature {
+
+struct ExtractOptions {
+  FilterOptions filter;
+  PyramidOptions pyramid;
+  HypothesesOptions hypotheses;
+  VerifyOptions verify;
+
+  // The paper's settings for its synthetic sequence (Table 1, sequence 3): ε_r = 15 px,
+  // ε_a = 0.4 rad, ε_v = 20 px, W = 20, with the MST contrast pyramid. The defaults are these.
+  static ExtractOptions paper();
+
+  // Empty when valid, else every violated constraint, one per line, each naming its field.
+  std::string validate() const;
+};
+
+// The model, with point ids as in the input (not indices).
+struct ModelPart {
+  int id = 0;
+  int object = 0;
+  std::vector<int> points;                    // point ids labelled with this part
+  std::vector<std::array<int, 3>> triangles;  // point-id triples
+};
+
+struct ModelJoint {
+  std::array<int, 2> parts{};          // part ids, ascending
+  double inaccuracy = 0;               // μ, pixels
+  Eigen::Vector2d local_a, local_b;    // the joint in each part's frame, pixels
+  std::vector<Eigen::Vector2d> track;  // image position per frame, pixels
+};
+
+struct Model {
+  int frames = 0;
+  int num_points = 0;
+  int num_objects = 0;
+  ExtractOptions options;
+  std::vector<ModelPart> parts;
+  std::vector<ModelJoint> joints;
+  std::vector<std::array<int, 2>> tree;  // [parent, child] part ids
+  std::vector<int> unassigned;           // point ids in no part
+  StageTimings timings;
+};
+
+// Throws Error on invalid options or trajectories that cannot be extracted from.
+Model extract(const Trajectories& tracks, const ExtractOptions& options);
+
+}  // namespace armature

@@ -1,0 +1,43 @@
+// Reading and writing the file formats of DESIGN.md ("Files").
+//
+// Trajectories CSV: a header `frame,point,x,y`, then one row per observation; frame and point are
+// integer ids ≥ 0, x and y pixels; rows in any order. Every point needs a row in every frame
+// 0..F−1 (incomplete tracks are not supported yet). Blank lines and CRLF line ends are accepted.
+//
+// Model JSON: see model_to_json().
+//
+// Every reader throws Error naming the file, the line and what was expected; every writer
+// writes to a temporary file beside the target and renames it, so a failure leaves no
+// half-written output.
+#pragma once
+
+#include "armature/extract.h"
+#include "armature/types.h"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <string_view>
+
+namespace armature {
+
+// `source` names the text in messages (usually the file's path).
+Trajectories parse_trajectories_csv(std::string_view text, const std::string& source);
+Trajectories read_trajectories_csv(const std::string& path);
+
+std::string trajectories_to_csv(const Trajectories& tracks);
+void write_trajectories_csv(const Trajectories& tracks, const std::string& path);
+
+nlohmann::ordered_json options_to_json(const ExtractOptions& options);
+
+// `frames`, `points`, `objects`, `options`, `parts[{id, object, points, triangles}]`,
+// `joints[{parts:[a,b], inaccuracy, local:{a:[x,y], b:[x,y]}, track:[[x,y]...]}]`, `tree[[parent,
+// child]]`, `unassigned[...]` and, unless with_timings is false, `timings` in seconds (the only
+// field that differs between two runs on the same input).
+nlohmann::ordered_json model_to_json(const Model& model, bool with_timings = true);
+void write_model_json(const Model& model, const std::string& path, bool with_timings = true);
+
+std::string read_text_file(const std::string& path);
+void write_text_file_atomic(const std::string& path, const std::string& text);
+
+}  // namespace armature

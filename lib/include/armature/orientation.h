@@ -1,0 +1,37 @@
+// Stage 3 — orientation variation signals (paper Sec. 3, "Detect points on the same rigid part").
+//
+// For an edge e directed from its lower to its higher point index,
+//     O_e(0) = 0,   O_e(t) = O_e(t−1) + θ_e(t),
+// θ_e(t) the signed angle (atan2 of cross and dot product) from e's direction at t−1 to its
+// direction at t. O_e is accumulated, never wrapped: three full CCW turns end at +6π.
+// A triangle's signal is the mean of its three edges': O_r(t) = (O_e1 + O_e2 + O_e3)(t) / 3, and
+// the dissimilarity of two triangles is Δ(r1, r2) = max_t |O_r1(t) − O_r2(t)|.
+#pragma once
+
+#include "armature/triangulate.h"
+#include "armature/types.h"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <vector>
+
+namespace armature {
+
+// Signals are stored one per column, one row per frame (F × count), radians.
+using Signals = Eigen::MatrixXd;
+
+// O_e(t) of the directed segment from point a to point b.
+Eigen::VectorXd edge_orientation(const Trajectories& tracks, int a, int b);
+
+// O_e(t) for every edge of the triangulation (F × E).
+Signals edge_orientations(const Trajectories& tracks, const Triangulation& tri);
+
+// O_r(t) for every triangle (F × T), from the edge signals.
+Signals triangle_orientations(const Triangulation& tri, const Signals& edge_signals);
+
+// Δ(r1, r2) = max_t |s1(t) − s2(t)|, radians.
+double dissimilarity(const Eigen::Ref<const Eigen::VectorXd>& s1,
+                     const Eigen::Ref<const Eigen::VectorXd>& s2);
+
+}  // namespace armature

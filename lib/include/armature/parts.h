@@ -1,0 +1,49 @@
+// Stage 5 — rigid parts and their moving frames (paper Sec. 3 and 4.1).
+//
+// Each vertex of the pyramid's top level is a part. Its triangles are its receptive field; its
+// frame at time t has the origin at the centroid m(t) of the part's triangle vertices and the
+// x-axis at angle O_P(t), the part's orientation signal:
+//     p_world = m(t) + R(O_P(t)) · p_part.
+// (The paper's second reference point q = m + d·(cos O_P, sin O_P) fixes the same frame; d only
+// scales it.)
+//
+// Labels: a point that is a vertex of several parts' triangles goes to the part with the most
+// triangles incident to it, ties to the lower part id. Points in no relevant triangle are
+// unassigned. Every part keeps all of its triangle vertices for its frame, so a part whose
+// vertices were all labelled to its neighbours still has a frame.
+#pragma once
+
+#include "armature/filter.h"
+#include "armature/pyramid.h"
+#include "armature/triangulate.h"
+#include "armature/types.h"
+
+#include <Eigen/Geometry>
+
+#include <vector>
+
+namespace armature {
+
+struct Part {
+  int object = -1;                 // the filter's object of its triangles
+  std::vector<int> triangles;      // triangle ids, ascending
+  std::vector<int> points;         // point indices labelled with this part, ascending
+  std::vector<int> frame_points;   // every vertex of its triangles, ascending
+  Eigen::VectorXd orientation;     // O_P(t), radians
+  std::vector<Eigen::Vector2d> centroid;  // m(t), pixels
+
+  // world_T_part at frame t.
+  Eigen::Vector2d to_world(int t, const Eigen::Vector2d& p_part) const;
+  Eigen::Vector2d to_part(int t, const Eigen::Vector2d& p_world) const;
+};
+
+struct PartsResult {
+  std::vector<Part> parts;       // part id = index = index of the top-level vertex
+  std::vector<int> part_of_point;  // per point index: part id, or -1
+  std::vector<int> unassigned;   // point indices with no part, ascending
+};
+
+PartsResult extract_parts(const Trajectories& tracks, const Triangulation& tri,
+                          const FilterResult& filter, const Pyramid& pyramid);
+
+}  // namespace armature

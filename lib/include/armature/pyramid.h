@@ -1,0 +1,110 @@
+// Stage 4 — grouping relevant triangles into rigid parts in an irregular graph pyramid
+// (paper Sec. 2 and 3, building on its reference [4]).
+//
+// The base level G_0 is the dual graph of the relevant triangles: a vertex per triangle r with
+// its orientation signal O_r(t), an edge between two triangles that share a triangle edge,
+// weighted by Δ(r1, r2) = max_t |O_r1(t) − O_r2(t)|.
+//
+// G_{k+1} is made from G_k by one Borůvka step of the minimum-spanning-tree pyramid (Haxhimusa &
+// Kropatsch), with the contrast test of Felzenszwalb & Huttenlocher:
+//   1. every vertex picks its lightest incident edge (ties: the lower edge index);
+//   2. a picked edge between C1 and C2 of weight w is contracted iff w ≤ PInt(C1, C2), where
+//        PInt(C1, C2) = min(Int(C1) + α/|C1|, Int(C2) + α/|C2|),
+//      Int(C) is the largest weight contracted into C so far (0 for one triangle) and |C| the
+//      number of base triangles in C's receptive field;
+//   3. the trees of contracted edges are the contraction kernels; the kernel's vertex of lowest
+//      index survives and carries the union of the receptive fields, Int, and the part signal
+//      O_P(t) = mean of O_r(t) over the receptive field;
+//   4. parallel edges are replaced by one edge, self-loops are removed.
+// Building stops at the first level that contracts nothing; its vertices are the rigid parts.
+//
+// The paper leaves [4]'s exact criterion out. What differs between criteria is the weight of an
+// edge above the base: a MergeRule says it and decides contraction. Two rules are built in:
+//   kMstContrast — the weight of a new edge is the least weight among the edges it replaces
+//                  (Ext(C1, C2), the lightest base edge between the two receptive fields);
+//   kPartSignal  — the weight of a new edge is max_t |O_P1(t) − O_P2(t)| of the two carried part
+//                  signals, so that parts compare as wholes rather than by their closest triangles.
+// Both contract with the test in step 2.
+#pragma once
+
+#include "armature/filter.h"
+#include "armature/orientation.h"
+#include "armature/triangulate.h"
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace armature {
+
+enum class MergeCriterion { kMstContrast, kPartSignal };
+
+// "mst" or "part-signal"; parse_merge_criterion throws Error on another name.
+std::string to_string(MergeCriterion criterion);
+MergeCriterion parse_merge_criterion(const std::string& name);
+
+struct PyramidOptions {
+  MergeCriterion criterion = MergeCriterion::kMstContrast;
+  // α of the contrast test, radians × triangles: a component of |C| triangles accepts an edge up
+  // to α/|C| heavier than its internal weight Int(C). Not given by the paper. Range (0, ∞).
+  double alpha = 1.0;
+
+  std::string validate() const;
+};
+
+struct PyramidVertex {
+  std::vector<int> receptive_field;  // triangle ids of the base level, ascending
+  double internal = 0;               // Int(C), radians
+  Eigen::VectorXd signal;            // O_P(t), radians, one value per frame
+  int size() const { return static_cast<int>(receptive_field.size()); }
+};
+
+struct PyramidEdge {
+  int u = 0, v = 0;  // vertex indices of the same level, u < v
+  double weight = 0;
+};
+
+struct PyramidLevel {
+  std::vector<PyramidVertex> vertices;
+  std::vector<PyramidEdge> edges;  // sorted by (u, v)
+  // The contraction into the next level; empty on the top level.
+  std::vector<int> parent;        // per vertex: the vertex of the next level it belongs to
+  std::vector<bool> survivor;     // per vertex: it is its contraction kernel's surviving vertex
+  std::vector<int> kernel_edges;  // indices into `edges` of the contracted edges, ascending
+};
+
+struct Pyramid {
+  std::vector<PyramidLevel> levels;  // G_0 .. G_n
+  const PyramidLevel& top() const { return levels.back(); }
+};
+
+// The base level's content, independent of where it came from.
+struct PyramidInput {
+  std::vector<int> triangle_ids;              // base vertex v stands for triangle triangle_ids[v]
+  Signals signals;                            // F × V: O_r of each base vertex
+  std::vector<std::array<int, 2>> adjacency;  // pairs of base vertices (u < v), any order
+};
+
+// G_0 of the paper: the relevant triangles and their edge-sharing adjacency.
+PyramidInput dual_graph(const Triangulation& tri, const FilterResult& filter,
+                        const Signals& triangle_signals);
+
+// Decides the weight of edges above the base and which picked edges are contracted.
+class MergeRule {
+ public:
+  virtual ~MergeRule() = default;
+  // Weight of the edge between new vertices a and b that replaces parallel edges whose least
+  // weight is `least_parallel`. Also gives the base weight, with least_parallel = Δ(r1, r2).
+  virtual double weight(const PyramidVertex& a, const PyramidVertex& b,
+                        double least_parallel) const = 0;
+  // Whether the picked edge of weight w between a and b is contracted.
+  virtual bool contract(const PyramidVertex& a, const PyramidVertex& b, double w) const = 0;
+};
+
+std::unique_ptr<MergeRule> make_merge_rule(const PyramidOptions& options);
+
+Pyramid build_pyramid(const PyramidInput& input, const PyramidOptions& options);
+Pyramid build_pyramid(const PyramidInput& input, const MergeRule& rule);
+
+}  // namespace armature

@@ -1,0 +1,53 @@
+// Plain data shared by every stage of the pipeline.
+//
+// Units: lengths and coordinates in pixels of the image plane (x right, y down as stored in the
+// input; the maths is the same either way), angles in radians, CCW positive in the (x, y)
+// coordinate system of the data, time in frames (0-based).
+#pragma once
+
+#include <Eigen/Core>
+
+#include <array>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace armature {
+
+// Bad data or bad options: an error the caller can show (the command line prints it and exits
+// non-zero). Broken invariants inside the library are assertions, not this.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Complete trajectories of N feature points over F frames.
+struct Trajectories {
+  int num_frames = 0;
+  // External id of each point (as in the input file); the library works with indices 0..N-1.
+  std::vector<int> point_ids;
+  // Position of point i at frame t is p_image[t * num_points() + i].
+  std::vector<Eigen::Vector2d> p_image;
+
+  int num_points() const { return static_cast<int>(point_ids.size()); }
+  const Eigen::Vector2d& at(int t, int i) const {
+    return p_image[static_cast<size_t>(t) * point_ids.size() + i];
+  }
+  Eigen::Vector2d& at(int t, int i) { return p_image[static_cast<size_t>(t) * point_ids.size() + i]; }
+
+  // Builds trajectories from positions indexed [t][i]; point ids are 0..N-1.
+  static Trajectories from_frames(const std::vector<std::vector<Eigen::Vector2d>>& p_frames);
+};
+
+// Throws Error unless the trajectories can be extracted from: at least 3 points, at least 2
+// frames, finite coordinates, unique ids, and no two points at the same position in frame 0.
+// `source` names the input in the message (a file name, or "trajectories").
+void validate_trajectories(const Trajectories& tracks, const std::string& source);
+
+// Seconds spent in each stage of extract().
+struct StageTimings {
+  double triangulate = 0, filter = 0, orientation = 0, pyramid = 0, parts = 0, hypotheses = 0,
+         verify = 0, tree = 0, total = 0;
+};
+
+}  // namespace armature

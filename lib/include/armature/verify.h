@@ -1,0 +1,47 @@
+// Stage 7 — verification and selection of hypotheses (paper Sec. 4.2).
+//
+// A joint keeps a constant position in the frame of each part it connects. For a hypothesis,
+// the joint's image position is computed at every frame t from A's frame and from B's frame:
+//     a(t) = m_A(t) + R(O_A(t)) c_A,   b(t) = m_B(t) + R(O_B(t)) c_B,
+// and its inaccuracy is μ = max_t ‖a(t) − b(t)‖. A hypothesis is valid iff μ < ε_v; for each pair
+// of parts the valid hypothesis of least μ is kept (ties: the earlier (t1, t2)), and pairs with
+// none are not connected. The joint's track is (a(t) + b(t)) / 2.
+#pragma once
+
+#include "armature/hypotheses.h"
+#include "armature/parts.h"
+
+#include <Eigen/Core>
+
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace armature {
+
+struct VerifyOptions {
+  // ε_v, pixels: the largest inaccuracy μ of a valid joint. Paper Table 1: 20 (human),
+  // 10 (finger), 20 (synthetic). Range (0, ∞).
+  double max_inaccuracy = 20.0;
+
+  std::string validate() const;
+};
+
+struct Joint {
+  int part_a = 0, part_b = 0;  // part ids, part_a < part_b
+  double inaccuracy = 0;       // μ, pixels
+  int t1 = 0, t2 = 0;          // the instants of the hypothesis it came from
+  Eigen::Vector2d c_part_a, c_part_b;  // the joint in each part's frame, pixels
+  std::vector<Eigen::Vector2d> track;  // image position per frame, pixels
+};
+
+// μ of hypothesis h; stops early and returns a value ≥ give_up_at once μ reaches it.
+double inaccuracy(const Part& a, const Part& b, const Hypothesis& h,
+                  double give_up_at = std::numeric_limits<double>::infinity());
+
+// The selected joint of every connected pair, ordered by (part_a, part_b).
+std::vector<Joint> verify_hypotheses(const std::vector<Part>& parts,
+                                     const std::vector<Hypothesis>& hypotheses,
+                                     const VerifyOptions& options);
+
+}  // namespace armature

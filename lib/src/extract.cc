@@ -1,0 +1,93 @@
+// extract(): the stages composed, each timed.
+#include "armature/extract.h"
+
+#include "armature/orientation.h"
+#include "armature/parts.h"
+#include "armature/tree.h"
+#include "armature/triangulate.h"
+
+#include <chrono>
+
+namespace armature {
+namespace {
+
+class StageClock {
+ public:
+  // Seconds since the previous call (or construction).
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    return s;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+ExtractOptions ExtractOptions::paper() { return ExtractOptions{}; }
+
+std::string ExtractOptions::validate() const {
+  std::string out;
+  for (const std::string& e :
+       {filter.validate(), pyramid.validate(), hypotheses.validate(), verify.validate()}) {
+    if (!e.empty()) out += (out.empty() ? "" : "\n") + e;
+  }
+  return out;
+}
+
+Model extract(const Trajectories& tracks, const ExtractOptions& options) {
+  if (const std::string error = options.validate(); !error.empty()) throw Error(error);
+  validate_trajectories(tracks, "trajectories");
+  StageClock clock;
+  Model model;
+  model.frames = tracks.num_frames;
+  model.num_points = tracks.num_points();
+  model.options = options;
+
+  const Triangulation tri = triangulate(first_frame(tracks));
+  model.timings.triangulate = clock.lap();
+  const FilterResult filter = filter_triangles(tracks, tri, options.filter);
+  model.num_objects = filter.num_objects;
+  model.timings.filter = clock.lap();
+  const Signals triangle_signals = triangle_orientations(tri, edge_orientations(tracks, tri));
+  model.timings.orientation = clock.lap();
+  const Pyramid pyramid = build_pyramid(dual_graph(tri, filter, triangle_signals), options.pyramid);
+  model.timings.pyramid = clock.lap();
+  const PartsResult parts = extract_parts(tracks, tri, filter, pyramid);
+  model.timings.parts = clock.lap();
+  const std::vector<Hypothesis> hypotheses =
+      generate_hypotheses(parts.parts, tracks.num_frames, options.hypotheses);
+  model.timings.hypotheses = clock.lap();
+  const std::vector<Joint> joints = verify_hypotheses(parts.parts, hypotheses, options.verify);
+  model.timings.verify = clock.lap();
+  const KinematicTree tree = kinematic_tree(parts.parts, joints);
+  model.timings.tree = clock.lap();
+
+  const auto& id = tracks.point_ids;
+  for (size_t p = 0; p < parts.parts.size(); ++p) {
+    const Part& part = parts.parts[p];
+    ModelPart out;
+    out.id = static_cast<int>(p);
+    out.object = part.object;
+    for (int i : part.points) out.points.push_back(id[i]);
+    for (int r : part.triangles) {
+      const auto& t = tri.triangles[r];
+      out.triangles.push_back({id[t[0]], id[t[1]], id[t[2]]});
+    }
+    model.parts.push_back(std::move(out));
+  }
+  for (const Joint& j : joints) {
+    model.joints.push_back({{j.part_a, j.part_b}, j.inaccuracy, j.c_part_a, j.c_part_b, j.track});
+  }
+  model.tree = tree.edges;
+  for (int i : parts.unassigned) model.unassigned.push_back(id[i]);
+  model.timings.total = model.timings.triangulate + model.timings.filter +
+                        model.timings.orientation + model.timings.pyramid + model.timings.parts +
+                        model.timings.hypotheses + model.timings.verify + model.timings.tree;
+  return model;
+}
+
+}  // namespace armature

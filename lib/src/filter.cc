@@ -1,0 +1,66 @@
+// Stage 2 — edge length variation Δ(e), relevant/separating triangles, objects.
+#include "armature/filter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace armature {
+
+std::string FilterOptions::validate() const {
+  if (!(max_length_variation > 0) || !std::isfinite(max_length_variation)) {
+    return "filter.max_length_variation (ε_r) must be a finite number of pixels > 0, got " +
+           std::to_string(max_length_variation);
+  }
+  return {};
+}
+
+FilterResult filter_triangles(const Trajectories& tracks, const Triangulation& tri,
+                              const FilterOptions& options) {
+  FilterResult out;
+  out.length_variation.resize(tri.num_edges());
+  for (int e = 0; e < tri.num_edges(); ++e) {
+    const auto [a, b] = tri.edges[e];
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (int t = 0; t < tracks.num_frames; ++t) {
+      const double length = (tracks.at(t, b) - tracks.at(t, a)).norm();
+      lo = std::min(lo, length);
+      hi = std::max(hi, length);
+    }
+    out.length_variation[e] = hi - lo;
+  }
+
+  out.relevant.resize(tri.num_triangles());
+  for (int r = 0; r < tri.num_triangles(); ++r) {
+    out.relevant[r] = std::all_of(tri.triangle_edges[r].begin(), tri.triangle_edges[r].end(),
+                                  [&](int e) {
+                                    return out.length_variation[e] < options.max_length_variation;
+                                  });
+  }
+
+  // Connected components of relevant triangles across shared edges, by flood fill in triangle
+  // order so that object ids follow the lowest triangle of each object.
+  out.object.assign(tri.num_triangles(), -1);
+  std::vector<int> stack;
+  for (int seed = 0; seed < tri.num_triangles(); ++seed) {
+    if (!out.relevant[seed] || out.object[seed] >= 0) continue;
+    const int id = out.num_objects++;
+    out.object[seed] = id;
+    stack.push_back(seed);
+    while (!stack.empty()) {
+      const int r = stack.back();
+      stack.pop_back();
+      for (int e : tri.triangle_edges[r]) {
+        for (int s : tri.edge_triangles[e]) {
+          if (s >= 0 && out.relevant[s] && out.object[s] < 0) {
+            out.object[s] = id;
+            stack.push_back(s);
+          }
+        }
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace armature

@@ -1,0 +1,65 @@
+// Stage 5 — parts from the pyramid's top level: point labels, centroids, frames.
+#include "armature/parts.h"
+
+#include <algorithm>
+#include <cassert>
+
+namespace armature {
+
+Eigen::Vector2d Part::to_world(int t, const Eigen::Vector2d& p_part) const {
+  return centroid[t] + Eigen::Rotation2Dd(orientation[t]) * p_part;
+}
+
+Eigen::Vector2d Part::to_part(int t, const Eigen::Vector2d& p_world) const {
+  return Eigen::Rotation2Dd(-orientation[t]) * (p_world - centroid[t]);
+}
+
+PartsResult extract_parts(const Trajectories& tracks, const Triangulation& tri,
+                          const FilterResult& filter, const Pyramid& pyramid) {
+  const int n = tracks.num_points();
+  const auto& top = pyramid.top().vertices;
+  PartsResult out;
+  out.parts.resize(top.size());
+
+  // incident[i] lists (part, triangles of that part at point i), gathered in part order.
+  std::vector<std::vector<std::pair<int, int>>> incident(n);
+  for (size_t id = 0; id < top.size(); ++id) {
+    Part& part = out.parts[id];
+    part.triangles = top[id].receptive_field;
+    part.orientation = top[id].signal;
+    part.object = filter.object[part.triangles.front()];
+    for (int r : part.triangles) {
+      assert(filter.object[r] == part.object);
+      for (int i : tri.triangles[r]) {
+        part.frame_points.push_back(i);
+        auto& at = incident[i];
+        if (at.empty() || at.back().first != static_cast<int>(id)) at.push_back({id, 0});
+        ++at.back().second;
+      }
+    }
+    std::sort(part.frame_points.begin(), part.frame_points.end());
+    part.frame_points.erase(std::unique(part.frame_points.begin(), part.frame_points.end()),
+                            part.frame_points.end());
+    part.centroid.assign(tracks.num_frames, Eigen::Vector2d::Zero());
+    for (int t = 0; t < tracks.num_frames; ++t) {
+      for (int i : part.frame_points) part.centroid[t] += tracks.at(t, i);
+      part.centroid[t] /= static_cast<double>(part.frame_points.size());
+    }
+  }
+
+  out.part_of_point.assign(n, -1);
+  for (int i = 0; i < n; ++i) {
+    if (incident[i].empty()) {
+      out.unassigned.push_back(i);
+      continue;
+    }
+    // max_element keeps the first of equal counts: the lower part id.
+    const auto best = std::max_element(incident[i].begin(), incident[i].end(),
+                                       [](const auto& a, const auto& b) { return a.second < b.second; });
+    out.part_of_point[i] = best->first;
+    out.parts[best->first].points.push_back(i);
+  }
+  return out;
+}
+
+}  // namespace armature

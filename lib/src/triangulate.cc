@@ -1,0 +1,124 @@
+// Stage 1 — Delaunay triangulation of frame 0 with cv::Subdiv2D.
+#include "armature/triangulate.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+namespace armature {
+namespace {
+
+// Subdiv2D numbers its dummy vertex 0 and the virtual outer triangle's corners 1..3.
+constexpr int kFirstRealVertex = 4;
+
+double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+  const Eigen::Vector2d u = b - a, v = c - a;
+  return u.x() * v.y() - u.y() * v.x();
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector2d> first_frame(const Trajectories& tracks) {
+  return std::vector<Eigen::Vector2d>(tracks.p_image.begin(),
+                                      tracks.p_image.begin() + tracks.num_points());
+}
+
+Triangulation triangulate(const std::vector<Eigen::Vector2d>& p_frame0) {
+  const int n = static_cast<int>(p_frame0.size());
+  if (n < 3) {
+    throw Error("triangulate: need at least 3 points to form a triangle, got " + std::to_string(n));
+  }
+  Eigen::Vector2d lo = p_frame0[0], hi = p_frame0[0];
+  for (int i = 0; i < n; ++i) {
+    if (!p_frame0[i].allFinite()) {
+      throw Error("triangulate: point index " + std::to_string(i) + " has a non-finite position");
+    }
+    lo = lo.cwiseMin(p_frame0[i]);
+    hi = hi.cwiseMax(p_frame0[i]);
+  }
+  // Subdiv2D works in float inside an integer rectangle that must strictly contain every point.
+  const double max_abs = std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff());
+  if (max_abs > 1e7) {
+    throw Error("triangulate: coordinates up to " + std::to_string(max_abs) +
+                " px are out of range (at most 1e7 px)");
+  }
+  const int x0 = static_cast<int>(std::floor(lo.x())) - 1;
+  const int y0 = static_cast<int>(std::floor(lo.y())) - 1;
+  const int x1 = static_cast<int>(std::ceil(hi.x())) + 2;
+  const int y1 = static_cast<int>(std::ceil(hi.y())) + 2;
+  cv::Subdiv2D subdiv(cv::Rect(x0, y0, x1 - x0, y1 - y0));
+
+  std::vector<int> point_of_vertex;  // Subdiv2D vertex id -> point index
+  for (int i = 0; i < n; ++i) {
+    const int vertex = subdiv.insert(cv::Point2f(static_cast<float>(p_frame0[i].x()),
+                                                 static_cast<float>(p_frame0[i].y())));
+    if (vertex < static_cast<int>(point_of_vertex.size()) + kFirstRealVertex) {
+      const int other = point_of_vertex.at(vertex - kFirstRealVertex);
+      std::ostringstream msg;
+      msg << "triangulate: points index " << other << " and " << i
+          << " coincide in frame 0 (at (" << p_frame0[i].x() << ", " << p_frame0[i].y()
+          << ")); every point needs its own position";
+      throw Error(msg.str());
+    }
+    point_of_vertex.push_back(i);
+  }
+
+  std::vector<int> leading_edges;
+  subdiv.getLeadingEdgeList(leading_edges);
+  std::vector<std::array<int, 3>> triangles;
+  for (int leading : leading_edges) {
+    for (int e1 : {leading, leading ^ 2}) {  // both directions of the quad-edge
+      const int e2 = subdiv.getEdge(e1, cv::Subdiv2D::NEXT_AROUND_LEFT);
+      const int e3 = subdiv.getEdge(e2, cv::Subdiv2D::NEXT_AROUND_LEFT);
+      if (subdiv.getEdge(e3, cv::Subdiv2D::NEXT_AROUND_LEFT) != e1) continue;
+      std::array<int, 3> v = {subdiv.edgeOrg(e1), subdiv.edgeOrg(e2), subdiv.edgeOrg(e3)};
+      if (*std::min_element(v.begin(), v.end()) < kFirstRealVertex) continue;
+      for (int& id : v) id = point_of_vertex[id - kFirstRealVertex];
+      const double area2 = cross(p_frame0[v[0]], p_frame0[v[1]], p_frame0[v[2]]);
+      if (area2 == 0) continue;
+      if (area2 < 0) std::swap(v[1], v[2]);
+      std::rotate(v.begin(), std::min_element(v.begin(), v.end()), v.end());
+      triangles.push_back(v);
+    }
+  }
+  std::sort(triangles.begin(), triangles.end());
+  triangles.erase(std::unique(triangles.begin(), triangles.end()), triangles.end());
+  if (triangles.empty()) {
+    throw Error("triangulate: the " + std::to_string(n) +
+                " points of frame 0 are collinear; no triangle can be formed");
+  }
+
+  Triangulation tri;
+  tri.triangles = std::move(triangles);
+  std::map<std::array<int, 2>, int> edge_index;
+  for (const auto& t : tri.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      edge_index.emplace(std::array<int, 2>{std::min(a, b), std::max(a, b)}, 0);
+    }
+  }
+  tri.edges.reserve(edge_index.size());
+  for (auto& [edge, index] : edge_index) {
+    index = static_cast<int>(tri.edges.size());
+    tri.edges.push_back(edge);
+  }
+  tri.edge_triangles.assign(tri.edges.size(), {-1, -1});
+  tri.triangle_edges.resize(tri.triangles.size());
+  for (int r = 0; r < tri.num_triangles(); ++r) {
+    const auto& t = tri.triangles[r];
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      const int e = edge_index.at({std::min(a, b), std::max(a, b)});
+      tri.triangle_edges[r][k] = e;
+      auto& owners = tri.edge_triangles[e];
+      // Delaunay triangles meet edge to edge: an edge has at most two triangles.
+      (owners[0] < 0 ? owners[0] : owners[1]) = r;
+    }
+  }
+  return tri;
+}
+
+}  // namespace armature

@@ -1,0 +1,78 @@
+// Construction and validation of trajectories.
+#include "armature/types.h"
+
+#include <algorithm>
+#include <numeric>
+#include <sstream>
+
+namespace armature {
+
+Trajectories Trajectories::from_frames(const std::vector<std::vector<Eigen::Vector2d>>& p_frames) {
+  Trajectories out;
+  out.num_frames = static_cast<int>(p_frames.size());
+  const size_t n = p_frames.empty() ? 0 : p_frames[0].size();
+  out.point_ids.resize(n);
+  std::iota(out.point_ids.begin(), out.point_ids.end(), 0);
+  for (const auto& frame : p_frames) {
+    if (frame.size() != n) {
+      throw Error("trajectories: every frame needs " + std::to_string(n) + " points, one has " +
+                  std::to_string(frame.size()));
+    }
+    out.p_image.insert(out.p_image.end(), frame.begin(), frame.end());
+  }
+  return out;
+}
+
+void validate_trajectories(const Trajectories& tracks, const std::string& source) {
+  const int n = tracks.num_points();
+  if (n < 3) {
+    throw Error(source + ": need at least 3 points to form a triangle, got " + std::to_string(n));
+  }
+  if (tracks.num_frames < 2) {
+    throw Error(source + ": need at least 2 frames to observe motion, got " +
+                std::to_string(tracks.num_frames));
+  }
+  if (tracks.p_image.size() != static_cast<size_t>(n) * tracks.num_frames) {
+    throw Error(source + ": holds " + std::to_string(tracks.p_image.size()) + " positions for " +
+                std::to_string(n) + " points × " + std::to_string(tracks.num_frames) + " frames");
+  }
+  std::vector<int> ids = tracks.point_ids;
+  std::sort(ids.begin(), ids.end());
+  if (ids.front() < 0) {
+    throw Error(source + ": point ids must be ≥ 0, got " + std::to_string(ids.front()));
+  }
+  if (const auto dup = std::adjacent_find(ids.begin(), ids.end()); dup != ids.end()) {
+    throw Error(source + ": point id " + std::to_string(*dup) + " appears twice");
+  }
+  for (int t = 0; t < tracks.num_frames; ++t) {
+    for (int i = 0; i < n; ++i) {
+      if (!tracks.at(t, i).allFinite()) {
+        std::ostringstream msg;
+        msg << source << ": point " << tracks.point_ids[i] << " at frame " << t
+            << " has a non-finite position (" << tracks.at(t, i).x() << ", " << tracks.at(t, i).y()
+            << ")";
+        throw Error(msg.str());
+      }
+    }
+  }
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  auto less = [&](int a, int b) {
+    const auto &p = tracks.at(0, a), &q = tracks.at(0, b);
+    return p.x() < q.x() || (p.x() == q.x() && p.y() < q.y());
+  };
+  std::sort(order.begin(), order.end(), less);
+  for (int k = 1; k < n; ++k) {
+    if (tracks.at(0, order[k - 1]) == tracks.at(0, order[k])) {
+      const int a = std::min(tracks.point_ids[order[k - 1]], tracks.point_ids[order[k]]);
+      const int b = std::max(tracks.point_ids[order[k - 1]], tracks.point_ids[order[k]]);
+      std::ostringstream msg;
+      msg << source << ": points " << a << " and " << b << " are both at ("
+          << tracks.at(0, order[k]).x() << ", " << tracks.at(0, order[k]).y()
+          << ") in frame 0; the triangulation needs distinct positions";
+      throw Error(msg.str());
+    }
+  }
+}
+
+}  // namespace armature

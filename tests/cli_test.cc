@@ -1,0 +1,145 @@
+// The `armature` command: exit codes, messages, and no output on bad input.
+#include "armature/io.h"
+
+#include "hinged_scene.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <sys/wait.h>
+
+namespace armature {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int status;
+  std::string output;  // stdout and stderr
+};
+
+CliRun run(const std::string& args) {
+  const std::string command = std::string(ARMATURE_CLI) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  EXPECT_NE(pipe, nullptr);
+  std::string output;
+  char buf[4096];
+  for (size_t n; (n = fread(buf, 1, sizeof buf, pipe)) > 0;) output.append(buf, n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("armature_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string file(const std::string& name, const std::string& content) const {
+    const std::string path = (dir_ / name).string();
+    write_text_file_atomic(path, content);
+    return path;
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  std::string chain_csv() const {
+    testing::ChainSceneOptions o;
+    o.links = 3;
+    o.sigma = 0.3;
+    return file("chain.csv", trajectories_to_csv(testing::make_chain(o).tracks));
+  }
+
+  // Exits non-zero, says `needle`, and leaves no model behind.
+  void expect_failure(const std::string& args, const std::string& needle) const {
+    const CliRun r = run(args + " -o " + path("model.json"));
+    EXPECT_NE(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find(needle), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(path("model.json")));
+    EXPECT_FALSE(fs::exists(path("model.json.partial")));
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(Cli, ExtractWritesTheModelAndSummarises) {
+  const CliRun r = run("extract " + chain_csv() + " -o " + path("model.json"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("3 part(s), 2 joint(s)"), std::string::npos) << r.output;
+  const auto model = nlohmann::json::parse(read_text_file(path("model.json")));
+  EXPECT_EQ(model["parts"].size(), 3u);
+  EXPECT_EQ(model["joints"].size(), 2u);
+  EXPECT_EQ(model["tree"].size(), 2u);
+}
+
+TEST_F(Cli, RerunWithoutTimingsIsByteIdentical) {
+  const std::string csv = chain_csv();
+  ASSERT_EQ(run("extract " + csv + " --no-timings -o " + path("a.json")).status, 0);
+  ASSERT_EQ(run("extract " + csv + " --no-timings -o " + path("b.json")).status, 0);
+  EXPECT_EQ(read_text_file(path("a.json")), read_text_file(path("b.json")));
+  EXPECT_EQ(read_text_file(path("a.json")).find("timings"), std::string::npos);
+}
+
+TEST_F(Cli, OptionsReachTheModel) {
+  ASSERT_EQ(run("extract " + chain_csv() + " --eps-r 12.5 --eps-a 0.3 --eps-v 8 --windows 10 "
+                "--alpha 2 --criterion part-signal -o " + path("model.json")).status, 0);
+  const auto o = nlohmann::json::parse(read_text_file(path("model.json")))["options"];
+  EXPECT_EQ(o["filter"]["max_length_variation"], 12.5);
+  EXPECT_EQ(o["hypotheses"]["min_rotation"], 0.3);
+  EXPECT_EQ(o["verify"]["max_inaccuracy"], 8.0);
+  EXPECT_EQ(o["hypotheses"]["num_windows"], 10);
+  EXPECT_EQ(o["pyramid"]["alpha"], 2.0);
+  EXPECT_EQ(o["pyramid"]["criterion"], "part-signal");
+}
+
+TEST_F(Cli, HelpExplainsOptionsWithUnits) {
+  const CliRun r = run("extract --help");
+  EXPECT_EQ(r.status, 0);
+  for (const char* s : {"--eps-r", "px", "--eps-a", "rad", "--eps-v", "--windows", "--alpha",
+                        "--criterion", "--paper", "--no-timings"}) {
+    EXPECT_NE(r.output.find(s), std::string::npos) << s;
+  }
+}
+
+TEST_F(Cli, PaperFlagExcludesMethodOptions) {
+  expect_failure("extract " + chain_csv() + " --paper --eps-r 10", "excludes");
+  ASSERT_EQ(run("extract " + chain_csv() + " --paper -o " + path("model.json")).status, 0);
+}
+
+TEST_F(Cli, OutOfRangeOptionsAreRefused) {
+  const std::string csv = chain_csv();
+  expect_failure("extract " + csv + " --eps-a 4", "hypotheses.min_rotation (ε_a) must be in (0, π)");
+  expect_failure("extract " + csv + " --eps-r -2", "filter.max_length_variation");
+  expect_failure("extract " + csv + " --windows 0", "hypotheses.num_windows");
+  expect_failure("extract " + csv + " --criterion median", "pyramid.criterion");
+  expect_failure("extract " + csv + " --eps-v abc", "--eps-v");
+}
+
+TEST_F(Cli, BadInputFilesAreRefused) {
+  const std::string h = "frame,point,x,y\n";
+  expect_failure("extract " + path("none.csv"), "none.csv: cannot open");
+  expect_failure("extract " + file("cols.csv", "frame,point,x\n0,0,1\n"), "cols.csv:1: expected the header");
+  expect_failure("extract " + file("few.csv", h + "0,0,0,0\n0,1,1,0\n1,0,0,0\n1,1,1,0\n"), "at least 3 points");
+  expect_failure("extract " + file("one.csv", h + "0,0,0,0\n0,1,1,0\n0,2,0,1\n"), "at least 2 frames");
+  expect_failure("extract " + file("line.csv", h + "0,0,0,0\n0,1,1,1\n0,2,2,2\n1,0,0,0\n1,1,1,1\n1,2,2,2\n"), "collinear");
+  expect_failure("extract " + file("dup.csv", h + "0,0,0,0\n0,1,0,0\n0,2,0,1\n1,0,0,0\n1,1,1,0\n1,2,0,1\n"),
+                 "points 0 and 1 are both at (0, 0) in frame 0");
+  expect_failure("extract " + file("nan.csv", h + "0,0,0,0\n0,1,1,0\n0,2,nan,1\n"), "nan.csv:4: x must be finite");
+  expect_failure("extract " + file("text.csv", h + "0,0,0,0\n0,1,one,0\n"), "text.csv:3: x must be a number");
+  expect_failure("extract " + file("neg.csv", h + "0,-4,0,0\n"), "neg.csv:2: point id must be ≥ 0");
+  expect_failure("extract " + file("gap.csv", h + "0,0,0,0\n0,1,1,0\n0,2,0,1\n1,0,0,0\n1,1,1,0\n"),
+                 "point 2 has no row for frame 1; incomplete tracks are not supported");
+}
+
+TEST_F(Cli, UnwritableOutputIsAnError) {
+  const CliRun r = run("extract " + chain_csv() + " -o " + path("no/such/dir/model.json"));
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("cannot"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace armature

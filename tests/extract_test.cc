@@ -1,0 +1,200 @@
+// End-to-end: scenes with analytic truth through the whole pipeline.
+#include "armature/extract.h"
+
+#include "armature/io.h"
+#include "hinged_scene.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+
+namespace armature {
+namespace {
+
+using testing::ChainSceneOptions;
+using testing::Scene;
+
+// The true link of each found part, by majority of its points; fails on a part that mixes links.
+std::vector<int> true_link_of_parts(const Model& model, const Scene& scene) {
+  std::vector<int> out;
+  for (const ModelPart& part : model.parts) {
+    std::set<int> links;
+    for (int id : part.points) links.insert(scene.part_of_point[id]);
+    EXPECT_EQ(links.size(), 1u) << "part " << part.id << " mixes links";
+    out.push_back(*links.begin());
+  }
+  return out;
+}
+
+// Max over frames of the distance between a found joint's track and a true one.
+double track_error(const ModelJoint& joint, const std::vector<Eigen::Vector2d>& truth) {
+  double worst = 0;
+  for (size_t t = 0; t < truth.size(); ++t) {
+    worst = std::max(worst, (joint.track[t] - truth[t]).norm());
+  }
+  return worst;
+}
+
+TEST(Extract, TwoHingedRectanglesNoNoise) {
+  ChainSceneOptions o;
+  o.links = 2;
+  const Scene scene = testing::make_chain(o);
+  const Model model = extract(scene.tracks, ExtractOptions{});
+  ASSERT_EQ(model.parts.size(), 2u);
+  ASSERT_EQ(model.joints.size(), 1u);
+  EXPECT_TRUE(model.unassigned.empty());
+  const std::vector<int> links = true_link_of_parts(model, scene);
+  EXPECT_NE(links[0], links[1]);
+  size_t labelled = 0;
+  for (const ModelPart& part : model.parts) labelled += part.points.size();
+  EXPECT_EQ(labelled, scene.part_of_point.size());
+
+  const ModelJoint& joint = model.joints[0];
+  EXPECT_LT(joint.inaccuracy, 1e-6);
+  ASSERT_EQ(joint.track.size(), static_cast<size_t>(o.frames));
+  EXPECT_LT(track_error(joint, scene.joint_tracks[0]), 1e-6);
+  ASSERT_EQ(model.tree.size(), 1u);
+  EXPECT_EQ(std::set<int>(model.tree[0].begin(), model.tree[0].end()), (std::set<int>{0, 1}));
+}
+
+TEST(Extract, ThreeLinkChainGivesTheChain) {
+  ChainSceneOptions o;
+  o.links = 3;
+  const Scene scene = testing::make_chain(o);
+  const Model model = extract(scene.tracks, ExtractOptions{});
+  ASSERT_EQ(model.parts.size(), 3u);
+  ASSERT_EQ(model.joints.size(), 2u);
+  const std::vector<int> links = true_link_of_parts(model, scene);
+  EXPECT_EQ(std::set<int>(links.begin(), links.end()), (std::set<int>{0, 1, 2}));
+
+  // Each found joint sits on the true hinge between the links its parts stand for.
+  for (const ModelJoint& joint : model.joints) {
+    const int a = links[joint.parts[0]], b = links[joint.parts[1]];
+    ASSERT_EQ(std::abs(a - b), 1) << "joint between non-adjacent links " << a << ", " << b;
+    EXPECT_LT(track_error(joint, scene.joint_tracks[std::min(a, b)]), 1e-6);
+  }
+  // The tree is the chain: link 1 is joined to both ends.
+  ASSERT_EQ(model.tree.size(), 2u);
+  std::set<std::set<int>> tree_links;
+  for (const auto& [parent, child] : model.tree) tree_links.insert({links[parent], links[child]});
+  EXPECT_EQ(tree_links, (std::set<std::set<int>>{{0, 1}, {1, 2}}));
+}
+
+TEST(Extract, NoisyChainStillFindsBothJointsNearTheTruth) {
+  ChainSceneOptions o;
+  o.links = 3;
+  o.sigma = 0.5;
+  o.seed = 11;
+  const Scene scene = testing::make_chain(o);
+  const Model model = extract(scene.tracks, ExtractOptions{});
+  ASSERT_EQ(model.joints.size(), 2u);
+  const std::vector<int> links = true_link_of_parts(model, scene);
+  for (const ModelJoint& joint : model.joints) {
+    const int a = links[joint.parts[0]], b = links[joint.parts[1]];
+    ASSERT_EQ(std::abs(a - b), 1);
+    EXPECT_LT(track_error(joint, scene.joint_tracks[std::min(a, b)]), 3.0);
+  }
+}
+
+TEST(Extract, UnrelatedObjectsAreSeparatedAndNotJoined) {
+  const Scene scene = testing::make_spinner_and_slider(80);
+  const Model model = extract(scene.tracks, ExtractOptions{});
+  EXPECT_EQ(model.num_objects, 2);
+  ASSERT_EQ(model.parts.size(), 2u);
+  EXPECT_NE(model.parts[0].object, model.parts[1].object);
+  const std::vector<int> links = true_link_of_parts(model, scene);
+  EXPECT_NE(links[0], links[1]);
+  EXPECT_TRUE(model.joints.empty());
+  EXPECT_TRUE(model.tree.empty());
+  // The triangles between the two objects are separating: neither part holds one.
+  size_t in_parts = 0;
+  for (const ModelPart& part : model.parts) in_parts += part.triangles.size();
+  const Triangulation tri = triangulate(first_frame(scene.tracks));
+  EXPECT_LT(in_parts, tri.triangles.size());
+}
+
+TEST(Extract, SameInputGivesTheSameModel) {
+  ChainSceneOptions o;
+  o.links = 3;
+  o.sigma = 1.0;
+  const Scene scene = testing::make_chain(o);
+  const std::string first = model_to_json(extract(scene.tracks, {}), false).dump();
+  const std::string second = model_to_json(extract(scene.tracks, {}), false).dump();
+  EXPECT_EQ(first, second);
+}
+
+TEST(Extract, RejectsInvalidOptionsNamingTheField) {
+  const Scene scene = testing::make_chain({});
+  ExtractOptions bad;
+  bad.filter.max_length_variation = -1;
+  bad.verify.max_inaccuracy = 0;
+  try {
+    extract(scene.tracks, bad);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("filter.max_length_variation"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("verify.max_inaccuracy"), std::string::npos);
+  }
+}
+
+TEST(Extract, PaperOptionsAreTable1Sequence3) {
+  const ExtractOptions paper = ExtractOptions::paper();
+  EXPECT_EQ(paper.filter.max_length_variation, 15.0);
+  EXPECT_EQ(paper.hypotheses.min_rotation, 0.4);
+  EXPECT_EQ(paper.verify.max_inaccuracy, 20.0);
+  EXPECT_EQ(paper.hypotheses.num_windows, 20);
+  EXPECT_EQ(paper.pyramid.criterion, MergeCriterion::kMstContrast);
+  EXPECT_TRUE(paper.validate().empty());
+}
+
+// Degenerate inputs: an error with a message, never a crash or a model.
+void expect_error(const Trajectories& tracks, const std::string& needle) {
+  try {
+    extract(tracks, ExtractOptions{});
+    FAIL() << "expected an error containing '" << needle << "'";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+std::vector<std::vector<Eigen::Vector2d>> moving(const std::vector<Eigen::Vector2d>& frame0,
+                                                 int frames) {
+  std::vector<std::vector<Eigen::Vector2d>> out;
+  for (int t = 0; t < frames; ++t) {
+    out.push_back(frame0);
+    for (auto& p : out.back()) p += Eigen::Vector2d(t, 0.5 * t);
+  }
+  return out;
+}
+
+TEST(ExtractDegenerate, FewerThanThreePoints) {
+  expect_error(Trajectories::from_frames(moving({{0, 0}, {10, 0}}, 5)), "at least 3 points");
+}
+
+TEST(ExtractDegenerate, OneFrame) {
+  expect_error(Trajectories::from_frames(moving({{0, 0}, {10, 0}, {0, 10}}, 1)),
+               "at least 2 frames");
+}
+
+TEST(ExtractDegenerate, CollinearPoints) {
+  expect_error(Trajectories::from_frames(moving({{0, 0}, {10, 10}, {20, 20}, {35, 35}}, 5)),
+               "collinear");
+}
+
+TEST(ExtractDegenerate, DuplicatePointsInFrameZero) {
+  expect_error(Trajectories::from_frames(moving({{0, 0}, {10, 0}, {0, 10}, {10, 0}}, 5)),
+               "points 1 and 3 are both at (10, 0) in frame 0");
+}
+
+TEST(ExtractDegenerate, NanAndInfiniteCoordinates) {
+  auto frames = moving({{0, 0}, {10, 0}, {0, 10}}, 5);
+  frames[3][2].x() = std::numeric_limits<double>::quiet_NaN();
+  expect_error(Trajectories::from_frames(frames), "point 2 at frame 3 has a non-finite position");
+  frames[3][2].x() = 0;
+  frames[1][0].y() = std::numeric_limits<double>::infinity();
+  expect_error(Trajectories::from_frames(frames), "point 0 at frame 1 has a non-finite position");
+}
+
+}  // namespace
+}  // namespace armature

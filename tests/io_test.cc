@@ -1,0 +1,121 @@
+// Trajectories CSV and model JSON.
+#include "armature/io.h"
+
+#include "hinged_scene.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace armature {
+namespace {
+
+void expect_parse_error(const std::string& csv, const std::string& needle) {
+  try {
+    parse_trajectories_csv(csv, "t.csv");
+    FAIL() << "expected an error containing '" << needle << "'";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+const char* kGood =
+    "frame,point,x,y\n"
+    "0,0,0,0\n0,1,10,0\n0,2,0,10\n"
+    "1,0,1,0\n1,1,11,0\n1,2,1,10\n";
+
+TEST(Csv, ReadsRowsInAnyOrder) {
+  const std::string shuffled =
+      "frame,point,x,y\r\n1,2,1,10\r\n0,1,10,0\r\n\r\n1,0,1,0\r\n0,0,0,0\r\n1,1,11,0\r\n0,2,0,10\r\n";
+  const Trajectories a = parse_trajectories_csv(kGood, "a");
+  const Trajectories b = parse_trajectories_csv(shuffled, "b");
+  EXPECT_EQ(a.num_frames, 2);
+  EXPECT_EQ(a.num_points(), 3);
+  EXPECT_EQ(a.p_image, b.p_image);
+  EXPECT_EQ(a.at(1, 2), Eigen::Vector2d(1, 10));
+}
+
+TEST(Csv, KeepsSparsePointIds) {
+  const Trajectories t = parse_trajectories_csv(
+      "frame,point,x,y\n0,7,0,0\n0,3,10,0\n0,42,0,10\n1,7,1,0\n1,3,11,0\n1,42,1,10\n", "s");
+  EXPECT_EQ(t.point_ids, (std::vector<int>{3, 7, 42}));
+  EXPECT_EQ(t.at(0, 2), Eigen::Vector2d(0, 10));
+}
+
+TEST(Csv, RoundTripsExactly) {
+  testing::ChainSceneOptions o;
+  o.sigma = 0.7;
+  const Trajectories tracks = testing::make_chain(o).tracks;
+  const std::string csv = trajectories_to_csv(tracks);
+  const Trajectories back = parse_trajectories_csv(csv, "round trip");
+  EXPECT_EQ(back.p_image, tracks.p_image);
+  EXPECT_EQ(back.point_ids, tracks.point_ids);
+  EXPECT_EQ(trajectories_to_csv(back), csv);
+}
+
+TEST(Csv, RejectsMalformedInputNamingFileLineAndField) {
+  expect_parse_error("", "t.csv: empty file");
+  expect_parse_error("frame,point,x\n0,0,1\n", "t.csv:1: expected the header 'frame,point,x,y'");
+  expect_parse_error("frame,point,x,y\n", "no observations");
+  expect_parse_error("frame,point,x,y\n0,0,1,2\n0,1,3\n", "t.csv:3: expected 4 fields");
+  expect_parse_error("frame,point,x,y\n0,0,1,2,5\n", "t.csv:2: expected 4 fields");
+  expect_parse_error("frame,point,x,y\n0,0,abc,2\n", "t.csv:2: x must be a number of pixels, got 'abc'");
+  expect_parse_error("frame,point,x,y\n0,0,1,2px\n", "t.csv:2: y must be a number");
+  expect_parse_error("frame,point,x,y\n0,-1,1,2\n", "t.csv:2: point id must be ≥ 0, got -1");
+  expect_parse_error("frame,point,x,y\n-3,0,1,2\n", "t.csv:2: frame id must be ≥ 0");
+  expect_parse_error("frame,point,x,y\n0.5,0,1,2\n", "t.csv:2: frame must be an integer id");
+  expect_parse_error("frame,point,x,y\n0,0,nan,2\n", "t.csv:2: x must be finite");
+  expect_parse_error("frame,point,x,y\n0,0,1,inf\n", "t.csv:2: y must be finite");
+  expect_parse_error("frame,point,x,y\n0,0,1,2\n0,0,3,4\n", "t.csv:3: point 0 at frame 0 was already given on line 2");
+  expect_parse_error("frame,point,x,y\n0,0,0,0\n0,1,10,0\n0,2,0,10\n1,0,1,0\n1,1,11,0\n",
+                     "t.csv: point 2 has no row for frame 1; incomplete tracks are not supported");
+  expect_parse_error("frame,point,x,y\n0,0,0,0\n0,1,1,1\n0,2,2,0\n", "t.csv: need at least 2 frames");
+}
+
+TEST(Csv, ReadingAMissingFileNamesIt) {
+  try {
+    read_trajectories_csv("/nonexistent/tracks.csv");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/tracks.csv: cannot open"), std::string::npos);
+  }
+}
+
+TEST(ModelJson, HasEveryFieldOfTheFormat) {
+  testing::ChainSceneOptions o;
+  const Model model = extract(testing::make_chain(o).tracks, {});
+  const auto j = model_to_json(model);
+  for (const char* key : {"frames", "points", "objects", "options", "parts", "joints", "tree",
+                          "unassigned", "timings"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["frames"], o.frames);
+  EXPECT_EQ(j["options"]["filter"]["max_length_variation"], 15.0);
+  EXPECT_EQ(j["options"]["pyramid"]["criterion"], "mst");
+  ASSERT_EQ(j["parts"].size(), 2u);
+  for (const char* key : {"id", "object", "points", "triangles"}) EXPECT_TRUE(j["parts"][0].contains(key));
+  ASSERT_EQ(j["joints"].size(), 1u);
+  const auto& joint = j["joints"][0];
+  EXPECT_EQ(joint["parts"].get<std::vector<int>>(), (std::vector<int>{0, 1}));
+  EXPECT_EQ(joint["track"].size(), static_cast<size_t>(o.frames));
+  EXPECT_EQ(joint["local"]["a"].size(), 2u);
+  EXPECT_EQ(joint["local"]["b"].size(), 2u);
+  EXPECT_TRUE(j["tree"].is_array());
+  EXPECT_TRUE(j["unassigned"].is_array());
+  EXPECT_FALSE(model_to_json(model, false).contains("timings"));
+}
+
+TEST(Files, AtomicWriteLeavesNothingOnFailure) {
+  const auto dir = std::filesystem::temp_directory_path() / "armature_io_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "out.txt").string();
+  write_text_file_atomic(path, "hello\n");
+  EXPECT_EQ(read_text_file(path), "hello\n");
+  EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
+  EXPECT_THROW(write_text_file_atomic((dir / "missing" / "out.txt").string(), "x"), Error);
+  EXPECT_FALSE(std::filesystem::exists(dir / "missing"));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace armature

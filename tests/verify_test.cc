@@ -1,0 +1,92 @@
+// Stage 7: inaccuracy μ and the selection of joints.
+#include "armature/verify.h"
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+namespace armature {
+namespace {
+
+// Parts A and B hinged at c(t); the hinge in A's frame is kA, in B's frame kB.
+struct Hinged {
+  Part a, b;
+  Eigen::Vector2d k_a{70, -4}, k_b{-55, 9};
+  std::vector<Eigen::Vector2d> joint;
+};
+
+Hinged make_hinged(int frames) {
+  Hinged h;
+  h.a.orientation.resize(frames);
+  h.b.orientation.resize(frames);
+  for (int t = 0; t < frames; ++t) {
+    const double s = static_cast<double>(t) / (frames - 1);
+    const Eigen::Vector2d c(300 - 80 * s, 200 + 40 * std::sin(2 * s));
+    h.a.orientation[t] = 0.8 * s;
+    h.b.orientation[t] = -1.1 * std::sin(4 * s);
+    h.a.centroid.push_back(c - Eigen::Rotation2Dd(h.a.orientation[t]) * h.k_a);
+    h.b.centroid.push_back(c - Eigen::Rotation2Dd(h.b.orientation[t]) * h.k_b);
+    h.joint.push_back(c);
+  }
+  return h;
+}
+
+Hypothesis hypothesis(const Hinged& h, const Eigen::Vector2d& shift_in_a, int t1 = 0, int t2 = 30) {
+  Hypothesis x;
+  x.part_a = 0;
+  x.part_b = 1;
+  x.t1 = t1;
+  x.t2 = t2;
+  x.c_part_a = h.k_a + shift_in_a;
+  x.c_part_b = h.k_b;
+  x.c_world_t1 = h.a.to_world(t1, x.c_part_a);
+  return x;
+}
+
+TEST(Verify, TrueJointHasZeroInaccuracyAndAShiftedOneItsShift) {
+  const Hinged h = make_hinged(60);
+  EXPECT_LT(inaccuracy(h.a, h.b, hypothesis(h, {0, 0})), 1e-12);
+  // Moving the joint by δ in A's frame moves A's estimate by |δ| in every frame.
+  EXPECT_NEAR(inaccuracy(h.a, h.b, hypothesis(h, {3, 4})), 5.0, 1e-9);
+}
+
+TEST(Verify, GivesUpOnceTheBoundIsReached) {
+  const Hinged h = make_hinged(60);
+  EXPECT_GE(inaccuracy(h.a, h.b, hypothesis(h, {30, 40}), 2.0), 2.0);
+}
+
+TEST(Verify, KeepsTheValidHypothesisOfLeastInaccuracyPerPair) {
+  const Hinged h = make_hinged(60);
+  const std::vector<Part> parts = {h.a, h.b};
+  const std::vector<Hypothesis> hyps = {hypothesis(h, {3, 0}, 0, 10), hypothesis(h, {0, 1}, 5, 20),
+                                        hypothesis(h, {0, 2}, 5, 30), hypothesis(h, {0, -1}, 9, 40)};
+  VerifyOptions options;
+  const std::vector<Joint> joints = verify_hypotheses(parts, hyps, options);
+  ASSERT_EQ(joints.size(), 1u);
+  EXPECT_NEAR(joints[0].inaccuracy, 1.0, 1e-9);
+  // Of two equal μ the earlier hypothesis is kept.
+  EXPECT_EQ(joints[0].t1, 5);
+  EXPECT_EQ(joints[0].t2, 20);
+  EXPECT_LT((joints[0].c_part_a - (h.k_a + Eigen::Vector2d(0, 1))).norm(), 1e-12);
+  // The track is the mean of the two part-frame estimates: 0.5 px off the hinge.
+  ASSERT_EQ(joints[0].track.size(), 60u);
+  for (int t = 0; t < 60; ++t) EXPECT_NEAR((joints[0].track[t] - h.joint[t]).norm(), 0.5, 1e-9);
+}
+
+TEST(Verify, NoJointWhenNoHypothesisBeatsEpsV) {
+  const Hinged h = make_hinged(60);
+  VerifyOptions options;
+  options.max_inaccuracy = 0.9;
+  EXPECT_TRUE(verify_hypotheses({h.a, h.b}, {hypothesis(h, {0, 1})}, options).empty());
+  options.max_inaccuracy = 1.1;
+  EXPECT_EQ(verify_hypotheses({h.a, h.b}, {hypothesis(h, {0, 1})}, options).size(), 1u);
+}
+
+TEST(Verify, ValidateNamesTheField) {
+  VerifyOptions o;
+  EXPECT_TRUE(o.validate().empty());
+  o.max_inaccuracy = -3;
+  EXPECT_NE(o.validate().find("verify.max_inaccuracy"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace armature
