@@ -11,14 +11,16 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 # Every dependency is a Debian 12 package (run.sh installs them).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 2 REQUIRED)
+find_package(box2d 2.4 REQUIRED)
 
 # Warnings for our own targets only.
 set(ARMATURE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
 
 add_subdirectory(lib)
+add_subdirectory(synth)
 add_subdirectory(eval)
 
 include(CTest)

@@ -2,7 +2,7 @@
 # armature's entry point. Each command first sets up a fresh Debian 12 machine (installs the
 # missing packages as root), configures and builds in Release on every core, then runs.
 #
-#   ./run.sh demo   extract the articulated model of the built-in example and say where it is
+#   ./run.sh demo   synthesise a human, extract its articulated model, draw it, say where it is
 #   ./run.sh test   run the whole test suite (ctest); non-zero exit on any failure
 #   ./run.sh build  only set up and build
 set -euo pipefail
@@ -38,13 +38,19 @@ build() {
 
 demo() {
   build
-  local out="$BUILD_DIR/demo"
-  mkdir -p "$out"
+  local out="$BUILD_DIR/demo" armature="$BUILD_DIR/eval/armature"
+  rm -rf "$out" && mkdir -p "$out"
   echo
-  echo "== armature extract on tests/data/three_link_chain.csv (3 hinged links, 0.5 px noise)"
-  "$BUILD_DIR/eval/armature" extract tests/data/three_link_chain.csv -o "$out/model.json"
+  echo "== armature synth: a Box2D human (torso, head, arms, legs), 1 px tracker noise, 2 px elastic"
+  "$armature" synth --scene human --frames 300 --sigma 1 --elastic 2 --seed 7 -o "$out"
   echo
-  echo "outputs: $out/model.json"
+  echo "== armature extract"
+  "$armature" extract "$out/tracks.csv" -o "$out/model.json"
+  echo
+  "$armature" overlay "$out/tracks.csv" --model "$out/model.json" --truth "$out/truth.json" \
+    -o "$out/overlay.png"
+  echo
+  echo "outputs: $out/tracks.csv $out/truth.json $out/model.json $out/overlay.png"
 }
 
 run_tests() {

@@ -7,5 +7,7 @@
 namespace armature::cli {
 
 void add_extract_command(CLI::App& app);
+void add_synth_command(CLI::App& app);
+void add_overlay_command(CLI::App& app);
 
 }  // namespace armature::cli

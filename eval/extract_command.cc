@@ -71,6 +71,9 @@ void add_extract_command(CLI::App& app) {
                       "alpha, rad x triangles: contrast term of the merge test "
                       "w <= min(Int(C) + alpha/|C|) over both parts")
           ->capture_default_str(),
+      cmd->add_option("--min-triangles", o.parts.min_triangles,
+                      "Least triangles of a part; smaller groups are dropped (paper: 1)")
+          ->capture_default_str(),
       cmd->add_option("--eps-a", o.hypotheses.min_rotation,
                       "eps_a, rad: least relative rotation of two parts between t1 and t2 for "
                       "a joint hypothesis, in (0, pi)")

@@ -12,6 +12,8 @@ int main(int argc, char** argv) {
       "Pyramid\", GbRPR 2011). Lengths are pixels, angles radians, time frames."};
   app.require_subcommand(1);
   armature::cli::add_extract_command(app);
+  armature::cli::add_synth_command(app);
+  armature::cli::add_overlay_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

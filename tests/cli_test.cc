@@ -141,5 +141,57 @@ TEST_F(Cli, UnwritableOutputIsAnError) {
   EXPECT_NE(r.output.find("cannot"), std::string::npos) << r.output;
 }
 
+TEST_F(Cli, SynthWritesTracksAndTruthThatExtractReads) {
+  const CliRun r = run("synth --scene chain --frames 120 --sigma 0.5 --elastic 1 --seed 4 -o " + path("scene"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("3 parts, 2 joints"), std::string::npos) << r.output;
+  const auto truth = nlohmann::json::parse(read_text_file(path("scene/truth.json")));
+  EXPECT_EQ(truth["scene"], "chain");
+  EXPECT_EQ(truth["seed"], 4);
+  EXPECT_EQ(truth["frames"], 120);
+  EXPECT_EQ(truth["settings"]["noise"]["sigma"], 0.5);
+  EXPECT_EQ(truth["joints"].size(), 2u);
+  EXPECT_EQ(run("extract " + path("scene/tracks.csv") + " -o " + path("model.json")).status, 0);
+  const CliRun overlay = run("overlay " + path("scene/tracks.csv") + " --model " + path("model.json") +
+                             " --truth " + path("scene/truth.json") + " --frames 0,119 -o " + path("o.png"));
+  ASSERT_EQ(overlay.status, 0) << overlay.output;
+  EXPECT_EQ(read_text_file(path("o.png")).substr(1, 3), "PNG");
+}
+
+TEST_F(Cli, SynthListsScenesWithParameters) {
+  const CliRun r = run("synth --list");
+  ASSERT_EQ(r.status, 0);
+  for (const char* s : {"chain", "finger", "human", "two-objects", "random", "links", "legs"}) {
+    EXPECT_NE(r.output.find(s), std::string::npos) << s;
+  }
+}
+
+TEST_F(Cli, SynthRefusesUnknownScenesAndParametersWritingNothing) {
+  const std::pair<std::string, std::string> cases[] = {
+      {"--scene octopus", "unknown scene 'octopus'"},
+      {"--scene chain -p links=12", "parameter links must be an integer in [2, 8], got 12"},
+      {"--scene chain -p legs=1", "has no parameter 'legs'"},
+      {"--scene chain -p links", "expects NAME=VALUE"},
+      {"--scene chain -p links=two", "expected a number"},
+      {"--scene chain --sigma -1", "features.sigma"},
+      {"--scene chain --frames 1", "synth.frames"},
+  };
+  for (const auto& [args, needle] : cases) {
+    const CliRun r = run("synth " + args + " -o " + path("out"));
+    EXPECT_NE(r.status, 0) << args;
+    EXPECT_NE(r.output.find(needle), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(path("out"))) << args;
+  }
+}
+
+TEST_F(Cli, OverlayRefusesAModelOfOtherData) {
+  ASSERT_EQ(run("extract " + chain_csv() + " -o " + path("model.json")).status, 0);
+  const std::string other = file("other.csv", "frame,point,x,y\n0,0,0,0\n0,1,9,0\n0,2,0,9\n1,0,1,0\n1,1,9,1\n1,2,0,8\n");
+  const CliRun r = run("overlay " + other + " --model " + path("model.json") + " -o " + path("o.png"));
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("does not fit"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(path("o.png")));
+}
+
 }  // namespace
 }  // namespace armature

@@ -71,6 +71,19 @@ TEST(Parts, PointsInNoRelevantTriangleAreUnassigned) {
   EXPECT_EQ(parts.part_of_point[3], -1);
 }
 
+TEST(Parts, PartsBelowTheLeastSizeAreDropped) {
+  const Fan fan = make_fan({{0}, {1, 2}});
+  PartsOptions options;
+  options.min_triangles = 2;
+  const PartsResult parts = extract_parts(fan.tracks, fan.tri, fan.filter, fan.pyramid, options);
+  ASSERT_EQ(parts.parts.size(), 1u);
+  EXPECT_EQ(parts.parts[0].triangles.size(), 2u);
+  EXPECT_EQ(parts.unassigned, (std::vector<int>{1}));
+  EXPECT_EQ(parts.part_of_point, (std::vector<int>{0, -1, 0, 0, 0}));
+  options.min_triangles = 0;
+  EXPECT_NE(options.validate().find("parts.min_triangles"), std::string::npos);
+}
+
 TEST(Parts, FrameHasCentroidOriginAndSignalAngle) {
   const Fan fan = make_fan({{0, 1, 2}});
   const PartsResult parts = extract_parts(fan.tracks, fan.tri, fan.filter, fan.pyramid);

@@ -32,7 +32,8 @@ ExtractOptions ExtractOptions::paper() { return ExtractOptions{}; }
 std::string ExtractOptions::validate() const {
   std::string out;
   for (const std::string& e :
-       {filter.validate(), pyramid.validate(), hypotheses.validate(), verify.validate()}) {
+       {filter.validate(), pyramid.validate(), parts.validate(), hypotheses.validate(),
+        verify.validate()}) {
     if (!e.empty()) out += (out.empty() ? "" : "\n") + e;
   }
   return out;
@@ -56,7 +57,7 @@ Model extract(const Trajectories& tracks, const ExtractOptions& options) {
   model.timings.orientation = clock.lap();
   const Pyramid pyramid = build_pyramid(dual_graph(tri, filter, triangle_signals), options.pyramid);
   model.timings.pyramid = clock.lap();
-  const PartsResult parts = extract_parts(tracks, tri, filter, pyramid);
+  const PartsResult parts = extract_parts(tracks, tri, filter, pyramid, options.parts);
   model.timings.parts = clock.lap();
   const std::vector<Hypothesis> hypotheses =
       generate_hypotheses(parts.parts, tracks.num_frames, options.hypotheses);

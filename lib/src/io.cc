@@ -224,6 +224,7 @@ nlohmann::ordered_json options_to_json(const ExtractOptions& o) {
   j["filter"]["max_length_variation"] = o.filter.max_length_variation;
   j["pyramid"]["criterion"] = to_string(o.pyramid.criterion);
   j["pyramid"]["alpha"] = o.pyramid.alpha;
+  j["parts"]["min_triangles"] = o.parts.min_triangles;
   j["hypotheses"]["min_rotation"] = o.hypotheses.min_rotation;
   j["hypotheses"]["num_windows"] = o.hypotheses.num_windows;
   j["verify"]["max_inaccuracy"] = o.verify.max_inaccuracy;
@@ -250,9 +251,10 @@ nlohmann::ordered_json model_to_json(const Model& model, bool with_timings) {
                            {"local", {{"a", xy(joint.local_a)}, {"b", xy(joint.local_b)}}},
                            {"track", std::move(track)}});
   }
-  j["tree"] = model.tree;
-  if (model.tree.empty()) j["tree"] = nlohmann::ordered_json::array();
-  j["unassigned"] = model.unassigned;
+  j["tree"] = nlohmann::ordered_json::array();
+  for (const auto& edge : model.tree) j["tree"].push_back(edge);
+  j["unassigned"] = nlohmann::ordered_json::array();
+  for (int id : model.unassigned) j["unassigned"].push_back(id);
   if (with_timings) {
     const StageTimings& s = model.timings;
     j["timings"] = {{"triangulate", s.triangulate}, {"filter", s.filter},
@@ -267,5 +269,105 @@ nlohmann::ordered_json model_to_json(const Model& model, bool with_timings) {
 void write_model_json(const Model& model, const std::string& path, bool with_timings) {
   write_text_file_atomic(path, model_to_json(model, with_timings).dump(1) + "\n");
 }
+
+nlohmann::ordered_json parse_json(const std::string& text, const std::string& source) {
+  nlohmann::ordered_json j;
+  try {
+    j = nlohmann::ordered_json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw Error(source + ": not valid JSON (" + e.what() + ")");
+  }
+  if (!j.is_object()) throw Error(source + ": expected a JSON object");
+  return j;
+}
+
+const nlohmann::ordered_json& json_array(const nlohmann::ordered_json& j, const char* key,
+                                         const std::string& where) {
+  if (!j.contains(key) || !j.at(key).is_array()) {
+    throw Error(where + ": \"" + key + "\" must be an array");
+  }
+  return j.at(key);
+}
+
+namespace {
+
+ExtractOptions options_from_json(const nlohmann::ordered_json& j, const std::string& where) {
+  ExtractOptions o;
+  const auto& filter = j.at("filter");
+  o.filter.max_length_variation = json_field<double>(filter, "max_length_variation", where + ".filter");
+  const auto& pyramid = j.at("pyramid");
+  o.pyramid.criterion = parse_merge_criterion(json_field<std::string>(pyramid, "criterion", where + ".pyramid"));
+  o.pyramid.alpha = json_field<double>(pyramid, "alpha", where + ".pyramid");
+  o.parts.min_triangles = json_field<int>(j.at("parts"), "min_triangles", where + ".parts");
+  const auto& hyp = j.at("hypotheses");
+  o.hypotheses.min_rotation = json_field<double>(hyp, "min_rotation", where + ".hypotheses");
+  o.hypotheses.num_windows = json_field<int>(hyp, "num_windows", where + ".hypotheses");
+  o.verify.max_inaccuracy = json_field<double>(j.at("verify"), "max_inaccuracy", where + ".verify");
+  return o;
+}
+
+Eigen::Vector2d json_xy(const nlohmann::ordered_json& j, const char* key, const std::string& where) {
+  const auto xy = json_field<std::array<double, 2>>(j, key, where);
+  return {xy[0], xy[1]};
+}
+
+}  // namespace
+
+Model parse_model_json(const std::string& text, const std::string& source) {
+  const nlohmann::ordered_json j = parse_json(text, source);
+  Model m;
+  m.frames = json_field<int>(j, "frames", source);
+  m.num_points = json_field<int>(j, "points", source);
+  m.num_objects = json_field<int>(j, "objects", source);
+  if (m.frames < 1) throw Error(source + ".frames: must be ≥ 1, got " + std::to_string(m.frames));
+  for (const char* key : {"filter", "pyramid", "parts", "hypotheses", "verify"}) {
+    if (!j.contains("options") || !j["options"].contains(key)) {
+      throw Error(source + ": missing field \"options." + key + "\"");
+    }
+  }
+  m.options = options_from_json(j["options"], source + ": options");
+  const auto& parts = json_array(j, "parts", source);
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const std::string where = source + ": parts[" + std::to_string(i) + "]";
+    ModelPart p;
+    p.id = json_field<int>(parts[i], "id", where);
+    if (p.id != static_cast<int>(i)) throw Error(where + ".id: expected " + std::to_string(i));
+    p.object = json_field<int>(parts[i], "object", where);
+    p.points = json_field<std::vector<int>>(parts[i], "points", where);
+    p.triangles = json_field<std::vector<std::array<int, 3>>>(parts[i], "triangles", where);
+    m.parts.push_back(std::move(p));
+  }
+  const int num_parts = static_cast<int>(m.parts.size());
+  const auto& joints = json_array(j, "joints", source);
+  for (size_t i = 0; i < joints.size(); ++i) {
+    const std::string where = source + ": joints[" + std::to_string(i) + "]";
+    ModelJoint joint;
+    joint.parts = json_field<std::array<int, 2>>(joints[i], "parts", where);
+    for (int p : joint.parts) {
+      if (p < 0 || p >= num_parts) throw Error(where + ".parts: no part " + std::to_string(p));
+    }
+    joint.inaccuracy = json_field<double>(joints[i], "inaccuracy", where);
+    if (!joints[i].contains("local")) throw Error(where + ": missing field \"local\"");
+    joint.local_a = json_xy(joints[i]["local"], "a", where + ".local");
+    joint.local_b = json_xy(joints[i]["local"], "b", where + ".local");
+    const auto track = json_field<std::vector<std::array<double, 2>>>(joints[i], "track", where);
+    if (static_cast<int>(track.size()) != m.frames) {
+      throw Error(where + ".track: expected " + std::to_string(m.frames) +
+                  " positions (one per frame), got " + std::to_string(track.size()));
+    }
+    for (const auto& xy : track) joint.track.emplace_back(xy[0], xy[1]);
+    m.joints.push_back(std::move(joint));
+  }
+  m.tree = json_field<std::vector<std::array<int, 2>>>(j, "tree", source);
+  for (const auto& edge : m.tree) {
+    for (int p : edge) {
+      if (p < 0 || p >= num_parts) throw Error(source + ": tree names part " + std::to_string(p));
+    }
+  }
+  m.unassigned = json_field<std::vector<int>>(j, "unassigned", source);
+  return m;
+}
+
+Model read_model_json(const std::string& path) { return parse_model_json(read_text_file(path), path); }
 
 }  // namespace armature

@@ -14,10 +14,21 @@ Eigen::Vector2d Part::to_part(int t, const Eigen::Vector2d& p_world) const {
   return Eigen::Rotation2Dd(-orientation[t]) * (p_world - centroid[t]);
 }
 
+std::string PartsOptions::validate() const {
+  if (min_triangles < 1 || min_triangles > 1000) {
+    return "parts.min_triangles must be in [1, 1000], got " + std::to_string(min_triangles);
+  }
+  return {};
+}
+
 PartsResult extract_parts(const Trajectories& tracks, const Triangulation& tri,
-                          const FilterResult& filter, const Pyramid& pyramid) {
+                          const FilterResult& filter, const Pyramid& pyramid,
+                          const PartsOptions& options) {
   const int n = tracks.num_points();
-  const auto& top = pyramid.top().vertices;
+  std::vector<const PyramidVertex*> top;
+  for (const PyramidVertex& v : pyramid.top().vertices) {
+    if (v.size() >= options.min_triangles) top.push_back(&v);
+  }
   PartsResult out;
   out.parts.resize(top.size());
 
@@ -25,8 +36,8 @@ PartsResult extract_parts(const Trajectories& tracks, const Triangulation& tri,
   std::vector<std::vector<std::pair<int, int>>> incident(n);
   for (size_t id = 0; id < top.size(); ++id) {
     Part& part = out.parts[id];
-    part.triangles = top[id].receptive_field;
-    part.orientation = top[id].signal;
+    part.triangles = top[id]->receptive_field;
+    part.orientation = top[id]->signal;
     part.object = filter.object[part.triangles.front()];
     for (int r : part.triangles) {
       assert(filter.object[r] == part.object);

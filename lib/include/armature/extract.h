@@ -6,6 +6,7 @@
 
 #include "armature/filter.h"
 #include "armature/hypotheses.h"
+#include "armature/parts.h"
 #include "armature/pyramid.h"
 #include "armature/types.h"
 #include "armature/verify.h"
@@ -21,6 +22,7 @@ namespace armature {
 struct ExtractOptions {
   FilterOptions filter;
   PyramidOptions pyramid;
+  PartsOptions parts;
   HypothesesOptions hypotheses;
   VerifyOptions verify;
 

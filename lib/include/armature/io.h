@@ -36,8 +36,25 @@ nlohmann::ordered_json options_to_json(const ExtractOptions& options);
 // field that differs between two runs on the same input).
 nlohmann::ordered_json model_to_json(const Model& model, bool with_timings = true);
 void write_model_json(const Model& model, const std::string& path, bool with_timings = true);
+// Reads what model_to_json() writes (timings optional); throws Error naming `source` and field.
+Model parse_model_json(const std::string& text, const std::string& source);
+Model read_model_json(const std::string& path);
 
 std::string read_text_file(const std::string& path);
+
+// JSON readers' helpers: each failure names `where` (file and path within it) and the field.
+nlohmann::ordered_json parse_json(const std::string& text, const std::string& source);
+const nlohmann::ordered_json& json_array(const nlohmann::ordered_json& j, const char* key,
+                                         const std::string& where);
+template <typename T>
+T json_field(const nlohmann::ordered_json& j, const char* key, const std::string& where) {
+  if (!j.is_object() || !j.contains(key)) throw Error(where + ": missing field \"" + key + "\"");
+  try {
+    return j.at(key).get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw Error(where + "." + key + ": wrong type (" + j.at(key).type_name() + ")");
+  }
+}
 void write_text_file_atomic(const std::string& path, const std::string& text);
 
 }  // namespace armature

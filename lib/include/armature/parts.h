@@ -7,6 +7,10 @@
 // (The paper's second reference point q = m + d·(cos O_P, sin O_P) fixes the same frame; d only
 // scales it.)
 //
+// Parts of fewer than `min_triangles` triangles are dropped before labelling (an option beyond
+// the paper, whose value 1 keeps every part): they are mostly triangles bridging a joint, with
+// an orientation halfway between the two links'.
+//
 // Labels: a point that is a vertex of several parts' triangles goes to the part with the most
 // triangles incident to it, ties to the lower part id. Points in no relevant triangle are
 // unassigned. Every part keeps all of its triangle vertices for its frame, so a part whose
@@ -20,9 +24,18 @@
 
 #include <Eigen/Geometry>
 
+#include <string>
 #include <vector>
 
 namespace armature {
+
+struct PartsOptions {
+  // The least number of triangles of a part; smaller top-level vertices are no parts. Paper: 1.
+  // Range [1, 1000].
+  int min_triangles = 1;
+
+  std::string validate() const;
+};
 
 struct Part {
   int object = -1;                 // the filter's object of its triangles
@@ -38,12 +51,13 @@ struct Part {
 };
 
 struct PartsResult {
-  std::vector<Part> parts;       // part id = index = index of the top-level vertex
+  std::vector<Part> parts;       // part id = index, in the order of the top-level vertices
   std::vector<int> part_of_point;  // per point index: part id, or -1
   std::vector<int> unassigned;   // point indices with no part, ascending
 };
 
 PartsResult extract_parts(const Trajectories& tracks, const Triangulation& tri,
-                          const FilterResult& filter, const Pyramid& pyramid);
+                          const FilterResult& filter, const Pyramid& pyramid,
+                          const PartsOptions& options = {});
 
 }  // namespace armature

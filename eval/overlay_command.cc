@@ -1,0 +1,64 @@
+// `armature overlay TRACKS.csv [--model M] [--truth T] -o PICTURE.png`
+#include "commands.h"
+
+#include "armature/io.h"
+#include "armature/synth/truth.h"
+#include "overlay.h"
+
+#include <iostream>
+#include <memory>
+
+namespace armature::cli {
+namespace {
+
+struct OverlayArgs {
+  std::string tracks, model, truth, output;
+  std::vector<int> frames;
+  int width = 640, height = 480;
+};
+
+void run_overlay(const OverlayArgs& args) {
+  const Trajectories tracks = read_trajectories_csv(args.tracks);
+  std::optional<Model> model;
+  if (!args.model.empty()) {
+    model = read_model_json(args.model);
+    if (model->frames != tracks.num_frames || model->num_points != tracks.num_points()) {
+      throw Error(args.model + ": a model of " + std::to_string(model->num_points) + " points × " +
+                  std::to_string(model->frames) + " frames does not fit " + args.tracks);
+    }
+  }
+  OverlayInput in;
+  in.tracks = &tracks;
+  in.model = model ? &*model : nullptr;
+  if (!args.truth.empty()) {
+    const synth::Truth truth = synth::read_truth_json(args.truth);
+    if (truth.frames != tracks.num_frames) {
+      throw Error(args.truth + ": " + std::to_string(truth.frames) + " frames, but " + args.tracks +
+                  " has " + std::to_string(tracks.num_frames));
+    }
+    for (const auto& j : truth.joints) in.true_joint_tracks.push_back(j.track);
+  }
+  std::vector<int> frames = args.frames;
+  if (frames.empty()) frames = {0, (tracks.num_frames - 1) / 2, tracks.num_frames - 1};
+  write_overlay_png(in, frames, args.width, args.height, args.output);
+  std::cout << "wrote " << args.output << "\n";
+}
+
+}  // namespace
+
+void add_overlay_command(CLI::App& app) {
+  auto args = std::make_shared<OverlayArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "overlay", "Draw frames of a trajectories CSV with a model (parts, triangles, joints) and "
+                 "the true joints (green rings) into a PNG, frames side by side");
+  cmd->add_option("tracks", args->tracks, "Trajectories CSV")->required();
+  cmd->add_option("--model", args->model, "Model JSON from armature extract");
+  cmd->add_option("--truth", args->truth, "Truth JSON from armature synth");
+  cmd->add_option("--frames", args->frames, "Frames to draw (default: first, middle, last)")->delimiter(',');
+  cmd->add_option("--width", args->width, "Width of each frame's picture, px")->check(CLI::Range(16, 8192))->capture_default_str();
+  cmd->add_option("--height", args->height, "Height of each frame's picture, px")->check(CLI::Range(16, 8192))->capture_default_str();
+  cmd->add_option("-o,--output", args->output, "PNG to write")->required();
+  cmd->callback([args] { run_overlay(*args); });
+}
+
+}  // namespace armature::cli

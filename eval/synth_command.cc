@@ -1,0 +1,108 @@
+// `armature synth --scene NAME ... -o DIR`: a Box2D sequence with its ground truth.
+#include "commands.h"
+
+#include "armature/synth/generate.h"
+
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+namespace armature::cli {
+namespace {
+
+struct SynthArgs {
+  synth::SynthOptions options;
+  std::vector<std::string> params;
+  std::string dir;
+  bool list = false;
+};
+
+void print_catalogue() {
+  for (const synth::SceneInfo& info : synth::scene_catalogue()) {
+    std::cout << info.name << ": " << info.help << "\n";
+    for (const synth::ParamSpec& p : info.params) {
+      std::cout << "    -p " << std::left << std::setw(12) << (p.name + "=" + CLI::detail::to_string(p.value))
+                << " " << p.help << ", in [" << p.min << ", " << p.max << "]"
+                << (p.integer ? ", integer" : "") << "\n";
+    }
+  }
+}
+
+std::map<std::string, double> parse_params(const std::vector<std::string>& items) {
+  std::map<std::string, double> out;
+  for (const std::string& item : items) {
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw Error("-p/--param expects NAME=VALUE, got '" + item + "'");
+    }
+    const std::string name = item.substr(0, eq), text = item.substr(eq + 1);
+    size_t used = 0;
+    double value = 0;
+    try {
+      value = std::stod(text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != text.size()) {
+      throw Error("-p " + name + ": expected a number, got '" + text + "'");
+    }
+    out[name] = value;
+  }
+  return out;
+}
+
+void run_synth(SynthArgs& args) {
+  if (args.list) {
+    print_catalogue();
+    return;
+  }
+  if (args.dir.empty()) throw Error("synth: -o DIR is required (or --list)");
+  args.options.params = parse_params(args.params);
+  const synth::SynthOutput out = synth::generate(args.options);
+  synth::write_synth_output(out, args.dir);
+  std::cout << "scene " << out.truth.scene << ", seed " << out.truth.seed << ": "
+            << out.tracks.num_points() << " points, " << out.truth.frames << " frames, "
+            << out.truth.parts.size() << " parts, " << out.truth.joints.size()
+            << " joints; Box2D joint error <= " << std::setprecision(2) << out.truth.max_constraint_error
+            << " px\nwrote " << args.dir << "/tracks.csv and " << args.dir << "/truth.json\n";
+}
+
+}  // namespace
+
+void add_synth_command(CLI::App& app) {
+  auto args = std::make_shared<SynthArgs>();
+  synth::SynthOptions& o = args->options;
+  CLI::App* cmd = app.add_subcommand(
+      "synth", "Simulate a planar articulated scene with Box2D and write DIR/tracks.csv and "
+               "DIR/truth.json (nothing is written on error). --list shows the scenes.");
+  cmd->add_flag("--list", args->list, "List the scenes and their parameters");
+  cmd->add_option("--scene", o.scene, "Scene name: chain, finger, human, two-objects, random")
+      ->capture_default_str();
+  cmd->add_option("-p,--param", args->params, "Scene parameter NAME=VALUE (repeatable; see --list)");
+  cmd->add_option("--frames", o.frames, "Video frames (30 per simulated second), [2, 100000]")
+      ->capture_default_str();
+  cmd->add_option("--sigma", o.features.sigma, "Tracker noise: Gaussian std per coordinate, px")
+      ->capture_default_str();
+  cmd->add_option("--elastic", o.features.elastic,
+                  "Elastic noise: RMS of a smooth displacement field on each link, px")
+      ->capture_default_str();
+  cmd->add_option("--outliers", o.features.outliers,
+                  "Random-walk tracks as a fraction of the other points, [0, 1]")
+      ->capture_default_str();
+  cmd->add_option("--sliding", o.features.sliding,
+                  "Points fixed in the image near joints (the paper's chin case)")
+      ->capture_default_str();
+  cmd->add_option("--density", o.features.density, "Feature points per 1000 px^2 of link")
+      ->capture_default_str();
+  cmd->add_option("--spacing", o.features.spacing, "Least distance between points of a link, px")
+      ->capture_default_str();
+  cmd->add_option("--clearance", o.features.clearance, "Least distance of a point from a hinge, px")
+      ->capture_default_str();
+  cmd->add_option("--substeps", o.simulation.substeps, "Box2D steps per video frame, [1, 100]")
+      ->capture_default_str();
+  cmd->add_option("--seed", o.seed, "Seed of every random draw")->capture_default_str();
+  cmd->add_option("-o,--output", args->dir, "Directory to write");
+  cmd->callback([args] { run_synth(*args); });
+}
+
+}  // namespace armature::cli

@@ -1,0 +1,63 @@
+// Feature points on the simulated bodies, and the noise a tracker and a soft body add.
+//
+// Sampling: points are drawn uniformly inside each link's box by dart throwing, `density`
+// points per 1000 px² of box, no two closer than `spacing`, none within `clearance` of one of
+// the link's hinges; each stays attached at its place in the link's frame.
+//
+// Observed position of point i on link l at frame t (normalised time s = t / (F − 1)):
+//     p_i(t) = hinge_l(t) + R(angle_l(t)) (q_i + e_l(q_i, s)) + σ n_i(t),
+// q_i its attachment, n_i(t) independent standard normal per coordinate, and the elastic field
+//     e_l(q, s) = elastic · sqrt(2/K) Σ_k u_k sin(w_k · q + 2π c_k s + φ_k),   K = 4,
+// with unit directions u_k, wave vectors |w_k| = 2π/λ_k (λ_k ∈ [40, 120] px), c_k ∈ [1, 4]
+// cycles over the sequence: smooth in space and time, RMS amplitude `elastic` per point, as skin
+// and cloth move around the bone.
+//
+// Extra tracks: a rigid background (the scene's background_points, uniform over the image,
+// translating by background_shift along a random direction over the sequence); `sliding` points
+// that stay fixed in the image within 4–14 px of a random joint (the paper's chin case); and
+// round(outliers · N) random walks (velocity v ← 0.9 v + 2 px · n, from a uniform start).
+// Tracker noise σ applies to all of them, the elastic field to link points only.
+#pragma once
+
+#include "armature/synth/scene.h"
+#include "armature/synth/simulate.h"
+#include "armature/types.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace armature::synth {
+
+struct FeatureOptions {
+  double density = 10;    // points per 1000 px² of link box, (0, 100]
+  double spacing = 7;     // least distance between two points of one link, px, [0, 100]
+  double clearance = 6;   // least distance of a point from its link's hinges, px, [0, 100]
+  double elastic = 0;     // RMS elastic displacement, px, [0, 50]
+  double sigma = 0;       // tracker noise, standard deviation per coordinate, px, [0, 50]
+  double outliers = 0;    // random-walk tracks as a fraction of the other points, [0, 1]
+  int sliding = 0;        // points fixed in the image near joints, [0, 1000]
+  uint64_t seed = 0;
+
+  std::string validate() const;
+};
+
+enum class PointKind { kLink, kBackground, kSliding, kOutlier };
+std::string to_string(PointKind kind);
+
+struct PointTruth {
+  PointKind kind = PointKind::kLink;
+  int part = -1;    // global link id; the background's part id for background points; −1 else
+  int object = -1;  // body index; the background's object id; −1 for sliding points and outliers
+};
+
+struct Features {
+  Trajectories tracks;             // point ids 0..N−1
+  std::vector<PointTruth> truth;   // per point
+  int background_part = -1;        // part id of the background, −1 without one
+};
+
+Features render_features(const SceneSpec& scene, const Simulation& sim,
+                         const FeatureOptions& options);
+
+}  // namespace armature::synth

@@ -1,0 +1,170 @@
+// Feature sampling, elastic field, tracker noise, background, sliding points and outliers.
+#include "armature/synth/features.h"
+
+#include "armature/synth/random.h"
+
+#include <Eigen/Geometry>
+
+#include <array>
+#include <cmath>
+#include <sstream>
+
+namespace armature::synth {
+namespace {
+
+constexpr uint32_t kSamplingStream = 303, kElasticStream = 304, kNoiseStream = 305,
+                   kExtraStream = 306;
+constexpr int kWaves = 4;
+
+struct Wave {
+  Eigen::Vector2d direction, wave_vector;
+  double cycles, phase;
+};
+
+struct Attachment {
+  int link;
+  Eigen::Vector2d q;  // px, in the link's frame
+};
+
+std::string range_error(const char* field, double value, const char* range) {
+  std::ostringstream msg;
+  msg << "features." << field << " must be in " << range << ", got " << value;
+  return msg.str();
+}
+
+}  // namespace
+
+std::string FeatureOptions::validate() const {
+  if (!(density > 0 && density <= 100)) return range_error("density", density, "(0, 100] points per 1000 px²");
+  if (!(spacing >= 0 && spacing <= 100)) return range_error("spacing", spacing, "[0, 100] px");
+  if (!(clearance >= 0 && clearance <= 100)) return range_error("clearance", clearance, "[0, 100] px");
+  if (!(elastic >= 0 && elastic <= 50)) return range_error("elastic", elastic, "[0, 50] px");
+  if (!(sigma >= 0 && sigma <= 50)) return range_error("sigma", sigma, "[0, 50] px");
+  if (!(outliers >= 0 && outliers <= 1)) return range_error("outliers", outliers, "[0, 1]");
+  if (!(sliding >= 0 && sliding <= 1000)) return range_error("sliding", sliding, "[0, 1000]");
+  return {};
+}
+
+std::string to_string(PointKind kind) {
+  switch (kind) {
+    case PointKind::kLink: return "link";
+    case PointKind::kBackground: return "background";
+    case PointKind::kSliding: return "sliding";
+    case PointKind::kOutlier: return "outlier";
+  }
+  return "?";
+}
+
+Features render_features(const SceneSpec& scene, const Simulation& sim,
+                         const FeatureOptions& options) {
+  // Links of all bodies in global order, with their body and the hinges in their own frame.
+  std::vector<const LinkSpec*> links;
+  std::vector<int> body_of;
+  std::vector<std::vector<Eigen::Vector2d>> hinges;
+  for (size_t b = 0; b < scene.bodies.size(); ++b) {
+    const int first = static_cast<int>(links.size());
+    for (const LinkSpec& l : scene.bodies[b].links) {
+      hinges.emplace_back();
+      if (l.parent >= 0) {
+        hinges.back().push_back(Eigen::Vector2d::Zero());
+        hinges[first + l.parent].push_back(l.hinge_in_parent);
+      }
+      links.push_back(&l);
+      body_of.push_back(static_cast<int>(b));
+    }
+  }
+  const int frames = static_cast<int>(sim.poses.size());
+
+  // Attachments by dart throwing.
+  Random sampling(options.seed, kSamplingStream);
+  std::vector<Attachment> attached;
+  for (size_t l = 0; l < links.size(); ++l) {
+    const LinkSpec& spec = *links[l];
+    const int wanted = static_cast<int>(std::lround(options.density * spec.length * spec.width / 1000));
+    std::vector<Eigen::Vector2d> points;
+    for (int attempt = 0; attempt < 50 * wanted && static_cast<int>(points.size()) < wanted; ++attempt) {
+      const Eigen::Vector2d q(sampling.uniform(0, spec.length), sampling.uniform(-0.5, 0.5) * spec.width);
+      bool ok = true;
+      for (const auto& h : hinges[l]) ok = ok && (q - h).norm() >= options.clearance;
+      for (const auto& p : points) ok = ok && (q - p).norm() >= options.spacing;
+      if (ok) points.push_back(q);
+    }
+    for (const auto& q : points) attached.push_back({static_cast<int>(l), q});
+  }
+
+  // One elastic field per link.
+  Random elastic_random(options.seed, kElasticStream);
+  std::vector<std::array<Wave, kWaves>> fields(links.size());
+  for (auto& field : fields) {
+    for (Wave& w : field) {
+      const double a = elastic_random.uniform(0, 2 * M_PI), b = elastic_random.uniform(0, 2 * M_PI);
+      const double lambda = elastic_random.uniform(40, 120);
+      w.direction = {std::cos(a), std::sin(a)};
+      w.wave_vector = (2 * M_PI / lambda) * Eigen::Vector2d(std::cos(b), std::sin(b));
+      w.cycles = elastic_random.uniform(1, 4);
+      w.phase = elastic_random.uniform(0, 2 * M_PI);
+    }
+  }
+  const double elastic_gain = options.elastic * std::sqrt(2.0 / kWaves);
+
+  Features out;
+  std::vector<std::vector<Eigen::Vector2d>> p(frames);
+  for (int t = 0; t < frames; ++t) {
+    const double s = frames > 1 ? static_cast<double>(t) / (frames - 1) : 0.0;
+    for (const Attachment& a : attached) {
+      Eigen::Vector2d q = a.q;
+      if (options.elastic > 0) {
+        for (const Wave& w : fields[a.link]) {
+          q += elastic_gain * w.direction * std::sin(w.wave_vector.dot(a.q) + 2 * M_PI * w.cycles * s + w.phase);
+        }
+      }
+      const LinkPose& pose = sim.poses[t][a.link];
+      p[t].push_back(pose.hinge + Eigen::Rotation2Dd(pose.angle) * q);
+    }
+  }
+  for (const Attachment& a : attached) out.truth.push_back({PointKind::kLink, a.link, body_of[a.link]});
+
+  Random extra(options.seed, kExtraStream);
+  if (scene.background_points > 0) {
+    out.background_part = static_cast<int>(links.size());
+    const int object = static_cast<int>(scene.bodies.size());
+    const double heading = extra.uniform(0, 2 * M_PI);
+    const Eigen::Vector2d shift = scene.background_shift * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+    for (int k = 0; k < scene.background_points; ++k) {
+      const Eigen::Vector2d start(extra.uniform(0, scene.width), extra.uniform(0, scene.height));
+      for (int t = 0; t < frames; ++t) p[t].push_back(start + shift * t / std::max(1, frames - 1));
+      out.truth.push_back({PointKind::kBackground, out.background_part, object});
+    }
+  }
+  if (!sim.joints.empty()) {
+    for (int k = 0; k < options.sliding; ++k) {
+      const JointTrack& j = sim.joints[extra.integer(0, static_cast<int>(sim.joints.size()) - 1)];
+      const double r = extra.uniform(4, 14), a = extra.uniform(0, 2 * M_PI);
+      const Eigen::Vector2d fixed = j.track[0] + r * Eigen::Vector2d(std::cos(a), std::sin(a));
+      for (int t = 0; t < frames; ++t) p[t].push_back(fixed);
+      out.truth.push_back({PointKind::kSliding, -1, -1});
+    }
+  }
+  const int walks = static_cast<int>(std::lround(options.outliers * out.truth.size()));
+  for (int k = 0; k < walks; ++k) {
+    Eigen::Vector2d x(extra.uniform(0, scene.width), extra.uniform(0, scene.height));
+    Eigen::Vector2d v = Eigen::Vector2d::Zero();
+    for (int t = 0; t < frames; ++t) {
+      p[t].push_back(x);
+      v = 0.9 * v + 2.0 * Eigen::Vector2d(extra.normal(), extra.normal());
+      x += v;
+    }
+    out.truth.push_back({PointKind::kOutlier, -1, -1});
+  }
+
+  if (options.sigma > 0) {
+    Random noise(options.seed, kNoiseStream);
+    for (auto& frame : p) {
+      for (auto& q : frame) q += options.sigma * Eigen::Vector2d(noise.normal(), noise.normal());
+    }
+  }
+  out.tracks = Trajectories::from_frames(p);
+  return out;
+}
+
+}  // namespace armature::synth

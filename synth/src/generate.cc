@@ -1,0 +1,96 @@
+// generate(): scene → Box2D → features → trajectories and truth.
+#include "armature/synth/generate.h"
+
+#include "armature/io.h"
+
+#include <filesystem>
+#include <system_error>
+
+namespace armature::synth {
+
+std::string SynthOptions::validate() const {
+  if (frames < 2 || frames > 100000) {
+    return "synth.frames must be in [2, 100000], got " + std::to_string(frames);
+  }
+  if (simulation.substeps < 1 || simulation.substeps > 100) {
+    return "synth.simulation.substeps must be in [1, 100], got " + std::to_string(simulation.substeps);
+  }
+  return features.validate();
+}
+
+SynthOutput generate(const SynthOptions& options) {
+  if (const std::string error = options.validate(); !error.empty()) throw Error(error);
+  const SceneSpec scene = make_scene(options.scene, options.params, options.seed);
+  SimulationOptions sim_options = options.simulation;
+  sim_options.frames = options.frames;
+  sim_options.seed = options.seed;
+  const Simulation sim = simulate(scene, sim_options);
+  FeatureOptions feature_options = options.features;
+  feature_options.seed = options.seed;
+  Features features = render_features(scene, sim, feature_options);
+
+  SynthOutput out;
+  out.tracks = std::move(features.tracks);
+  Truth& t = out.truth;
+  t.scene = scene.name;
+  t.seed = options.seed;
+  t.frames = options.frames;
+  t.width = scene.width;
+  t.height = scene.height;
+  t.settings["parameters"] = nlohmann::ordered_json::object();
+  for (const SceneInfo& info : scene_catalogue()) {
+    if (info.name != scene.name) continue;
+    for (const ParamSpec& p : info.params) {
+      const auto given = options.params.find(p.name);
+      t.settings["parameters"][p.name] = given == options.params.end() ? p.value : given->second;
+    }
+  }
+  const FeatureOptions& f = options.features;
+  t.settings["features"] = {{"density", f.density}, {"spacing", f.spacing}, {"clearance", f.clearance}};
+  t.settings["noise"] = {{"sigma", f.sigma}, {"elastic", f.elastic}, {"outliers", f.outliers},
+                         {"sliding", f.sliding}};
+  t.settings["simulation"] = {{"substeps", sim_options.substeps},
+                              {"velocity_iterations", sim_options.velocity_iterations},
+                              {"position_iterations", sim_options.position_iterations}};
+  for (size_t i = 0; i < features.truth.size(); ++i) {
+    const PointTruth& p = features.truth[i];
+    t.points.push_back({static_cast<int>(i), p.kind, p.part, p.object});
+  }
+  int id = 0;
+  for (size_t b = 0; b < scene.bodies.size(); ++b) {
+    const int first = id;
+    for (const LinkSpec& l : scene.bodies[b].links) {
+      t.parts.push_back({id++, static_cast<int>(b), l.parent < 0 ? -1 : first + l.parent, l.name,
+                         l.length, l.width, false});
+    }
+  }
+  if (features.background_part >= 0) {
+    t.parts.push_back({features.background_part, static_cast<int>(scene.bodies.size()), -1,
+                       "background", 0, 0, true});
+  }
+  for (const JointTrack& j : sim.joints) {
+    t.joints.push_back({{j.parent, j.child}, j.track, j.constraint_error});
+  }
+  t.max_constraint_error = sim.max_constraint_error;
+  return out;
+}
+
+void write_synth_output(const SynthOutput& output, const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw Error(dir + ": cannot create the directory: " + ec.message());
+  const std::string tracks = (std::filesystem::path(dir) / "tracks.csv").string();
+  const std::string truth = (std::filesystem::path(dir) / "truth.json").string();
+  // Both texts are made before either file is touched; each write is atomic.
+  const std::string csv = trajectories_to_csv(output.tracks);
+  const std::string json = truth_to_json(output.truth).dump(1) + "\n";
+  write_text_file_atomic(tracks, csv);
+  try {
+    write_text_file_atomic(truth, json);
+  } catch (...) {
+    std::filesystem::remove(tracks, ec);
+    throw;
+  }
+}
+
+}  // namespace armature::synth
