@@ -15,6 +15,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 2 REQUIRED)
 find_package(box2d 2.4 REQUIRED)
+find_package(dlib 19 REQUIRED)
 
 # Warnings for our own targets only.
 set(ARMATURE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)

@@ -1,4 +1,14 @@
-# The `armature` command line tool.
-add_executable(armature main.cc extract_command.cc synth_command.cc overlay_command.cc overlay.cc)
-target_link_libraries(armature PRIVATE armature::core armature::synth CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
+# armature::eval — scoring, sweeps, the gate, Hopkins 155; and the `armature` command line tool.
+add_library(armature_eval
+  src/score.cc
+)
+add_library(armature::eval ALIAS armature_eval)
+target_include_directories(armature_eval PUBLIC include)
+target_link_libraries(armature_eval PUBLIC armature::core armature::synth PRIVATE dlib::dlib)
+target_compile_options(armature_eval PRIVATE ${ARMATURE_WARNINGS})
+
+add_executable(armature main.cc extract_command.cc synth_command.cc overlay_command.cc overlay.cc
+  score_command.cc)
+target_link_libraries(armature PRIVATE armature::eval CLI11::CLI11 opencv_core opencv_imgproc
+  opencv_imgcodecs)
 target_compile_options(armature PRIVATE ${ARMATURE_WARNINGS})

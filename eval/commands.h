@@ -9,5 +9,6 @@ namespace armature::cli {
 void add_extract_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
 void add_overlay_command(CLI::App& app);
+void add_score_command(CLI::App& app);
 
 }  // namespace armature::cli

@@ -1,0 +1,87 @@
+// Scoring a model against the ground truth of a synthesised sequence.
+//
+// Grouping. Each scored point has a true class (its part; outliers and sliding points form the
+// class "no part", whose right answer is to be unassigned) and a found label (its model part,
+// or unassigned).
+//   misclassification = 1 − (Σ over the best one-to-one matching of found parts to true parts of
+//       the points they share + unlabelled points left unassigned) / points scored;
+//     the matching maximises the shared points (Hungarian, dlib::max_cost_assignment), and every
+//     other point counts as misclassified, unassigned ones included;
+//   adjusted Rand index between true classes and found labels (unassigned points form one
+//     cluster, as do unlabelled ones);
+//   over-segmented true parts: those with ≥ 2 found parts each holding ≥ 20 % of its points;
+//   under-segmented found parts: those with ≥ 2 true parts each making ≥ 20 % of its points.
+// Joints. A found part stands for the true part most of its points belong to. A found joint
+// matches a true joint when its two parts stand for the true joint's two parts; of several, the
+// one of least error is the match. recall = matched true joints / true joints, precision =
+// matches / found joints. A matched joint's error is the mean over frames of the distance
+// between its track and the true one (px); the relative error divides that by the mean length
+// of the two links it joins.
+// Tree. Found tree edges, mapped like joints, against the true parent–child edges (undirected).
+#pragma once
+
+#include "armature/extract.h"
+#include "armature/synth/truth.h"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace armature::eval {
+
+struct ScoreOptions {
+  bool background = true;   // score the background's points (false: leave them out)
+  bool unlabelled = true;   // score outliers and sliding points (false: leave them out)
+};
+
+struct GroupingMetrics {
+  int points = 0;                   // points scored
+  double misclassification = 0;     // fraction of points scored
+  double unassigned = 0;            // fraction of points scored left without a part
+  double ari = 0;                   // adjusted Rand index
+  int parts_found = 0, parts_true = 0;
+  int over_segmented = 0, under_segmented = 0;
+};
+
+struct JointMetrics {
+  int true_joints = 0, found_joints = 0, matched = 0;
+  double recall = 0, precision = 0;
+  // Over matched joints; NaN when none matched.
+  double error_mean = 0, error_median = 0, error_max = 0;  // px
+  double relative_error_mean = 0;                          // fraction of the links' length
+};
+
+struct TreeMetrics {
+  int true_edges = 0, found_edges = 0, matched = 0;
+  double precision = 0, recall = 0;
+};
+
+struct Metrics {
+  GroupingMetrics grouping;
+  JointMetrics joints;
+  TreeMetrics tree;
+};
+
+// Throws Error when model and truth are not of the same sequence (frames, points).
+Metrics score(const synth::Truth& truth, const Model& model, const ScoreOptions& options = {});
+
+nlohmann::ordered_json metrics_to_json(const Metrics& m);
+// Flat "group.metric" names and values, in a fixed order (the sweep's CSV columns); NaN where a
+// metric is undefined (no joint matched, no joint found).
+struct MetricField {
+  std::string name;
+  double value;
+  bool count;  // an integer count rather than a rate or a length
+};
+std::vector<MetricField> flatten(const Metrics& m);
+std::string brief_report(const Metrics& m);
+
+// Misclassification and ARI of found labels (−1: unassigned) against true labels (−1: "no
+// class", right when unassigned), one entry per point.
+struct LabelAgreement {
+  double misclassification = 0, unassigned = 0, ari = 0;
+};
+LabelAgreement compare_labels(const std::vector<int>& truth, const std::vector<int>& found);
+
+}  // namespace armature::eval

@@ -1,0 +1,261 @@
+// Grouping, joint and tree metrics.
+#include "armature/eval/score.h"
+
+#include <dlib/optimization/max_cost_assignment.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace armature::eval {
+namespace {
+
+constexpr double kSegmentShare = 0.2;
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Dense ids 0..k−1 for the values ≥ 0 of `labels`, in ascending order.
+std::map<int, int> dense(const std::vector<int>& labels) {
+  std::map<int, int> out;
+  for (int l : labels) {
+    if (l >= 0) out.emplace(l, 0);
+  }
+  int k = 0;
+  for (auto& [label, id] : out) id = k++;
+  return out;
+}
+
+double choose2(double n) { return n * (n - 1) / 2; }
+
+}  // namespace
+
+LabelAgreement compare_labels(const std::vector<int>& truth, const std::vector<int>& found) {
+  LabelAgreement out;
+  const size_t n = truth.size();
+  if (n == 0) return out;
+  const std::map<int, int> t_ids = dense(truth), f_ids = dense(found);
+  // Contingency table with one extra row/column for −1.
+  const size_t rows = t_ids.size() + 1, cols = f_ids.size() + 1;
+  std::vector<std::vector<long>> table(rows, std::vector<long>(cols, 0));
+  size_t unassigned = 0, unlabelled_left_alone = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const size_t r = truth[i] < 0 ? rows - 1 : t_ids.at(truth[i]);
+    const size_t c = found[i] < 0 ? cols - 1 : f_ids.at(found[i]);
+    ++table[r][c];
+    unassigned += found[i] < 0;
+    unlabelled_left_alone += truth[i] < 0 && found[i] < 0;
+  }
+  // Best one-to-one matching of true classes to found parts by shared points.
+  const long side = static_cast<long>(std::max(rows, cols) - 1);
+  long matched = 0;
+  if (side > 0) {
+    dlib::matrix<long> cost(side, side);
+    cost = 0;
+    for (size_t r = 0; r + 1 < rows; ++r) {
+      for (size_t c = 0; c + 1 < cols; ++c) cost(r, c) = table[r][c];
+    }
+    const std::vector<long> assignment = dlib::max_cost_assignment(cost);
+    matched = dlib::assignment_cost(cost, assignment);
+  }
+  out.misclassification = 1.0 - static_cast<double>(matched + unlabelled_left_alone) / n;
+  out.unassigned = static_cast<double>(unassigned) / n;
+
+  // Adjusted Rand index (Hubert & Arabie).
+  double index = 0, a = 0, b = 0;
+  std::vector<double> col_sum(cols, 0);
+  for (size_t r = 0; r < rows; ++r) {
+    double row_sum = 0;
+    for (size_t c = 0; c < cols; ++c) {
+      index += choose2(table[r][c]);
+      row_sum += table[r][c];
+      col_sum[c] += table[r][c];
+    }
+    a += choose2(row_sum);
+  }
+  for (double s : col_sum) b += choose2(s);
+  const double expected = a * b / choose2(static_cast<double>(n));
+  const double max_index = 0.5 * (a + b);
+  out.ari = max_index == expected ? 1.0 : (index - expected) / (max_index - expected);
+  return out;
+}
+
+Metrics score(const synth::Truth& truth, const Model& model, const ScoreOptions& options) {
+  if (model.frames != truth.frames) {
+    throw Error("score: the model has " + std::to_string(model.frames) + " frames, the truth " +
+                std::to_string(truth.frames));
+  }
+  if (model.num_points != static_cast<int>(truth.points.size())) {
+    throw Error("score: the model has " + std::to_string(model.num_points) + " points, the truth " +
+                std::to_string(truth.points.size()));
+  }
+  std::map<int, int> found_part;  // point id -> model part
+  for (const ModelPart& p : model.parts) {
+    for (int id : p.points) found_part[id] = p.id;
+  }
+  std::map<int, int> true_part;  // point id -> true part, −1 for outliers and sliding points
+  for (const synth::TruthPoint& p : truth.points) true_part[p.id] = p.part;
+  for (const auto& [id, part] : found_part) {
+    if (!true_part.count(id)) throw Error("score: model point " + std::to_string(id) + " is not in the truth");
+  }
+
+  Metrics m;
+  // Grouping, over the points scored.
+  std::vector<int> t_labels, f_labels;
+  for (const synth::TruthPoint& p : truth.points) {
+    const bool background = p.part >= 0 && truth.parts[p.part].background;
+    if ((background && !options.background) || (p.part < 0 && !options.unlabelled)) continue;
+    t_labels.push_back(p.part);
+    const auto it = found_part.find(p.id);
+    f_labels.push_back(it == found_part.end() ? -1 : it->second);
+  }
+  GroupingMetrics& g = m.grouping;
+  g.points = static_cast<int>(t_labels.size());
+  const LabelAgreement agreement = compare_labels(t_labels, f_labels);
+  g.misclassification = agreement.misclassification;
+  g.unassigned = agreement.unassigned;
+  g.ari = agreement.ari;
+  g.parts_found = static_cast<int>(model.parts.size());
+  for (const synth::TruthPart& p : truth.parts) g.parts_true += options.background || !p.background;
+  std::map<int, std::map<int, int>> by_true, by_found;  // shared point counts
+  for (size_t i = 0; i < t_labels.size(); ++i) {
+    if (t_labels[i] >= 0 && f_labels[i] >= 0) {
+      ++by_true[t_labels[i]][f_labels[i]];
+      ++by_found[f_labels[i]][t_labels[i]];
+    }
+  }
+  auto split = [](const std::map<int, int>& shares) {
+    int total = 0, big = 0;
+    for (const auto& [k, v] : shares) total += v;
+    for (const auto& [k, v] : shares) big += v >= kSegmentShare * total;
+    return big >= 2;
+  };
+  for (const auto& [t, shares] : by_true) g.over_segmented += split(shares);
+  for (const auto& [f, shares] : by_found) g.under_segmented += split(shares);
+
+  // Each found part stands for the true part most of its points belong to.
+  std::vector<int> stands_for(model.parts.size(), -1);
+  for (const auto& [f, shares] : by_found) {
+    stands_for[f] = std::max_element(shares.begin(), shares.end(), [](const auto& a, const auto& b) {
+                      return a.second < b.second;
+                    })->first;
+  }
+  auto mapped = [&](int a, int b) { return std::set<int>{stands_for[a], stands_for[b]}; };
+
+  // Joints.
+  JointMetrics& jm = m.joints;
+  jm.true_joints = static_cast<int>(truth.joints.size());
+  jm.found_joints = static_cast<int>(model.joints.size());
+  std::vector<double> errors, relative;
+  for (const synth::TruthJoint& tj : truth.joints) {
+    const std::set<int> want(tj.parts.begin(), tj.parts.end());
+    double best = std::numeric_limits<double>::infinity();
+    for (const ModelJoint& fj : model.joints) {
+      if (mapped(fj.parts[0], fj.parts[1]) != want) continue;
+      double e = 0;
+      for (int t = 0; t < truth.frames; ++t) e += (fj.track[t] - tj.track[t]).norm();
+      best = std::min(best, e / truth.frames);
+    }
+    if (!std::isfinite(best)) continue;
+    errors.push_back(best);
+    const double length = 0.5 * (truth.parts[tj.parts[0]].length + truth.parts[tj.parts[1]].length);
+    relative.push_back(length > 0 ? best / length : kNaN);
+  }
+  jm.matched = static_cast<int>(errors.size());
+  jm.recall = jm.true_joints ? static_cast<double>(jm.matched) / jm.true_joints : kNaN;
+  jm.precision = jm.found_joints ? static_cast<double>(jm.matched) / jm.found_joints : kNaN;
+  if (errors.empty()) {
+    jm.error_mean = jm.error_median = jm.error_max = jm.relative_error_mean = kNaN;
+  } else {
+    std::vector<double> sorted = errors;
+    std::sort(sorted.begin(), sorted.end());
+    const size_t k = sorted.size();
+    jm.error_median = k % 2 ? sorted[k / 2] : 0.5 * (sorted[k / 2 - 1] + sorted[k / 2]);
+    jm.error_max = sorted.back();
+    jm.error_mean = 0;
+    for (double e : errors) jm.error_mean += e / k;
+    jm.relative_error_mean = 0;
+    for (double r : relative) jm.relative_error_mean += r / k;
+  }
+
+  // Tree edges, undirected.
+  TreeMetrics& tm = m.tree;
+  std::set<std::set<int>> true_edges, hit;
+  for (const synth::TruthJoint& tj : truth.joints) true_edges.insert({tj.parts[0], tj.parts[1]});
+  tm.true_edges = static_cast<int>(true_edges.size());
+  tm.found_edges = static_cast<int>(model.tree.size());
+  int correct = 0;
+  for (const auto& [a, b] : model.tree) {
+    const std::set<int> e = mapped(a, b);
+    if (true_edges.count(e) && hit.insert(e).second) ++correct;
+  }
+  tm.matched = correct;
+  tm.precision = tm.found_edges ? static_cast<double>(correct) / tm.found_edges : kNaN;
+  tm.recall = tm.true_edges ? static_cast<double>(correct) / tm.true_edges : kNaN;
+  return m;
+}
+
+std::vector<MetricField> flatten(const Metrics& m) {
+  const GroupingMetrics& g = m.grouping;
+  const JointMetrics& j = m.joints;
+  const TreeMetrics& t = m.tree;
+  return {{"grouping.points", static_cast<double>(g.points), true},
+          {"grouping.misclassification", g.misclassification, false},
+          {"grouping.unassigned", g.unassigned, false},
+          {"grouping.ari", g.ari, false},
+          {"grouping.parts_found", static_cast<double>(g.parts_found), true},
+          {"grouping.parts_true", static_cast<double>(g.parts_true), true},
+          {"grouping.over_segmented", static_cast<double>(g.over_segmented), true},
+          {"grouping.under_segmented", static_cast<double>(g.under_segmented), true},
+          {"joints.true", static_cast<double>(j.true_joints), true},
+          {"joints.found", static_cast<double>(j.found_joints), true},
+          {"joints.matched", static_cast<double>(j.matched), true},
+          {"joints.recall", j.recall, false},
+          {"joints.precision", j.precision, false},
+          {"joints.error_mean", j.error_mean, false},
+          {"joints.error_median", j.error_median, false},
+          {"joints.error_max", j.error_max, false},
+          {"joints.relative_error_mean", j.relative_error_mean, false},
+          {"tree.true_edges", static_cast<double>(t.true_edges), true},
+          {"tree.found_edges", static_cast<double>(t.found_edges), true},
+          {"tree.matched", static_cast<double>(t.matched), true},
+          {"tree.precision", t.precision, false},
+          {"tree.recall", t.recall, false}};
+}
+
+nlohmann::ordered_json metrics_to_json(const Metrics& m) {
+  nlohmann::ordered_json j;
+  for (const MetricField& f : flatten(m)) {
+    const size_t dot = f.name.find('.');
+    auto& slot = j[f.name.substr(0, dot)][f.name.substr(dot + 1)];
+    if (std::isnan(f.value)) {
+      slot = nullptr;  // undefined: no joint matched, nothing to divide by
+    } else if (f.count) {
+      slot = static_cast<long>(f.value);
+    } else {
+      slot = f.value;
+    }
+  }
+  return j;
+}
+
+std::string brief_report(const Metrics& m) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(1);
+  s << "grouping: " << 100 * m.grouping.misclassification << "% misclassified ("
+    << 100 * m.grouping.unassigned << "% unassigned), ARI " << std::setprecision(3) << m.grouping.ari
+    << ", parts " << m.grouping.parts_found << " found / " << m.grouping.parts_true << " true ("
+    << m.grouping.over_segmented << " over-, " << m.grouping.under_segmented << " under-segmented)\n";
+  s << std::setprecision(2) << "joints: " << m.joints.matched << " of " << m.joints.true_joints
+    << " found, " << m.joints.found_joints << " reported (recall " << m.joints.recall << ", precision "
+    << m.joints.precision << "), error mean " << m.joints.error_mean << " px, median "
+    << m.joints.error_median << " px, max " << m.joints.error_max << " px ("
+    << 100 * m.joints.relative_error_mean << "% of link length)\n";
+  s << "tree: " << m.tree.matched << " of " << m.tree.true_edges << " edges (precision "
+    << m.tree.precision << ", recall " << m.tree.recall << ")\n";
+  return s.str();
+}
+
+}  // namespace armature::eval

@@ -1,0 +1,141 @@
+// Scoring on hand-made cases with known answers.
+#include "armature/eval/score.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace armature::eval {
+namespace {
+
+// Truth: 3 links (parts 0–1–2) of 4 points each, joints 0–1 and 1–2 at fixed positions.
+synth::Truth truth3(int frames = 5) {
+  synth::Truth t;
+  t.frames = frames;
+  for (int p = 0; p < 3; ++p) {
+    t.parts.push_back({p, 0, p - 1, "l" + std::to_string(p), 100.0, 20.0, false});
+    for (int k = 0; k < 4; ++k) t.points.push_back({4 * p + k, synth::PointKind::kLink, p, 0});
+  }
+  for (int j = 0; j < 2; ++j) {
+    t.joints.push_back({{j, j + 1}, std::vector<Eigen::Vector2d>(frames, Eigen::Vector2d(100.0 * (j + 1), 50)), 0});
+  }
+  return t;
+}
+
+Model model_with(const std::vector<std::vector<int>>& parts, int frames = 5) {
+  Model m;
+  m.frames = frames;
+  m.num_points = 12;
+  for (size_t p = 0; p < parts.size(); ++p) m.parts.push_back({static_cast<int>(p), 0, parts[p], {}});
+  return m;
+}
+
+ModelJoint joint(int a, int b, Eigen::Vector2d at, int frames = 5) {
+  ModelJoint j;
+  j.parts = {a, b};
+  j.local_a = j.local_b = Eigen::Vector2d::Zero();
+  j.track.assign(frames, at);
+  return j;
+}
+
+TEST(Score, PermutedLabellingScoresZeroError) {
+  // Found parts in another order than the true ones.
+  Model m = model_with({{8, 9, 10, 11}, {0, 1, 2, 3}, {4, 5, 6, 7}});
+  m.joints = {joint(1, 2, {100, 50}), joint(0, 2, {200, 50})};
+  m.tree = {{2, 1}, {2, 0}};
+  const Metrics s = score(truth3(), m);
+  EXPECT_EQ(s.grouping.misclassification, 0.0);
+  EXPECT_EQ(s.grouping.unassigned, 0.0);
+  EXPECT_DOUBLE_EQ(s.grouping.ari, 1.0);
+  EXPECT_EQ(s.grouping.over_segmented, 0);
+  EXPECT_EQ(s.grouping.under_segmented, 0);
+  EXPECT_EQ(s.joints.matched, 2);
+  EXPECT_EQ(s.joints.recall, 1.0);
+  EXPECT_EQ(s.joints.precision, 1.0);
+  EXPECT_EQ(s.joints.error_mean, 0.0);
+  EXPECT_EQ(s.tree.precision, 1.0);
+  EXPECT_EQ(s.tree.recall, 1.0);
+}
+
+TEST(Score, UnassignedAndMergedPointsAreMisclassified) {
+  // True parts 0 and 1 merged, points 10 and 11 unassigned. The best matching gives the merged
+  // part to one true part (4 right) and {8, 9} to part 2 (2 right): 6 of 12 wrong.
+  const Model m = model_with({{0, 1, 2, 3, 4, 5, 6, 7}, {8, 9}});
+  const Metrics s = score(truth3(), m);
+  EXPECT_NEAR(s.grouping.misclassification, 6.0 / 12, 1e-12);
+  EXPECT_NEAR(s.grouping.unassigned, 2.0 / 12, 1e-12);
+  EXPECT_EQ(s.grouping.under_segmented, 1);
+  EXPECT_EQ(s.grouping.parts_found, 2);
+  EXPECT_EQ(s.grouping.parts_true, 3);
+  EXPECT_LT(s.grouping.ari, 1.0);
+  EXPECT_TRUE(std::isnan(s.joints.error_mean));
+  EXPECT_EQ(s.joints.recall, 0.0);
+  EXPECT_TRUE(std::isnan(s.joints.precision));
+}
+
+TEST(Score, OverSegmentationAndARIByHand) {
+  // True part 0 split in two halves.
+  const Model m = model_with({{0, 1}, {2, 3}, {4, 5, 6, 7}, {8, 9, 10, 11}});
+  const Metrics s = score(truth3(), m);
+  EXPECT_NEAR(s.grouping.misclassification, 2.0 / 12, 1e-12);
+  EXPECT_EQ(s.grouping.over_segmented, 1);
+  // ARI by hand: pairs together in both = 1 + 1 + 6 + 6 = 14; truth pairs a = 3·6 = 18;
+  // found pairs b = 1 + 1 + 6 + 6 = 14; n pairs = 66; expected = 18·14/66.
+  const double expected = 18.0 * 14 / 66;
+  EXPECT_NEAR(s.grouping.ari, (14 - expected) / (0.5 * (18 + 14) - expected), 1e-12);
+}
+
+TEST(Score, JointErrorsRecallPrecisionAndRelativeError) {
+  Model m = model_with({{0, 1, 2, 3}, {4, 5, 6, 7}, {8, 9, 10, 11}});
+  m.joints = {joint(0, 1, {103, 54}),   // 5 px off
+              joint(1, 2, {200, 52}),   // 2 px off
+              joint(0, 2, {150, 50})};  // no such true joint
+  m.tree = {{0, 1}, {0, 2}};
+  const Metrics s = score(truth3(), m);
+  EXPECT_EQ(s.joints.matched, 2);
+  EXPECT_NEAR(s.joints.precision, 2.0 / 3, 1e-12);
+  EXPECT_NEAR(s.joints.error_mean, 3.5, 1e-12);
+  EXPECT_NEAR(s.joints.error_median, 3.5, 1e-12);
+  EXPECT_NEAR(s.joints.error_max, 5.0, 1e-12);
+  EXPECT_NEAR(s.joints.relative_error_mean, 0.035, 1e-12);
+  EXPECT_NEAR(s.tree.precision, 0.5, 1e-12);
+  EXPECT_NEAR(s.tree.recall, 0.5, 1e-12);
+}
+
+TEST(Score, UnlabelledPointsAreRightWhenUnassignedAndBackgroundCanBeLeftOut) {
+  synth::Truth t = truth3();
+  t.parts.push_back({3, 1, -1, "background", 0, 0, true});
+  t.points.push_back({12, synth::PointKind::kBackground, 3, 1});
+  t.points.push_back({13, synth::PointKind::kOutlier, -1, -1});
+  Model m = model_with({{0, 1, 2, 3}, {4, 5, 6, 7}, {8, 9, 10, 11, 12}});
+  m.num_points = 14;
+  Metrics s = score(t, m);
+  EXPECT_EQ(s.grouping.points, 14);
+  EXPECT_NEAR(s.grouping.misclassification, 1.0 / 14, 1e-12);  // the background point
+  ScoreOptions no_background;
+  no_background.background = false;
+  s = score(t, m, no_background);
+  EXPECT_EQ(s.grouping.points, 13);
+  EXPECT_EQ(s.grouping.misclassification, 0.0);
+  EXPECT_EQ(s.grouping.parts_true, 3);
+  ScoreOptions no_unlabelled;
+  no_unlabelled.unlabelled = false;
+  EXPECT_EQ(score(t, m, no_unlabelled).grouping.points, 13);
+}
+
+TEST(Score, MismatchedFilesAreRefused) {
+  EXPECT_THROW(score(truth3(5), model_with({{0}}, 6)), Error);
+  Model m = model_with({{0}});
+  m.num_points = 11;
+  EXPECT_THROW(score(truth3(), m), Error);
+}
+
+TEST(Score, JsonHasEveryMetric) {
+  const auto j = metrics_to_json(score(truth3(), model_with({{0, 1, 2, 3}})));
+  for (const char* g : {"grouping", "joints", "tree"}) EXPECT_TRUE(j.contains(g)) << g;
+  EXPECT_TRUE(j["joints"]["error_mean"].is_null());
+  EXPECT_EQ(j["grouping"]["parts_true"], 3);
+}
+
+}  // namespace
+}  // namespace armature::eval
