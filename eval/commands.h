@@ -10,5 +10,7 @@ void add_extract_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
 void add_overlay_command(CLI::App& app);
 void add_score_command(CLI::App& app);
+void add_sweep_command(CLI::App& app);
+void add_gate_command(CLI::App& app);
 
 }  // namespace armature::cli

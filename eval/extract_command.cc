@@ -51,14 +51,16 @@ void add_extract_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "extract",
       "Find rigid parts, joints and the kinematic tree in a trajectories CSV and write the model "
-      "JSON. Defaults are the paper's (Table 1, synthetic sequence).");
+      "JSON. Thresholds default to the paper's (Table 1, synthetic sequence); grouping defaults "
+      "to the part-signal criterion, which measured better (--paper for the paper's).");
   cmd->add_option("tracks", args->tracks, "Trajectories CSV: header frame,point,x,y; pixels")
       ->required();
   cmd->add_option("-o,--output", args->model, "Model JSON to write (nothing is written on error)")
       ->required();
   auto* paper = cmd->add_flag("--paper", args->paper,
                               "Use exactly the paper's method and settings (eps_r 15 px, eps_a "
-                              "0.4 rad, eps_v 20 px, 20 windows, MST contrast pyramid)");
+                              "0.4 rad, eps_v 20 px, 20 windows, MST contrast pyramid with alpha "
+                              "1, every part kept)");
   const std::vector<CLI::Option*> method = {
       cmd->add_option("--eps-r", o.filter.max_length_variation,
                       "eps_r, px: a triangle is relevant iff each edge's length varies by less")

@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   armature::cli::add_synth_command(app);
   armature::cli::add_overlay_command(app);
   armature::cli::add_score_command(app);
+  armature::cli::add_sweep_command(app);
+  armature::cli::add_gate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

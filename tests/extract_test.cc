@@ -36,11 +36,20 @@ double track_error(const ModelJoint& joint, const std::vector<Eigen::Vector2d>& 
   return worst;
 }
 
-TEST(Extract, TwoHingedRectanglesNoNoise) {
+// The scene tests run with the paper's settings and with the defaults.
+class ExtractBoth : public ::testing::TestWithParam<bool> {
+ protected:
+  ExtractOptions options() const { return GetParam() ? ExtractOptions::paper() : ExtractOptions{}; }
+};
+
+INSTANTIATE_TEST_SUITE_P(Settings, ExtractBoth, ::testing::Values(true, false),
+                         [](const auto& info) { return info.param ? "paper" : "defaults"; });
+
+TEST_P(ExtractBoth, TwoHingedRectanglesNoNoise) {
   ChainSceneOptions o;
   o.links = 2;
   const Scene scene = testing::make_chain(o);
-  const Model model = extract(scene.tracks, ExtractOptions{});
+  const Model model = extract(scene.tracks, options());
   ASSERT_EQ(model.parts.size(), 2u);
   ASSERT_EQ(model.joints.size(), 1u);
   EXPECT_TRUE(model.unassigned.empty());
@@ -58,11 +67,11 @@ TEST(Extract, TwoHingedRectanglesNoNoise) {
   EXPECT_EQ(std::set<int>(model.tree[0].begin(), model.tree[0].end()), (std::set<int>{0, 1}));
 }
 
-TEST(Extract, ThreeLinkChainGivesTheChain) {
+TEST_P(ExtractBoth, ThreeLinkChainGivesTheChain) {
   ChainSceneOptions o;
   o.links = 3;
   const Scene scene = testing::make_chain(o);
-  const Model model = extract(scene.tracks, ExtractOptions{});
+  const Model model = extract(scene.tracks, options());
   ASSERT_EQ(model.parts.size(), 3u);
   ASSERT_EQ(model.joints.size(), 2u);
   const std::vector<int> links = true_link_of_parts(model, scene);
@@ -81,13 +90,13 @@ TEST(Extract, ThreeLinkChainGivesTheChain) {
   EXPECT_EQ(tree_links, (std::set<std::set<int>>{{0, 1}, {1, 2}}));
 }
 
-TEST(Extract, NoisyChainStillFindsBothJointsNearTheTruth) {
+TEST_P(ExtractBoth, NoisyChainStillFindsBothJointsNearTheTruth) {
   ChainSceneOptions o;
   o.links = 3;
   o.sigma = 0.5;
   o.seed = 11;
   const Scene scene = testing::make_chain(o);
-  const Model model = extract(scene.tracks, ExtractOptions{});
+  const Model model = extract(scene.tracks, options());
   ASSERT_EQ(model.joints.size(), 2u);
   const std::vector<int> links = true_link_of_parts(model, scene);
   for (const ModelJoint& joint : model.joints) {
@@ -97,9 +106,9 @@ TEST(Extract, NoisyChainStillFindsBothJointsNearTheTruth) {
   }
 }
 
-TEST(Extract, UnrelatedObjectsAreSeparatedAndNotJoined) {
+TEST_P(ExtractBoth, UnrelatedObjectsAreSeparatedAndNotJoined) {
   const Scene scene = testing::make_spinner_and_slider(80);
-  const Model model = extract(scene.tracks, ExtractOptions{});
+  const Model model = extract(scene.tracks, options());
   EXPECT_EQ(model.num_objects, 2);
   ASSERT_EQ(model.parts.size(), 2u);
   EXPECT_NE(model.parts[0].object, model.parts[1].object);
@@ -138,14 +147,22 @@ TEST(Extract, RejectsInvalidOptionsNamingTheField) {
   }
 }
 
-TEST(Extract, PaperOptionsAreTable1Sequence3) {
+TEST(Extract, PaperOptionsAreTable1Sequence3AndTheMstPyramid) {
   const ExtractOptions paper = ExtractOptions::paper();
   EXPECT_EQ(paper.filter.max_length_variation, 15.0);
   EXPECT_EQ(paper.hypotheses.min_rotation, 0.4);
   EXPECT_EQ(paper.verify.max_inaccuracy, 20.0);
   EXPECT_EQ(paper.hypotheses.num_windows, 20);
   EXPECT_EQ(paper.pyramid.criterion, MergeCriterion::kMstContrast);
+  EXPECT_EQ(paper.pyramid.alpha, 1.0);
+  EXPECT_EQ(paper.parts.min_triangles, 1);
   EXPECT_TRUE(paper.validate().empty());
+  // The defaults keep the paper's thresholds.
+  const ExtractOptions defaults;
+  EXPECT_EQ(defaults.filter.max_length_variation, 15.0);
+  EXPECT_EQ(defaults.hypotheses.min_rotation, 0.4);
+  EXPECT_EQ(defaults.verify.max_inaccuracy, 20.0);
+  EXPECT_EQ(defaults.hypotheses.num_windows, 20);
 }
 
 // Degenerate inputs: an error with a message, never a crash or a model.

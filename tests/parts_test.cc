@@ -22,6 +22,12 @@ struct Fan {
   Pyramid pyramid;
 };
 
+PartsOptions keep_every_part() {
+  PartsOptions o;
+  o.min_triangles = 1;
+  return o;
+}
+
 Fan make_fan(const std::vector<std::vector<int>>& part_triangles) {
   Fan fan;
   const std::vector<Eigen::Vector2d> p0 = {{0, 0}, {100, 0}, {50, 80}, {-50, 80}, {-100, 0}};
@@ -53,7 +59,7 @@ Fan make_fan(const std::vector<std::vector<int>>& part_triangles) {
 TEST(Parts, SharedPointGoesToThePartWithMoreTrianglesThereTiesToTheLowerId) {
   // Part 0 = {012}, part 1 = {023, 034}.
   const Fan fan = make_fan({{0}, {1, 2}});
-  const PartsResult parts = extract_parts(fan.tracks, fan.tri, fan.filter, fan.pyramid);
+  const PartsResult parts = extract_parts(fan.tracks, fan.tri, fan.filter, fan.pyramid, keep_every_part());
   ASSERT_EQ(parts.parts.size(), 2u);
   EXPECT_EQ(parts.part_of_point, (std::vector<int>{1, 0, 0, 1, 1}));
   EXPECT_EQ(parts.parts[0].points, (std::vector<int>{1, 2}));
@@ -66,7 +72,7 @@ TEST(Parts, SharedPointGoesToThePartWithMoreTrianglesThereTiesToTheLowerId) {
 
 TEST(Parts, PointsInNoRelevantTriangleAreUnassigned) {
   const Fan fan = make_fan({{0}});  // only the first triangle is a part
-  const PartsResult parts = extract_parts(fan.tracks, fan.tri, fan.filter, fan.pyramid);
+  const PartsResult parts = extract_parts(fan.tracks, fan.tri, fan.filter, fan.pyramid, keep_every_part());
   EXPECT_EQ(parts.unassigned, (std::vector<int>{3, 4}));
   EXPECT_EQ(parts.part_of_point[3], -1);
 }
@@ -86,7 +92,7 @@ TEST(Parts, PartsBelowTheLeastSizeAreDropped) {
 
 TEST(Parts, FrameHasCentroidOriginAndSignalAngle) {
   const Fan fan = make_fan({{0, 1, 2}});
-  const PartsResult parts = extract_parts(fan.tracks, fan.tri, fan.filter, fan.pyramid);
+  const PartsResult parts = extract_parts(fan.tracks, fan.tri, fan.filter, fan.pyramid, keep_every_part());
   const Part& part = parts.parts[0];
   for (int t = 0; t < 4; ++t) {
     Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
@@ -109,7 +115,7 @@ TEST(Parts, ChainPartsHoldOneLinkEach) {
   const FilterResult filter = filter_triangles(scene.tracks, tri, {});
   const Signals signals = triangle_orientations(tri, edge_orientations(scene.tracks, tri));
   const Pyramid pyramid = build_pyramid(dual_graph(tri, filter, signals), PyramidOptions{});
-  const PartsResult parts = extract_parts(scene.tracks, tri, filter, pyramid);
+  const PartsResult parts = extract_parts(scene.tracks, tri, filter, pyramid, PartsOptions{});
   ASSERT_EQ(parts.parts.size(), 3u);
   for (const Part& part : parts.parts) {
     for (int i : part.frame_points) {

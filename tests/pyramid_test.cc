@@ -132,6 +132,7 @@ TEST(Pyramid, ContrastTestUsesIntAndAlphaOverSize) {
   // the groups are larger than α / (0.5 − 0.1) triangles.
   const PyramidInput in = strip(60, [](int v) { return (v < 30 ? 0.0 : 0.5) + 0.05 * (v % 3); });
   PyramidOptions options;
+  options.criterion = MergeCriterion::kMstContrast;
   options.alpha = 1.0;
   const Pyramid pyramid = build_pyramid(in, options);
   ASSERT_EQ(pyramid.top().vertices.size(), 2u);

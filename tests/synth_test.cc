@@ -197,22 +197,19 @@ TEST(Synth, BadOptionsAndScenesAreRefused) {
   expect_error(o, "synth.frames");
 }
 
-// The extraction library on a noisy Box2D chain: three parts and both joints, each within 3 px
-// of Box2D's joint (mean over frames), for every seed tried. With the paper's MST criterion
-// this held for 7 of 12 seeds when written (the others split off a bridging part or merged two
-// links); the sweeps in results/ measure both.
+// The extraction library (default settings) on a noisy Box2D chain: three parts and both
+// joints, each within 3 px of Box2D's joint (mean over frames), for every seed tried. With the
+// paper's settings this held for 7 of 12 seeds when written (the others split off a bridging
+// part or merged two links); results/sweep_noise.md measures both.
 TEST(SynthEndToEnd, NoisyThreeLinkChainGivesThreePartsAndBothJoints) {
-  ExtractOptions robust;
-  robust.pyramid.criterion = MergeCriterion::kPartSignal;
-  robust.pyramid.alpha = 2;
-  robust.parts.min_triangles = 4;
+  const ExtractOptions defaults;
   for (uint64_t seed = 1; seed <= 6; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     SynthOptions o = options("chain", seed, 300);
     o.features.sigma = 0.5;
     o.features.elastic = 1;
     const SynthOutput data = generate(o);
-    const Model model = extract(data.tracks, robust);
+    const Model model = extract(data.tracks, defaults);
     ASSERT_EQ(model.parts.size(), 3u);
     ASSERT_EQ(model.joints.size(), 2u);
     std::vector<int> link_of_part;

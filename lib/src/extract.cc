@@ -27,7 +27,13 @@ class StageClock {
 
 }  // namespace
 
-ExtractOptions ExtractOptions::paper() { return ExtractOptions{}; }
+ExtractOptions ExtractOptions::paper() {
+  ExtractOptions o;
+  o.pyramid.criterion = MergeCriterion::kMstContrast;
+  o.pyramid.alpha = 1.0;
+  o.parts.min_triangles = 1;
+  return o;
+}
 
 std::string ExtractOptions::validate() const {
   std::string out;

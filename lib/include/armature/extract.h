@@ -26,8 +26,10 @@ struct ExtractOptions {
   HypothesesOptions hypotheses;
   VerifyOptions verify;
 
-  // The paper's settings for its synthetic sequence (Table 1, sequence 3): ε_r = 15 px,
-  // ε_a = 0.4 rad, ε_v = 20 px, W = 20, with the MST contrast pyramid. The defaults are these.
+  // The paper-faithful method with its settings for the synthetic sequence (Table 1, sequence
+  // 3): ε_r = 15 px, ε_a = 0.4 rad, ε_v = 20 px, W = 20, the MST contrast pyramid (α = 1) and
+  // every part kept. The defaults share the thresholds but group with the part-signal criterion
+  // (α = 2) and drop parts of fewer than 4 triangles; results/sweep_noise.md compares the two.
   static ExtractOptions paper();
 
   // Empty when valid, else every violated constraint, one per line, each naming its field.

@@ -7,8 +7,8 @@
 // (The paper's second reference point q = m + d·(cos O_P, sin O_P) fixes the same frame; d only
 // scales it.)
 //
-// Parts of fewer than `min_triangles` triangles are dropped before labelling (an option beyond
-// the paper, whose value 1 keeps every part): they are mostly triangles bridging a joint, with
+// Parts of fewer than `min_triangles` triangles are dropped before labelling (beyond the paper,
+// which keeps every part, min_triangles = 1): they are mostly triangles bridging a joint, with
 // an orientation halfway between the two links'.
 //
 // Labels: a point that is a vertex of several parts' triangles goes to the part with the most
@@ -30,9 +30,9 @@
 namespace armature {
 
 struct PartsOptions {
-  // The least number of triangles of a part; smaller top-level vertices are no parts. Paper: 1.
-  // Range [1, 1000].
-  int min_triangles = 1;
+  // The least number of triangles of a part; smaller top-level vertices are no parts. Paper: 1
+  // (ExtractOptions::paper()). Range [1, 1000].
+  int min_triangles = 4;
 
   std::string validate() const;
 };
@@ -58,6 +58,6 @@ struct PartsResult {
 
 PartsResult extract_parts(const Trajectories& tracks, const Triangulation& tri,
                           const FilterResult& filter, const Pyramid& pyramid,
-                          const PartsOptions& options = {});
+                          const PartsOptions& options);
 
 }  // namespace armature

@@ -45,10 +45,14 @@ std::string to_string(MergeCriterion criterion);
 MergeCriterion parse_merge_criterion(const std::string& name);
 
 struct PyramidOptions {
-  MergeCriterion criterion = MergeCriterion::kMstContrast;
+  // The default compares part signals: in results/sweep_noise.md it beats kMstContrast (the
+  // paper-faithful setting, ExtractOptions::paper()) on every scene at low noise, mostly by not
+  // chaining through the triangles that bridge a joint.
+  MergeCriterion criterion = MergeCriterion::kPartSignal;
   // α of the contrast test, radians × triangles: a component of |C| triangles accepts an edge up
-  // to α/|C| heavier than its internal weight Int(C). Not given by the paper. Range (0, ∞).
-  double alpha = 1.0;
+  // to α/|C| heavier than its internal weight Int(C). Not given by the paper; 2 with
+  // kPartSignal, 1 with kMstContrast (paper()). Range (0, ∞).
+  double alpha = 2.0;
 
   std::string validate() const;
 };

@@ -1,0 +1,98 @@
+// Accuracy sweeps: scenes × noise levels × seeds × methods, each run scored against its truth.
+//
+// Config (JSON):
+//   {"name": "noise", "frames": 200, "seeds": [1, 2, 3],
+//    "scenes": [{"scene": "chain", "params": {"links": 3}}, {"scene": "human"}],
+//    "grids": [{"sigma": [0, 1, 2, 4, 8], "elastic": [1]}, {"sigma": [0.5], "elastic": [0, 2, 8]}],
+//    "methods": {"paper": {"paper": true}, "robust": {"criterion": "part-signal", "alpha": 2}}}
+// Each grid is the product of its axes (sigma, elastic, outliers, sliding; an axis left out is
+// [0]); the noise points are the union of the grids' points, in order, without repeats. Method
+// settings: paper (true: start from ExtractOptions::paper()), eps_r, eps_a, eps_v, windows,
+// criterion, alpha, min_triangles. Unknown keys are errors.
+//
+// A run is one (scene, noise point, seed): its data are synthesised once and extracted with
+// every method. Run indices follow the order scenes × noise points × seeds.
+#pragma once
+
+#include "armature/eval/score.h"
+#include "armature/extract.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace armature::eval {
+
+struct SceneEntry {
+  std::string scene;
+  std::map<std::string, double> params;
+  std::string label() const;  // "chain" or "chain(links=5)"
+};
+
+struct NoisePoint {
+  double sigma = 0, elastic = 0, outliers = 0;
+  int sliding = 0;
+};
+
+struct MethodSpec {
+  std::string name;
+  ExtractOptions options;
+};
+
+struct SweepConfig {
+  std::string name = "sweep";
+  int frames = 200;
+  std::vector<uint64_t> seeds;
+  std::vector<SceneEntry> scenes;
+  std::vector<NoisePoint> noise;
+  std::vector<MethodSpec> methods;
+};
+
+// Throws Error naming `source` and the key.
+SweepConfig parse_sweep_config(const nlohmann::ordered_json& j, const std::string& source);
+SweepConfig read_sweep_config(const std::string& path);
+
+// Applies method settings (the keys above) to `options`; throws Error on an unknown key or a
+// bad value, naming `where`.
+void apply_method_settings(const nlohmann::ordered_json& settings, const std::string& where,
+                           ExtractOptions* options);
+
+struct Run {
+  int index = 0;
+  int scene = 0;  // index into SweepConfig::scenes
+  NoisePoint noise;
+  uint64_t seed = 0;
+};
+
+std::vector<Run> plan_runs(const SweepConfig& config);
+
+struct RunResult {
+  Run run;
+  std::string method;
+  Metrics metrics;
+  StageTimings timings;
+  double synth_seconds = 0;
+  std::string error;  // non-empty when extraction failed on this run's data
+};
+
+// Synthesises the run's data and extracts and scores it with every method (one result each).
+std::vector<RunResult> execute_run(const SweepConfig& config, const Run& run);
+
+// Executes `runs` on `jobs` threads; `done` is called once per run, never concurrently. Results
+// do not depend on `jobs`.
+void execute_runs(const SweepConfig& config, const std::vector<Run>& runs, int jobs,
+                  const std::function<void(const std::vector<RunResult>&)>& done);
+
+// CSV: one row per (run, method); every parameter, every metric, and the timings.
+std::string csv_header();
+std::string csv_row(const SweepConfig& config, const RunResult& result);
+// The columns that identify a row: "run" and "method".
+std::string row_key(int run, const std::string& method);
+// The row's first columns: its key, the scene and the noise; a resumed CSV must agree on them.
+std::string csv_run_prefix(const SweepConfig& config, const Run& run, const std::string& method);
+
+}  // namespace armature::eval

@@ -1,0 +1,250 @@
+// Sweep configs, the run plan, parallel execution and CSV rows.
+#include "armature/eval/sweep.h"
+
+#include "armature/io.h"
+#include "armature/synth/generate.h"
+
+#include <atomic>
+#include <chrono>
+#include <charconv>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+namespace armature::eval {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+void check_keys(const Json& j, const std::set<std::string>& allowed, const std::string& where) {
+  if (!j.is_object()) throw Error(where + ": expected an object");
+  for (const auto& [key, value] : j.items()) {
+    if (!allowed.count(key)) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw Error(where + ": unknown key \"" + key + "\" (expected one of: " + list + ")");
+    }
+  }
+}
+
+std::vector<double> axis(const Json& grid, const char* key, const std::string& where) {
+  if (!grid.contains(key)) return {0.0};
+  const auto values = json_field<std::vector<double>>(grid, key, where);
+  if (values.empty()) throw Error(where + "." + key + ": needs at least one value");
+  return values;
+}
+
+std::string number(double v) {
+  char buf[64];
+  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+  return std::string(buf, end);
+}
+
+}  // namespace
+
+std::string SceneEntry::label() const {
+  if (params.empty()) return scene;
+  std::string s = scene + "(";
+  bool first = true;
+  for (const auto& [k, v] : params) {
+    s += (first ? "" : ";") + k + "=" + number(v);
+    first = false;
+  }
+  return s + ")";
+}
+
+void apply_method_settings(const Json& settings, const std::string& where, ExtractOptions* o) {
+  check_keys(settings, {"paper", "eps_r", "eps_a", "eps_v", "windows", "criterion", "alpha", "min_triangles"},
+             where);
+  if (settings.contains("paper") && json_field<bool>(settings, "paper", where)) *o = ExtractOptions::paper();
+  if (settings.contains("eps_r")) o->filter.max_length_variation = json_field<double>(settings, "eps_r", where);
+  if (settings.contains("eps_a")) o->hypotheses.min_rotation = json_field<double>(settings, "eps_a", where);
+  if (settings.contains("eps_v")) o->verify.max_inaccuracy = json_field<double>(settings, "eps_v", where);
+  if (settings.contains("windows")) o->hypotheses.num_windows = json_field<int>(settings, "windows", where);
+  if (settings.contains("criterion")) {
+    o->pyramid.criterion = parse_merge_criterion(json_field<std::string>(settings, "criterion", where));
+  }
+  if (settings.contains("alpha")) o->pyramid.alpha = json_field<double>(settings, "alpha", where);
+  if (settings.contains("min_triangles")) o->parts.min_triangles = json_field<int>(settings, "min_triangles", where);
+  if (const std::string error = o->validate(); !error.empty()) throw Error(where + ": " + error);
+}
+
+SweepConfig parse_sweep_config(const Json& j, const std::string& source) {
+  check_keys(j, {"name", "frames", "seeds", "scenes", "grids", "methods"}, source);
+  SweepConfig c;
+  if (j.contains("name")) c.name = json_field<std::string>(j, "name", source);
+  if (j.contains("frames")) c.frames = json_field<int>(j, "frames", source);
+  if (c.frames < 2 || c.frames > 100000) throw Error(source + ".frames: must be in [2, 100000]");
+  c.seeds = json_field<std::vector<uint64_t>>(j, "seeds", source);
+  if (c.seeds.empty()) throw Error(source + ".seeds: needs at least one seed");
+
+  const Json& scenes = json_array(j, "scenes", source);
+  if (scenes.empty()) throw Error(source + ".scenes: needs at least one scene");
+  for (size_t i = 0; i < scenes.size(); ++i) {
+    const std::string where = source + ": scenes[" + std::to_string(i) + "]";
+    check_keys(scenes[i], {"scene", "params"}, where);
+    SceneEntry e;
+    e.scene = json_field<std::string>(scenes[i], "scene", where);
+    if (scenes[i].contains("params")) e.params = json_field<std::map<std::string, double>>(scenes[i], "params", where);
+    try {
+      synth::make_scene(e.scene, e.params, 0);  // names and ranges, before any run starts
+    } catch (const Error& err) {
+      throw Error(where + ": " + err.what());
+    }
+    c.scenes.push_back(std::move(e));
+  }
+
+  const Json& grids = json_array(j, "grids", source);
+  if (grids.empty()) throw Error(source + ".grids: needs at least one grid");
+  std::set<std::tuple<double, double, double, int>> seen;
+  for (size_t g = 0; g < grids.size(); ++g) {
+    const std::string where = source + ": grids[" + std::to_string(g) + "]";
+    check_keys(grids[g], {"sigma", "elastic", "outliers", "sliding"}, where);
+    for (double sigma : axis(grids[g], "sigma", where)) {
+      for (double elastic : axis(grids[g], "elastic", where)) {
+        for (double outliers : axis(grids[g], "outliers", where)) {
+          for (double sliding : axis(grids[g], "sliding", where)) {
+            synth::FeatureOptions f;
+            f.sigma = sigma;
+            f.elastic = elastic;
+            f.outliers = outliers;
+            f.sliding = static_cast<int>(sliding);
+            if (const std::string error = f.validate(); !error.empty() || sliding != f.sliding) {
+              throw Error(where + ": " + (error.empty() ? "sliding must be an integer" : error));
+            }
+            if (seen.insert({sigma, elastic, outliers, f.sliding}).second) {
+              c.noise.push_back({sigma, elastic, outliers, f.sliding});
+            }
+          }
+        }
+      }
+    }
+  }
+
+  if (!j.contains("methods") || !j["methods"].is_object() || j["methods"].empty()) {
+    throw Error(source + ".methods: needs an object of at least one named method");
+  }
+  for (const auto& [name, settings] : j["methods"].items()) {
+    MethodSpec m;
+    m.name = name;
+    apply_method_settings(settings, source + ": methods." + name, &m.options);
+    c.methods.push_back(std::move(m));
+  }
+  return c;
+}
+
+SweepConfig read_sweep_config(const std::string& path) {
+  return parse_sweep_config(parse_json(read_text_file(path), path), path);
+}
+
+std::vector<Run> plan_runs(const SweepConfig& c) {
+  std::vector<Run> runs;
+  for (size_t s = 0; s < c.scenes.size(); ++s) {
+    for (const NoisePoint& n : c.noise) {
+      for (uint64_t seed : c.seeds) {
+        runs.push_back({static_cast<int>(runs.size()), static_cast<int>(s), n, seed});
+      }
+    }
+  }
+  return runs;
+}
+
+std::vector<RunResult> execute_run(const SweepConfig& c, const Run& run) {
+  synth::SynthOptions so;
+  so.scene = c.scenes[run.scene].scene;
+  so.params = c.scenes[run.scene].params;
+  so.frames = c.frames;
+  so.seed = run.seed;
+  so.features.sigma = run.noise.sigma;
+  so.features.elastic = run.noise.elastic;
+  so.features.outliers = run.noise.outliers;
+  so.features.sliding = run.noise.sliding;
+  const auto start = std::chrono::steady_clock::now();
+  const synth::SynthOutput data = synth::generate(so);
+  const double synth_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::vector<RunResult> out;
+  for (const MethodSpec& m : c.methods) {
+    RunResult r;
+    r.run = run;
+    r.method = m.name;
+    r.synth_seconds = synth_seconds;
+    try {
+      const Model model = extract(data.tracks, m.options);
+      r.metrics = score(data.truth, model);
+      r.timings = model.timings;
+    } catch (const Error& e) {
+      r.error = e.what();
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+void execute_runs(const SweepConfig& c, const std::vector<Run>& runs, int jobs,
+                  const std::function<void(const std::vector<RunResult>&)>& done) {
+  std::atomic<size_t> next{0};
+  std::mutex mutex;
+  std::exception_ptr failure;
+  auto worker = [&] {
+    for (size_t k; (k = next++) < runs.size();) {
+      try {
+        std::vector<RunResult> results = execute_run(c, runs[k]);
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (!failure) done(results);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (!failure) failure = std::current_exception();
+        next = runs.size();
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 1; t < std::max(1, jobs); ++t) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+std::string row_key(int run, const std::string& method) { return std::to_string(run) + "," + method; }
+
+std::string csv_header() {
+  std::string h = "run,method,scene,frames,seed,sigma,elastic,outliers,sliding,eps_r,eps_a,eps_v,windows,"
+                  "criterion,alpha,min_triangles,error";
+  for (const MetricField& f : flatten(Metrics{})) h += "," + f.name;
+  h += ",seconds.synth,seconds.extract,seconds.pyramid,seconds.hypotheses,seconds.verify";
+  return h;
+}
+
+std::string csv_run_prefix(const SweepConfig& c, const Run& run, const std::string& method) {
+  std::ostringstream s;
+  s << row_key(run.index, method) << "," << c.scenes[run.scene].label() << "," << c.frames << ","
+    << run.seed << "," << number(run.noise.sigma) << "," << number(run.noise.elastic) << ","
+    << number(run.noise.outliers) << "," << run.noise.sliding;
+  return s.str();
+}
+
+std::string csv_row(const SweepConfig& c, const RunResult& r) {
+  const MethodSpec& m = *std::find_if(c.methods.begin(), c.methods.end(),
+                                      [&](const MethodSpec& x) { return x.name == r.method; });
+  const ExtractOptions& o = m.options;
+  std::ostringstream s;
+  std::string error = r.error;
+  for (char& ch : error) {
+    if (ch == ',' || ch == '\n' || ch == '"') ch = ';';
+  }
+  s << csv_run_prefix(c, r.run, r.method) << "," << number(o.filter.max_length_variation)
+    << "," << number(o.hypotheses.min_rotation) << "," << number(o.verify.max_inaccuracy) << ","
+    << o.hypotheses.num_windows << "," << to_string(o.pyramid.criterion) << "," << number(o.pyramid.alpha)
+    << "," << o.parts.min_triangles << "," << error;
+  for (const MetricField& f : flatten(r.metrics)) {
+    s << ",";
+    if (r.error.empty() && !std::isnan(f.value)) s << number(f.value);
+  }
+  s << "," << number(r.synth_seconds) << "," << number(r.timings.total) << "," << number(r.timings.pyramid)
+    << "," << number(r.timings.hypotheses) << "," << number(r.timings.verify);
+  return s.str();
+}
+
+}  // namespace armature::eval

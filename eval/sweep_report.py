@@ -1,0 +1,150 @@
+#!/usr/bin/python3
+"""Summary (Markdown) and plots (PNG) of an armature sweep CSV.
+
+usage: sweep_report.py SWEEP.csv OUTDIR NAME
+Writes OUTDIR/NAME.md and OUTDIR/NAME-<axis>.png for every noise axis that varies. Uses only
+the standard library and Debian's python3-matplotlib.
+"""
+import csv
+import math
+import statistics
+import sys
+from collections import defaultdict, Counter
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+AXES = ["sigma", "elastic", "outliers", "sliding"]
+METRICS = [  # column, label, format, better
+    ("grouping.misclassification", "misclassification", "{:.1%}", "lower"),
+    ("joints.recall", "joint recall", "{:.2f}", "higher"),
+    ("joints.precision", "joint precision", "{:.2f}", "higher"),
+    ("joints.error_mean", "joint error (px)", "{:.2f}", "lower"),
+    ("tree.recall", "tree recall", "{:.2f}", "higher"),
+]
+
+
+def value(row, key):
+    v = row.get(key, "")
+    return float(v) if v not in ("", None) else math.nan
+
+
+def mean_sd(values):
+    vals = [v for v in values if not math.isnan(v)]
+    if not vals:
+        return math.nan, math.nan, 0
+    return statistics.fmean(vals), (statistics.stdev(vals) if len(vals) > 1 else 0.0), len(vals)
+
+
+def fmt(fmt_, m, sd):
+    if math.isnan(m):
+        return "–"
+    return fmt_.format(m) + " ± " + fmt_.format(sd).rstrip("%") + ("%" if fmt_.endswith("%}") else "")
+
+
+def main():
+    path, outdir, name = sys.argv[1:4]
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        sys.exit(f"{path}: no rows")
+    methods = list(dict.fromkeys(r["method"] for r in rows))
+    scenes = list(dict.fromkeys(r["scene"] for r in rows))
+    seeds = sorted({r["seed"] for r in rows}, key=int)
+    noise_key = lambda r: tuple(float(r[a]) for a in AXES)  # noqa: E731
+    points = sorted({noise_key(r) for r in rows})
+    failed = [r for r in rows if r["error"]]
+
+    groups = defaultdict(list)  # (scene, noise, method) -> rows
+    for r in rows:
+        groups[(r["scene"], noise_key(r), r["method"])].append(r)
+
+    md = [f"# Sweep `{name}`", ""]
+    md.append(f"{len(rows)} extractions: {len(scenes)} scene(s) × {len(points)} noise point(s) × "
+              f"{len(seeds)} seed(s) × {len(methods)} method(s) ({', '.join(methods)}); "
+              f"{rows[0]['frames']} frames each. Cells are mean ± standard deviation over seeds; "
+              "misclassification counts unassigned points; joint error is the mean over frames of "
+              "the distance to Box2D's joint, over matched joints. "
+              f"{len(failed)} extraction(s) failed" + (":" if failed else "."))
+    for r in failed[:10]:
+        md.append(f"- run {r['run']} {r['method']}: {r['error']}")
+    md.append("")
+    md.append("## Overall (mean over every run)")
+    md.append("")
+    md.append("| method | " + " | ".join(m[1] for m in METRICS) + " |")
+    md.append("|---|" + "---|" * len(METRICS))
+    for meth in methods:
+        cells = []
+        for key, _, f_, _ in METRICS:
+            m, sd, _ = mean_sd([value(r, key) for r in rows if r["method"] == meth])
+            cells.append(fmt(f_, m, sd))
+        md.append(f"| {meth} | " + " | ".join(cells) + " |")
+    md.append("")
+    for scene in scenes:
+        md.append(f"## {scene}")
+        md.append("")
+        md.append("| " + " | ".join(AXES) + " | method | " + " | ".join(m[1] for m in METRICS) + " |")
+        md.append("|" + "---|" * (len(AXES) + 1 + len(METRICS)))
+        for p in points:
+            for meth in methods:
+                g = groups.get((scene, p, meth))
+                if not g:
+                    continue
+                cells = [fmt(f_, *mean_sd([value(r, key) for r in g])[:2]) for key, _, f_, _ in METRICS]
+                md.append("| " + " | ".join(f"{v:g}" for v in p) + f" | {meth} | " + " | ".join(cells) + " |")
+        md.append("")
+
+    # Plots: one figure per varying axis, the other axes at their most common value.
+    for ai, axis in enumerate(AXES):
+        values = sorted({p[ai] for p in points})
+        if len(values) < 2:
+            continue
+        # The other axes stay at their most common values.
+        others = [Counter(p[k] for p in points).most_common(1)[0][0] for k in range(len(AXES))]
+        line_points = [p for p in points if all(k == ai or p[k] == others[k] for k in range(len(AXES)))]
+        if len(line_points) < 2:
+            continue
+        fixed = ", ".join(f"{AXES[k]} = {others[k]:g}" for k in range(len(AXES)) if k != ai)
+        fig, axes_ = plt.subplots(len(scenes), len(METRICS), figsize=(3.2 * len(METRICS), 2.6 * len(scenes)),
+                                  squeeze=False)
+        for si, scene in enumerate(scenes):
+            for mi, (key, label, _, better) in enumerate(METRICS):
+                ax = axes_[si][mi]
+                for meth in methods:
+                    xs, ms, lo, hi = [], [], [], []
+                    for p in line_points:
+                        vals = [value(r, key) for r in groups.get((scene, p, meth), [])]
+                        vals = [v for v in vals if not math.isnan(v)]
+                        if not vals:
+                            continue
+                        xs.append(p[ai])
+                        ms.append(statistics.fmean(vals))
+                        lo.append(min(vals))
+                        hi.append(max(vals))
+                    if xs:
+                        line, = ax.plot(xs, ms, marker="o", ms=3, label=meth)
+                        ax.fill_between(xs, lo, hi, color=line.get_color(), alpha=0.15)
+                ax.set_title(f"{scene}: {label}" if mi == 0 else label, fontsize=8)
+                ax.tick_params(labelsize=7)
+                ax.grid(alpha=0.3)
+                if si == len(scenes) - 1:
+                    ax.set_xlabel(f"{axis} (px)" if axis in ("sigma", "elastic") else axis, fontsize=8)
+        axes_[0][0].legend(fontsize=7)
+        fig.suptitle(f"{name}: metrics vs {axis} ({fixed}); line = mean over seeds, band = min–max",
+                     fontsize=9)
+        fig.tight_layout(rect=(0, 0, 1, 0.97))
+        png = f"{outdir}/{name}-{axis}.png"
+        fig.savefig(png, dpi=90)
+        plt.close(fig)
+        md.append(f"![{axis}]({name}-{axis}.png)")
+        md.append("")
+
+    with open(f"{outdir}/{name}.md", "w") as f:
+        f.write("\n".join(md) + "\n")
+    print(f"wrote {outdir}/{name}.md")
+
+
+if __name__ == "__main__":
+    main()
