@@ -1,0 +1,104 @@
+// The regression gate passes on its own baseline and fails on degraded options.
+#include "armature/eval/gate.h"
+
+#include "armature/io.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <sys/wait.h>
+
+namespace armature::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int status;
+  std::string output;
+};
+
+CliRun run(const std::string& args) {
+  FILE* pipe = popen((std::string(ARMATURE_CLI) + " " + args + " 2>&1").c_str(), "r");
+  std::string output;
+  char buf[4096];
+  for (size_t n; (n = fread(buf, 1, sizeof buf, pipe)) > 0;) output.append(buf, n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+const char* kBaseline = R"({
+  "config": {"name": "g", "frames": 120, "seeds": [1, 2],
+             "scenes": [{"scene": "chain"}, {"scene": "two-objects"}],
+             "grids": [{"sigma": [0.5], "elastic": [1]}],
+             "methods": {"paper": {"paper": true}, "default": {}}},
+  "tolerances": {"grouping.misclassification": 0.02, "joints.recall": 0.05, "joints.error_mean": 0.25}})";
+
+class Gate : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("armature_gate_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    baseline_ = (dir_ / "baseline.json").string();
+    write_text_file_atomic(baseline_, kBaseline);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+  std::string baseline_;
+};
+
+TEST_F(Gate, PassesOnItsBaselineAndFailsOnDegradedOptions) {
+  const CliRun empty = run("gate " + baseline_);
+  EXPECT_NE(empty.status, 0);
+  EXPECT_NE(empty.output.find("no metrics yet"), std::string::npos) << empty.output;
+  ASSERT_EQ(run("gate " + baseline_ + " --update").status, 0);
+  const CliRun same = run("gate " + baseline_);
+  EXPECT_EQ(same.status, 0) << same.output;
+  EXPECT_NE(same.output.find("0 regressed"), std::string::npos) << same.output;
+  // ε_r = 0.01 px makes every triangle separating: no parts, no joints.
+  const CliRun degraded = run("gate " + baseline_ + " --set eps_r=0.01");
+  EXPECT_NE(degraded.status, 0) << degraded.output;
+  EXPECT_NE(degraded.output.find("REGRESSION"), std::string::npos) << degraded.output;
+  EXPECT_NE(degraded.output.find("regressed beyond tolerance"), std::string::npos) << degraded.output;
+  // The paper's MST pyramid for every method moves the default method's metrics.
+  const CliRun what_if = run("gate " + baseline_ + " --set criterion=mst --set alpha=1 --set min_triangles=1");
+  EXPECT_NE(what_if.output.find("default/"), std::string::npos) << what_if.output;
+  EXPECT_NE(run("gate " + baseline_ + " --set eps_r=0.01 --update").status, 0) << "no what-if baselines";
+}
+
+TEST(GateLogic, RegressesOnlyBeyondToleranceInTheMetricsDirection) {
+  GateBaseline b = parse_gate_baseline(nlohmann::ordered_json::parse(kBaseline), "b");
+  b.metrics["m/s"] = {{"grouping.misclassification", 0.10}, {"joints.recall", 0.9}, {"joints.error_mean", 2.0}};
+  auto rows = compare(b, {{"m/s", {{"grouping.misclassification", 0.115}, {"joints.recall", 0.86}, {"joints.error_mean", 1.0}}}});
+  for (const GateRow& r : rows) EXPECT_FALSE(r.regressed) << r.metric;
+  rows = compare(b, {{"m/s", {{"grouping.misclassification", 0.13}, {"joints.recall", 0.80},
+                               {"joints.error_mean", std::nan("")}}}});
+  for (const GateRow& r : rows) EXPECT_TRUE(r.regressed) << r.metric;
+  EXPECT_TRUE(compare(b, {}).at(0).regressed) << "a key that vanished regresses";
+}
+
+TEST(GateLogic, BaselineErrorsNameTheField) {
+  auto j = nlohmann::ordered_json::parse(kBaseline);
+  j["tolerances"]["joints.speed"] = 1;
+  EXPECT_THROW(parse_gate_baseline(j, "b"), Error);
+  j = nlohmann::ordered_json::parse(kBaseline);
+  j["extra"] = 1;
+  try {
+    parse_gate_baseline(j, "b.json");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("b.json: unknown key \"extra\""), std::string::npos);
+  }
+}
+
+TEST(GateLogic, TheCommittedBaselineIsValid) {
+  const std::string path = std::string(ARMATURE_SOURCE_DIR) + "/results/baseline.json";
+  const GateBaseline b = parse_gate_baseline(parse_json(read_text_file(path), path), path);
+  EXPECT_FALSE(b.metrics.empty());
+  EXPECT_EQ(b.metrics.size(), b.config.methods.size() * b.config.scenes.size());
+}
+
+}  // namespace
+}  // namespace armature::eval

@@ -1,0 +1,199 @@
+// Sweep configs, plans, thread-independence, resume, shards and merge.
+#include "armature/eval/sweep.h"
+
+#include "armature/io.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <sys/wait.h>
+
+namespace armature::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+nlohmann::ordered_json small_config() {
+  return nlohmann::ordered_json::parse(R"({
+    "name": "t", "frames": 60, "seeds": [1, 2],
+    "scenes": [{"scene": "chain", "params": {"links": 2}}, {"scene": "finger"}],
+    "grids": [{"sigma": [0, 0.5], "elastic": [1]}, {"sigma": [0.5], "elastic": [1, 2]}],
+    "methods": {"paper": {"paper": true}, "default": {}}})");
+}
+
+void expect_config_error(nlohmann::ordered_json j, const std::string& needle) {
+  try {
+    parse_sweep_config(j, "c.json");
+    FAIL() << "expected an error containing " << needle;
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+TEST(SweepConfig, PlansScenesTimesUniqueNoiseTimesSeeds) {
+  const SweepConfig c = parse_sweep_config(small_config(), "c.json");
+  EXPECT_EQ(c.noise.size(), 3u);  // (0,1), (0.5,1), (0.5,2): (0.5,1) once
+  EXPECT_EQ(c.methods.size(), 2u);
+  EXPECT_EQ(c.methods[0].options.pyramid.criterion, MergeCriterion::kMstContrast);
+  EXPECT_EQ(c.methods[1].options.pyramid.criterion, MergeCriterion::kPartSignal);
+  const std::vector<eval::Run> runs = plan_runs(c);
+  ASSERT_EQ(runs.size(), 2u * 3 * 2);
+  for (size_t i = 0; i < runs.size(); ++i) EXPECT_EQ(runs[i].index, static_cast<int>(i));
+  EXPECT_EQ(runs[0].scene, 0);
+  EXPECT_EQ(runs[6].scene, 1);
+  EXPECT_EQ(runs[1].seed, 2u);
+  EXPECT_EQ(c.scenes[0].label(), "chain(links=2)");
+}
+
+TEST(SweepConfig, RejectsUnknownKeysAndBadValues) {
+  auto j = small_config();
+  j["colour"] = "red";
+  expect_config_error(j, "c.json: unknown key \"colour\"");
+  j = small_config();
+  j["grids"][0]["jitter"] = {1};
+  expect_config_error(j, "grids[0]: unknown key \"jitter\"");
+  j = small_config();
+  j["grids"][0]["sigma"] = {-1};
+  expect_config_error(j, "features.sigma");
+  j = small_config();
+  j["scenes"][0]["scene"] = "octopus";
+  expect_config_error(j, "scenes[0]: unknown scene 'octopus'");
+  j = small_config();
+  j["scenes"][0]["params"]["links"] = 20;
+  expect_config_error(j, "parameter links must be");
+  j = small_config();
+  j["methods"]["default"]["eps_q"] = 1;
+  expect_config_error(j, "methods.default: unknown key \"eps_q\"");
+  j = small_config();
+  j["methods"]["default"]["eps_a"] = 7;
+  expect_config_error(j, "hypotheses.min_rotation");
+  j = small_config();
+  j["seeds"] = nlohmann::ordered_json::array();
+  expect_config_error(j, "seeds: needs at least one seed");
+  j = small_config();
+  j["frames"] = "many";
+  expect_config_error(j, "c.json.frames: wrong type");
+}
+
+// The CSV rows without the timing columns, which are the only ones that differ between reruns.
+std::vector<std::string> without_timings(const std::string& csv) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (start < csv.size()) {
+    const size_t end = std::min(csv.find('\n', start), csv.size());
+    std::string line = csv.substr(start, end - start);
+    for (int k = 0; k < 5; ++k) line = line.substr(0, line.rfind(','));
+    out.push_back(line);
+    start = end + 1;
+  }
+  return out;
+}
+
+TEST(Sweep, ResultsDoNotDependOnTheNumberOfThreads) {
+  const SweepConfig c = parse_sweep_config(small_config(), "c.json");
+  const std::vector<eval::Run> runs = plan_runs(c);
+  auto rows_with = [&](int jobs) {
+    std::map<std::string, std::string> rows;
+    execute_runs(c, runs, jobs, [&](const std::vector<RunResult>& results) {
+      for (const RunResult& r : results) {
+        const auto cols = without_timings(csv_row(c, r));
+        rows[row_key(r.run.index, r.method)] = cols.at(0);
+      }
+    });
+    return rows;
+  };
+  const auto one = rows_with(1), two = rows_with(2);
+  EXPECT_EQ(one.size(), runs.size() * 2);
+  EXPECT_EQ(one, two);
+}
+
+struct CliRun {
+  int status;
+  std::string output;
+};
+
+CliRun run(const std::string& args) {
+  FILE* pipe = popen((std::string(ARMATURE_CLI) + " " + args + " 2>&1").c_str(), "r");
+  std::string output;
+  char buf[4096];
+  for (size_t n; (n = fread(buf, 1, sizeof buf, pipe)) > 0;) output.append(buf, n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+class SweepCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("armature_sweep_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    write_text_file_atomic(path("c.json"), small_config().dump());
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+TEST_F(SweepCli, WritesCsvSummaryAndPlotsAndResumes) {
+  const CliRun first = run("sweep " + path("c.json") + " -o " + path("out"));
+  ASSERT_EQ(first.status, 0) << first.output;
+  const std::string csv = read_text_file(path("out/t.csv"));
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 12 * 2);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), csv_header());
+  EXPECT_TRUE(fs::exists(path("out/t.md")));
+  EXPECT_TRUE(fs::exists(path("out/t-sigma.png")));
+  EXPECT_TRUE(fs::exists(path("out/t-elastic.png")));
+  // Interrupted after 4 runs (8 rows) and half of the fifth: resume redoes the fifth.
+  size_t pos = 0;
+  for (int line = 0; line < 9; ++line) pos = csv.find('\n', pos) + 1;
+  const size_t half = csv.find('\n', pos) + 1;
+  write_text_file_atomic(path("out/t.csv"), csv.substr(0, half));
+  const CliRun resumed = run("sweep " + path("c.json") + " -o " + path("out") + " --no-report");
+  ASSERT_EQ(resumed.status, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("resuming: 4 done"), std::string::npos) << resumed.output;
+  const std::string again = read_text_file(path("out/t.csv"));
+  EXPECT_EQ(without_timings(again), without_timings(csv));
+  EXPECT_EQ(again.substr(0, pos), csv.substr(0, pos)) << "rows already done are kept as they were";
+}
+
+TEST_F(SweepCli, ShardsMergeToTheWholeSweep) {
+  ASSERT_EQ(run("sweep " + path("c.json") + " -o " + path("whole") + " --no-report").status, 0);
+  for (const char* k : {"1/3", "2/3", "3/3"}) {
+    const CliRun r = run("sweep " + path("c.json") + " -o " + path("shards") + " --shard " + k);
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
+  const CliRun merged = run("sweep " + path("c.json") + " -o " + path("merged") + " --no-report --merge " +
+                            path("shards/t.shard-1-of-3.csv") + " " + path("shards/t.shard-2-of-3.csv") + " " +
+                            path("shards/t.shard-3-of-3.csv"));
+  ASSERT_EQ(merged.status, 0) << merged.output;
+  EXPECT_EQ(without_timings(read_text_file(path("merged/t.csv"))), without_timings(read_text_file(path("whole/t.csv"))));
+  // A missing shard is an error.
+  const CliRun partial = run("sweep " + path("c.json") + " -o " + path("partial") + " --no-report --merge " +
+                             path("shards/t.shard-1-of-3.csv"));
+  EXPECT_NE(partial.status, 0);
+  EXPECT_NE(partial.output.find("rows are missing"), std::string::npos) << partial.output;
+}
+
+TEST_F(SweepCli, RefusesACsvOfAnotherConfig) {
+  ASSERT_EQ(run("sweep " + path("c.json") + " -o " + path("out") + " --no-report").status, 0);
+  auto other = small_config();
+  other["seeds"] = {5, 6};
+  write_text_file_atomic(path("c.json"), other.dump());
+  const CliRun r = run("sweep " + path("c.json") + " -o " + path("out") + " --no-report");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("does not match this config"), std::string::npos) << r.output;
+}
+
+TEST_F(SweepCli, BadConfigsAndShardsAreRefused) {
+  write_text_file_atomic(path("bad.json"), "{\"name\": \"x\", ");
+  CliRun r = run("sweep " + path("bad.json") + " -o " + path("out"));
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("bad.json: not valid JSON"), std::string::npos) << r.output;
+  r = run("sweep " + path("c.json") + " -o " + path("out") + " --shard 4/3");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("--shard expects K/N"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace armature::eval
