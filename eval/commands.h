@@ -12,5 +12,6 @@ void add_overlay_command(CLI::App& app);
 void add_score_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_gate_command(CLI::App& app);
+void add_hopkins_command(CLI::App& app);
 
 }  // namespace armature::cli

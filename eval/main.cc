@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   armature::cli::add_score_command(app);
   armature::cli::add_sweep_command(app);
   armature::cli::add_gate_command(app);
+  armature::cli::add_hopkins_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
