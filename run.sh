@@ -47,6 +47,9 @@ demo() {
   echo "== armature extract"
   "$armature" extract "$out/tracks.csv" -o "$out/model.json"
   echo
+  echo "== armature score (against Box2D's truth)"
+  "$armature" score "$out/truth.json" "$out/model.json" --text
+  echo
   "$armature" overlay "$out/tracks.csv" --model "$out/model.json" --truth "$out/truth.json" \
     -o "$out/overlay.png"
   echo
