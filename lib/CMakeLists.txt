@@ -16,5 +16,5 @@ add_library(armature::core ALIAS armature_core)
 target_include_directories(armature_core PUBLIC include PRIVATE src)
 target_link_libraries(armature_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE opencv_core opencv_imgproc)
+  PRIVATE opencv_core opencv_imgproc OpenMP::OpenMP_CXX)
 target_compile_options(armature_core PRIVATE ${ARMATURE_WARNINGS})

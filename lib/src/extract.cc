@@ -6,7 +6,10 @@
 #include "armature/tree.h"
 #include "armature/triangulate.h"
 
+#include <omp.h>
+
 #include <chrono>
+#include <memory>
 
 namespace armature {
 namespace {
@@ -37,6 +40,9 @@ ExtractOptions ExtractOptions::paper() {
 
 std::string ExtractOptions::validate() const {
   std::string out;
+  if (num_threads < 0 || num_threads > 256) {
+    out = "num_threads must be in [0, 256] (0: every core), got " + std::to_string(num_threads);
+  }
   for (const std::string& e :
        {filter.validate(), pyramid.validate(), parts.validate(), hypotheses.validate(),
         verify.validate()}) {
@@ -48,6 +54,7 @@ std::string ExtractOptions::validate() const {
 Model extract(const Trajectories& tracks, const ExtractOptions& options) {
   if (const std::string error = options.validate(); !error.empty()) throw Error(error);
   validate_trajectories(tracks, "trajectories");
+  const int threads = options.num_threads > 0 ? options.num_threads : omp_get_num_procs();
   StageClock clock;
   Model model;
   model.frames = tracks.num_frames;
@@ -56,19 +63,23 @@ Model extract(const Trajectories& tracks, const ExtractOptions& options) {
 
   const Triangulation tri = triangulate(first_frame(tracks));
   model.timings.triangulate = clock.lap();
-  const FilterResult filter = filter_triangles(tracks, tri, options.filter);
+  const FilterResult filter = filter_triangles(tracks, tri, options.filter, threads);
   model.num_objects = filter.num_objects;
   model.timings.filter = clock.lap();
-  const Signals triangle_signals = triangle_orientations(tri, edge_orientations(tracks, tri));
+  // The signals are dropped as soon as the next stage has its own copy: they are the largest
+  // data of the pipeline (frames × edges).
+  auto base = std::make_unique<PyramidInput>(
+      dual_graph(tri, filter, triangle_orientations(tri, edge_orientations(tracks, tri, threads), threads)));
   model.timings.orientation = clock.lap();
-  const Pyramid pyramid = build_pyramid(dual_graph(tri, filter, triangle_signals), options.pyramid);
+  const Pyramid pyramid = build_pyramid(*base, options.pyramid, threads);
+  base.reset();
   model.timings.pyramid = clock.lap();
   const PartsResult parts = extract_parts(tracks, tri, filter, pyramid, options.parts);
   model.timings.parts = clock.lap();
   const std::vector<Hypothesis> hypotheses =
-      generate_hypotheses(parts.parts, tracks.num_frames, options.hypotheses);
+      generate_hypotheses(parts.parts, tracks.num_frames, options.hypotheses, threads);
   model.timings.hypotheses = clock.lap();
-  const std::vector<Joint> joints = verify_hypotheses(parts.parts, hypotheses, options.verify);
+  const std::vector<Joint> joints = verify_hypotheses(parts.parts, hypotheses, options.verify, threads);
   model.timings.verify = clock.lap();
   const KinematicTree tree = kinematic_tree(parts.parts, joints);
   model.timings.tree = clock.lap();

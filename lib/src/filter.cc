@@ -16,18 +16,23 @@ std::string FilterOptions::validate() const {
 }
 
 FilterResult filter_triangles(const Trajectories& tracks, const Triangulation& tri,
-                              const FilterOptions& options) {
+                              const FilterOptions& options, int threads) {
   FilterResult out;
   out.length_variation.resize(tri.num_edges());
+  const int frames = tracks.num_frames;
+#pragma omp parallel for num_threads(threads) schedule(static)
   for (int e = 0; e < tri.num_edges(); ++e) {
-    const auto [a, b] = tri.edges[e];
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (int t = 0; t < tracks.num_frames; ++t) {
-      const double length = (tracks.at(t, b) - tracks.at(t, a)).norm();
-      lo = std::min(lo, length);
-      hi = std::max(hi, length);
+    const Eigen::Vector2d* a = tracks.track(tri.edges[e][0]);
+    const Eigen::Vector2d* b = tracks.track(tri.edges[e][1]);
+    // Squared lengths: the square root is monotone, so it is taken of the extremes only.
+    double lo = std::numeric_limits<double>::infinity(), hi = 0;
+    for (int t = 0; t < frames; ++t) {
+      const double dx = b[t].x() - a[t].x(), dy = b[t].y() - a[t].y();
+      const double squared = dx * dx + dy * dy;
+      lo = std::min(lo, squared);
+      hi = std::max(hi, squared);
     }
-    out.length_variation[e] = hi - lo;
+    out.length_variation[e] = std::sqrt(hi) - std::sqrt(lo);
   }
 
   out.relevant.resize(tri.num_triangles());

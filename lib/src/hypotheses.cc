@@ -46,22 +46,29 @@ std::optional<Eigen::Vector2d> solve_joint(const Part& a, const Part& b, int t1,
 }
 
 std::vector<Hypothesis> generate_hypotheses(const std::vector<Part>& parts, int num_frames,
-                                            const HypothesesOptions& options) {
+                                            const HypothesesOptions& options, int threads) {
   const std::vector<int> instants = window_boundaries(num_frames, options.num_windows);
-  std::vector<Hypothesis> out;
   const int num_parts = static_cast<int>(parts.size());
+  std::vector<std::pair<int, int>> pairs;
   for (int ia = 0; ia < num_parts; ++ia) {
-    for (int ib = ia + 1; ib < num_parts; ++ib) {
-      for (size_t j1 = 0; j1 < instants.size(); ++j1) {
-        for (size_t j2 = j1 + 1; j2 < instants.size(); ++j2) {
-          const int t1 = instants[j1], t2 = instants[j2];
-          const auto c = solve_joint(parts[ia], parts[ib], t1, t2, options.min_rotation);
-          if (!c) continue;
-          out.push_back({ia, ib, t1, t2, *c, parts[ia].to_part(t1, *c), parts[ib].to_part(t1, *c)});
-        }
+    for (int ib = ia + 1; ib < num_parts; ++ib) pairs.push_back({ia, ib});
+  }
+  std::vector<std::vector<Hypothesis>> per_pair(pairs.size());
+  const int num_pairs = static_cast<int>(pairs.size());
+#pragma omp parallel for num_threads(threads) schedule(dynamic)
+  for (int k = 0; k < num_pairs; ++k) {
+    const auto [ia, ib] = pairs[k];
+    for (size_t j1 = 0; j1 < instants.size(); ++j1) {
+      for (size_t j2 = j1 + 1; j2 < instants.size(); ++j2) {
+        const int t1 = instants[j1], t2 = instants[j2];
+        const auto c = solve_joint(parts[ia], parts[ib], t1, t2, options.min_rotation);
+        if (!c) continue;
+        per_pair[k].push_back({ia, ib, t1, t2, *c, parts[ia].to_part(t1, *c), parts[ib].to_part(t1, *c)});
       }
     }
   }
+  std::vector<Hypothesis> out;
+  for (auto& h : per_pair) out.insert(out.end(), h.begin(), h.end());
   return out;
 }
 

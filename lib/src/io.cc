@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -24,7 +25,7 @@ std::string_view trim(std::string_view s) {
 struct Row {
   int frame, point;
   double x, y;
-  size_t line;
+  uint32_t line;
 };
 
 class RowParser {
@@ -69,13 +70,14 @@ class RowParser {
 
 Trajectories parse_trajectories_csv(std::string_view text, const std::string& source) {
   std::vector<Row> rows;
+  rows.reserve(text.size() / 24);  // rows are rarely shorter
   size_t line = 0;
   bool header_seen = false;
   while (!text.empty()) {
     const size_t eol = text.find('\n');
     const std::string_view raw = text.substr(0, eol);
     text.remove_prefix(eol == std::string_view::npos ? text.size() : eol + 1);
-    ++line;
+    if (++line == UINT32_MAX) throw Error(source + ": more than 4294967294 lines");
     const std::string_view content = trim(raw);
     if (content.empty()) continue;
     RowParser parser(source, line);
@@ -106,7 +108,7 @@ Trajectories parse_trajectories_csv(std::string_view text, const std::string& so
     }
     rows.push_back({parser.parse_id(fields[0], "frame"), parser.parse_id(fields[1], "point"),
                     parser.parse_coordinate(fields[2], "x"), parser.parse_coordinate(fields[3], "y"),
-                    line});
+                    static_cast<uint32_t>(line)});
   }
   if (!header_seen) throw Error(source + ": empty file; expected the header '" + std::string(kHeader) + "'");
   if (rows.empty()) throw Error(source + ": no observations after the header");
@@ -130,7 +132,7 @@ Trajectories parse_trajectories_csv(std::string_view text, const std::string& so
                                     tracks.point_ids.begin());
   };
   tracks.p_image.assign(n * tracks.num_frames, Eigen::Vector2d::Zero());
-  std::vector<size_t> line_of(n * tracks.num_frames, 0);
+  std::vector<uint32_t> line_of(n * tracks.num_frames, 0);
   for (const Row& r : rows) {
     const size_t slot = static_cast<size_t>(r.frame) * n + index_of(r.point);
     if (line_of[slot] != 0) {
@@ -139,7 +141,7 @@ Trajectories parse_trajectories_csv(std::string_view text, const std::string& so
                   std::to_string(line_of[slot]));
     }
     line_of[slot] = r.line;
-    tracks.p_image[slot] = {r.x, r.y};
+    tracks.at(r.frame, index_of(r.point)) = {r.x, r.y};
   }
   for (size_t slot = 0; slot < line_of.size(); ++slot) {
     if (line_of[slot] == 0) {
@@ -154,12 +156,14 @@ Trajectories parse_trajectories_csv(std::string_view text, const std::string& so
 }
 
 std::string read_text_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw Error(path + ": cannot open for reading");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw Error(path + ": read error");
-  return buffer.str();
+  const std::streamsize size = in.tellg();
+  if (size < 0) throw Error(path + ": cannot tell its size");
+  std::string text(static_cast<size_t>(size), '\0');
+  in.seekg(0);
+  if (!in.read(text.data(), size)) throw Error(path + ": read error");
+  return text;
 }
 
 Trajectories read_trajectories_csv(const std::string& path) {

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
+#include <tuple>
 
 namespace armature {
 namespace {
@@ -50,20 +50,24 @@ class PartSignalRule : public MergeRule {
 std::vector<PyramidEdge> contract_edges(const std::vector<PyramidEdge>& edges,
                                         const std::vector<int>& parent,
                                         const std::vector<PyramidVertex>& next_vertices,
-                                        const MergeRule& rule) {
-  std::map<std::pair<int, int>, double> least;
-  for (const PyramidEdge& e : edges) {
-    int a = parent[e.u], b = parent[e.v];
-    if (a == b) continue;  // self-loop
-    if (b < a) std::swap(a, b);
-    auto [it, inserted] = least.emplace(std::make_pair(a, b), e.weight);
-    if (!inserted) it->second = std::min(it->second, e.weight);
-  }
+                                        const MergeRule& rule, int threads) {
   std::vector<PyramidEdge> out;
-  out.reserve(least.size());
-  for (const auto& [key, w] : least) {
-    out.push_back({key.first, key.second,
-                   rule.weight(next_vertices[key.first], next_vertices[key.second], w)});
+  out.reserve(edges.size());
+  for (const PyramidEdge& e : edges) {
+    const int a = parent[e.u], b = parent[e.v];
+    if (a != b) out.push_back({std::min(a, b), std::max(a, b), e.weight});  // self-loops go
+  }
+  std::sort(out.begin(), out.end(), [](const PyramidEdge& x, const PyramidEdge& y) {
+    return std::tie(x.u, x.v, x.weight) < std::tie(y.u, y.v, y.weight);
+  });
+  // The first of each run of parallel edges has the least weight.
+  out.erase(std::unique(out.begin(), out.end(),
+                        [](const PyramidEdge& x, const PyramidEdge& y) { return x.u == y.u && x.v == y.v; }),
+            out.end());
+  const int n = static_cast<int>(out.size());
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (int k = 0; k < n; ++k) {
+    out[k].weight = rule.weight(next_vertices[out[k].u], next_vertices[out[k].v], out[k].weight);
   }
   return out;
 }
@@ -116,11 +120,11 @@ PyramidInput dual_graph(const Triangulation& tri, const FilterResult& filter,
   return in;
 }
 
-Pyramid build_pyramid(const PyramidInput& input, const PyramidOptions& options) {
-  return build_pyramid(input, *make_merge_rule(options));
+Pyramid build_pyramid(const PyramidInput& input, const PyramidOptions& options, int threads) {
+  return build_pyramid(input, *make_merge_rule(options), threads);
 }
 
-Pyramid build_pyramid(const PyramidInput& input, const MergeRule& rule) {
+Pyramid build_pyramid(const PyramidInput& input, const MergeRule& rule, int threads) {
   const int n = static_cast<int>(input.triangle_ids.size());
   Pyramid pyramid;
   PyramidLevel base;
@@ -140,10 +144,13 @@ Pyramid build_pyramid(const PyramidInput& input, const MergeRule& rule) {
   }
   std::sort(adjacency.begin(), adjacency.end());
   adjacency.erase(std::unique(adjacency.begin(), adjacency.end()), adjacency.end());
-  for (const auto& [u, v] : adjacency) {
-    const PyramidVertex& a = base.vertices[u];
-    const PyramidVertex& b = base.vertices[v];
-    base.edges.push_back({u, v, rule.weight(a, b, dissimilarity(a.signal, b.signal))});
+  base.edges.resize(adjacency.size());
+  const int num_base_edges = static_cast<int>(adjacency.size());
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (int k = 0; k < num_base_edges; ++k) {
+    const PyramidVertex& a = base.vertices[adjacency[k][0]];
+    const PyramidVertex& b = base.vertices[adjacency[k][1]];
+    base.edges[k] = {adjacency[k][0], adjacency[k][1], rule.weight(a, b, dissimilarity(a.signal, b.signal))};
   }
   pyramid.levels.push_back(std::move(base));
 
@@ -190,28 +197,34 @@ Pyramid build_pyramid(const PyramidInput& input, const MergeRule& rule) {
     }
     for (int v = 0; v < num_vertices; ++v) level.parent[v] = level.parent[kernels.find(v)];
 
-    const Eigen::Index frames = level.vertices.empty() ? 0 : level.vertices[0].signal.size();
-    for (auto& p : next) p.signal = Eigen::VectorXd::Zero(frames);
-    for (int v = 0; v < num_vertices; ++v) {
-      PyramidVertex& p = next[level.parent[v]];
-      const PyramidVertex& child = level.vertices[v];
-      p.receptive_field.insert(p.receptive_field.end(), child.receptive_field.begin(),
-                               child.receptive_field.end());
-      p.internal = std::max(p.internal, child.internal);
-      p.signal += child.size() * child.signal;
+    // Members of each kernel, in vertex order, so that every new vertex is summed the same way
+    // whatever the number of threads.
+    std::vector<std::vector<int>> members(next.size());
+    for (int v = 0; v < num_vertices; ++v) members[level.parent[v]].push_back(v);
+    const Eigen::Index frames = level.vertices[0].signal.size();
+    const int num_next = static_cast<int>(next.size());
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 64)
+    for (int k = 0; k < num_next; ++k) {
+      PyramidVertex& p = next[k];
+      p.signal = Eigen::VectorXd::Zero(frames);
+      for (int v : members[k]) {
+        const PyramidVertex& child = level.vertices[v];
+        p.receptive_field.insert(p.receptive_field.end(), child.receptive_field.begin(),
+                                 child.receptive_field.end());
+        p.internal = std::max(p.internal, child.internal);
+        p.signal += child.size() * child.signal;
+      }
+      std::sort(p.receptive_field.begin(), p.receptive_field.end());
+      p.signal /= static_cast<double>(p.size());
     }
     for (int e : level.kernel_edges) {
       PyramidVertex& p = next[level.parent[level.edges[e].u]];
       p.internal = std::max(p.internal, level.edges[e].weight);
     }
-    for (auto& p : next) {
-      std::sort(p.receptive_field.begin(), p.receptive_field.end());
-      p.signal /= static_cast<double>(p.size());
-    }
 
     // 4. Parallel edges become one, self-loops go.
     PyramidLevel up;
-    up.edges = contract_edges(level.edges, level.parent, next, rule);
+    up.edges = contract_edges(level.edges, level.parent, next, rule, threads);
     up.vertices = std::move(next);
     pyramid.levels.push_back(std::move(up));  // invalidates `level`
   }

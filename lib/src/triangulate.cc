@@ -22,8 +22,9 @@ double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Ve
 }  // namespace
 
 std::vector<Eigen::Vector2d> first_frame(const Trajectories& tracks) {
-  return std::vector<Eigen::Vector2d>(tracks.p_image.begin(),
-                                      tracks.p_image.begin() + tracks.num_points());
+  std::vector<Eigen::Vector2d> out(tracks.num_points());
+  for (int i = 0; i < tracks.num_points(); ++i) out[i] = tracks.at(0, i);
+  return out;
 }
 
 Triangulation triangulate(const std::vector<Eigen::Vector2d>& p_frame0) {

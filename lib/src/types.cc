@@ -13,12 +13,13 @@ Trajectories Trajectories::from_frames(const std::vector<std::vector<Eigen::Vect
   const size_t n = p_frames.empty() ? 0 : p_frames[0].size();
   out.point_ids.resize(n);
   std::iota(out.point_ids.begin(), out.point_ids.end(), 0);
-  for (const auto& frame : p_frames) {
-    if (frame.size() != n) {
-      throw Error("trajectories: every frame needs " + std::to_string(n) + " points, one has " +
-                  std::to_string(frame.size()));
+  out.p_image.resize(n * p_frames.size());
+  for (size_t t = 0; t < p_frames.size(); ++t) {
+    if (p_frames[t].size() != n) {
+      throw Error("trajectories: every frame needs " + std::to_string(n) + " points, frame " +
+                  std::to_string(t) + " has " + std::to_string(p_frames[t].size()));
     }
-    out.p_image.insert(out.p_image.end(), frame.begin(), frame.end());
+    for (size_t i = 0; i < n; ++i) out.at(static_cast<int>(t), static_cast<int>(i)) = p_frames[t][i];
   }
   return out;
 }

@@ -25,6 +25,9 @@ struct ExtractOptions {
   PartsOptions parts;
   HypothesesOptions hypotheses;
   VerifyOptions verify;
+  // Worker threads for the parallel stages; 0: every core. The model does not depend on it.
+  // Range [0, 256].
+  int num_threads = 0;
 
   // The paper-faithful method with its settings for the synthetic sequence (Table 1, sequence
   // 3): ε_r = 15 px, ε_a = 0.4 rad, ε_v = 20 px, W = 20, the MST contrast pyramid (α = 1) and

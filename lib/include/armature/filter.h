@@ -31,7 +31,8 @@ struct FilterResult {
   int num_objects = 0;                   // objects are numbered by their lowest triangle
 };
 
+// `threads` worker threads share the edges; the result does not depend on it.
 FilterResult filter_triangles(const Trajectories& tracks, const Triangulation& tri,
-                              const FilterOptions& options);
+                              const FilterOptions& options, int threads = 1);
 
 }  // namespace armature

@@ -52,8 +52,9 @@ std::vector<int> window_boundaries(int num_frames, int num_windows);
 std::optional<Eigen::Vector2d> solve_joint(const Part& a, const Part& b, int t1, int t2,
                                            double min_rotation);
 
-// Every hypothesis for every pair of parts (part_a < part_b), ordered by (part_a, part_b, t1, t2).
+// Every hypothesis for every pair of parts (part_a < part_b), ordered by (part_a, part_b, t1, t2);
+// pairs are shared among `threads` threads, the result does not depend on it.
 std::vector<Hypothesis> generate_hypotheses(const std::vector<Part>& parts, int num_frames,
-                                            const HypothesesOptions& options);
+                                            const HypothesesOptions& options, int threads = 1);
 
 }  // namespace armature

@@ -24,11 +24,12 @@ using Signals = Eigen::MatrixXd;
 // O_e(t) of the directed segment from point a to point b.
 Eigen::VectorXd edge_orientation(const Trajectories& tracks, int a, int b);
 
-// O_e(t) for every edge of the triangulation (F × E).
-Signals edge_orientations(const Trajectories& tracks, const Triangulation& tri);
+// O_e(t) for every edge of the triangulation (F × E), edges shared among `threads` threads.
+Signals edge_orientations(const Trajectories& tracks, const Triangulation& tri, int threads = 1);
 
 // O_r(t) for every triangle (F × T), from the edge signals.
-Signals triangle_orientations(const Triangulation& tri, const Signals& edge_signals);
+Signals triangle_orientations(const Triangulation& tri, const Signals& edge_signals,
+                              int threads = 1);
 
 // Δ(r1, r2) = max_t |s1(t) − s2(t)|, radians.
 double dissimilarity(const Eigen::Ref<const Eigen::VectorXd>& s1,

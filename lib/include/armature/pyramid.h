@@ -108,7 +108,9 @@ class MergeRule {
 
 std::unique_ptr<MergeRule> make_merge_rule(const PyramidOptions& options);
 
-Pyramid build_pyramid(const PyramidInput& input, const PyramidOptions& options);
-Pyramid build_pyramid(const PyramidInput& input, const MergeRule& rule);
+// Edge weights and carried signals are computed by `threads` threads; the pyramid does not
+// depend on it. A MergeRule must be safe to call from several threads at once.
+Pyramid build_pyramid(const PyramidInput& input, const PyramidOptions& options, int threads = 1);
+Pyramid build_pyramid(const PyramidInput& input, const MergeRule& rule, int threads = 1);
 
 }  // namespace armature

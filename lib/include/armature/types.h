@@ -26,14 +26,17 @@ struct Trajectories {
   int num_frames = 0;
   // External id of each point (as in the input file); the library works with indices 0..N-1.
   std::vector<int> point_ids;
-  // Position of point i at frame t is p_image[t * num_points() + i].
+  // Position of point i at frame t is p_image[i * num_frames + t]: each trajectory is
+  // contiguous, which is how the stages read it (per edge, per part, over time).
   std::vector<Eigen::Vector2d> p_image;
 
   int num_points() const { return static_cast<int>(point_ids.size()); }
   const Eigen::Vector2d& at(int t, int i) const {
-    return p_image[static_cast<size_t>(t) * point_ids.size() + i];
+    return p_image[static_cast<size_t>(i) * num_frames + t];
   }
-  Eigen::Vector2d& at(int t, int i) { return p_image[static_cast<size_t>(t) * point_ids.size() + i]; }
+  Eigen::Vector2d& at(int t, int i) { return p_image[static_cast<size_t>(i) * num_frames + t]; }
+  // The trajectory of point i: num_frames positions.
+  const Eigen::Vector2d* track(int i) const { return p_image.data() + static_cast<size_t>(i) * num_frames; }
 
   // Builds trajectories from positions indexed [t][i]; point ids are 0..N-1.
   static Trajectories from_frames(const std::vector<std::vector<Eigen::Vector2d>>& p_frames);

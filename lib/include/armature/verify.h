@@ -39,9 +39,11 @@ struct Joint {
 double inaccuracy(const Part& a, const Part& b, const Hypothesis& h,
                   double give_up_at = std::numeric_limits<double>::infinity());
 
-// The selected joint of every connected pair, ordered by (part_a, part_b).
+// The selected joint of every connected pair, ordered by (part_a, part_b). `hypotheses` must be
+// grouped by pair (as generate_hypotheses orders them); pairs are shared among `threads`
+// threads, the result does not depend on it.
 std::vector<Joint> verify_hypotheses(const std::vector<Part>& parts,
                                      const std::vector<Hypothesis>& hypotheses,
-                                     const VerifyOptions& options);
+                                     const VerifyOptions& options, int threads = 1);
 
 }  // namespace armature
