@@ -21,6 +21,7 @@ struct ExtractArgs {
 
 void run_extract(const ExtractArgs& args) {
   ExtractOptions options = args.paper ? ExtractOptions::paper() : args.options;
+  options.num_threads = args.options.num_threads;
   if (!args.paper) options.pyramid.criterion = parse_merge_criterion(args.criterion);
   if (const std::string error = options.validate(); !error.empty()) throw Error(error);
   const Trajectories tracks = read_trajectories_csv(args.tracks);
@@ -89,6 +90,9 @@ void add_extract_command(CLI::App& app) {
           ->capture_default_str(),
   };
   for (CLI::Option* opt : method) paper->excludes(opt);
+  cmd->add_option("--threads", args->options.num_threads,
+                  "Worker threads (0: every core); the model does not depend on it")
+      ->capture_default_str();
   cmd->add_flag("--no-timings", args->no_timings,
                 "Leave the per-stage timings out of the model, so reruns are byte-identical");
   cmd->callback([args] { run_extract(*args); });

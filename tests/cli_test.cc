@@ -84,6 +84,15 @@ TEST_F(Cli, RerunWithoutTimingsIsByteIdentical) {
   EXPECT_EQ(read_text_file(path("a.json")).find("timings"), std::string::npos);
 }
 
+TEST_F(Cli, OneAndTwoThreadsWriteTheSameModel) {
+  ASSERT_EQ(run("synth --scene human --frames 150 --sigma 1 --elastic 2 --seed 3 -o " + path("h")).status, 0);
+  ASSERT_EQ(run("extract " + path("h/tracks.csv") + " --threads 1 --no-timings -o " + path("1.json")).status, 0);
+  ASSERT_EQ(run("extract " + path("h/tracks.csv") + " --threads 2 --no-timings -o " + path("2.json")).status, 0);
+  const std::string one = read_text_file(path("1.json"));
+  EXPECT_EQ(one, read_text_file(path("2.json")));
+  EXPECT_GT(nlohmann::json::parse(one)["joints"].size(), 3u);
+}
+
 TEST_F(Cli, OptionsReachTheModel) {
   ASSERT_EQ(run("extract " + chain_csv() + " --eps-r 12.5 --eps-a 0.3 --eps-v 8 --windows 10 "
                 "--alpha 2 --criterion part-signal -o " + path("model.json")).status, 0);

@@ -133,6 +133,24 @@ TEST(Extract, SameInputGivesTheSameModel) {
   EXPECT_EQ(first, second);
 }
 
+TEST(Extract, OneAndTwoThreadsGiveTheSameBytes) {
+  for (int links : {3, 8}) {
+    ChainSceneOptions o;
+    o.links = links;
+    o.length = 90;
+    o.sigma = 1.0;
+    o.seed = 5;
+    const Scene scene = testing::make_chain(o);
+    for (ExtractOptions options : {ExtractOptions{}, ExtractOptions::paper()}) {
+      options.num_threads = 1;
+      const std::string one = model_to_json(extract(scene.tracks, options), false).dump();
+      options.num_threads = 2;
+      const std::string two = model_to_json(extract(scene.tracks, options), false).dump();
+      EXPECT_EQ(one, two) << links << " links";
+    }
+  }
+}
+
 TEST(Extract, RejectsInvalidOptionsNamingTheField) {
   const Scene scene = testing::make_chain({});
   ExtractOptions bad;

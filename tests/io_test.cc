@@ -72,6 +72,34 @@ TEST(Csv, RejectsMalformedInputNamingFileLineAndField) {
   expect_parse_error("frame,point,x,y\n0,0,0,0\n0,1,1,1\n0,2,2,0\n", "t.csv: need at least 2 frames");
 }
 
+TEST(Csv, LargeFilesReportTheirFirstErrorWhateverTheThreads) {
+  // Over 1 MiB, so the text is parsed in chunks; errors at lines 30001 and 60001.
+  std::string csv = "frame,point,x,y\n";
+  for (int t = 0; t < 20000; ++t) {
+    for (int i = 0; i < 3; ++i) csv += std::to_string(t) + "," + std::to_string(i) + ",1234.5678901," + std::to_string(i * 10) + ".25\n";
+  }
+  const Trajectories good = parse_trajectories_csv(csv, "big.csv", 2);
+  EXPECT_EQ(good.num_frames, 20000);
+  EXPECT_EQ(good.p_image, parse_trajectories_csv(csv, "big.csv", 1).p_image);
+  std::string bad = csv;
+  const size_t at = [&] {
+    size_t pos = 0;
+    for (int line = 1; line < 30001; ++line) pos = bad.find('\n', pos) + 1;
+    return pos;
+  }();
+  bad.replace(at, bad.find('\n', at) - at, "9999,1,oops,2");
+  const size_t later = bad.size() - 20;
+  bad.replace(bad.rfind('\n', later) + 1, bad.find('\n', later) - bad.rfind('\n', later) - 1, "1,1,1,x");
+  for (int threads : {1, 2, 3}) {
+    try {
+      parse_trajectories_csv(bad, "big.csv", threads);
+      FAIL();
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("big.csv:30001: x must be a number"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Csv, ReadingAMissingFileNamesIt) {
   try {
     read_trajectories_csv("/nonexistent/tracks.csv");

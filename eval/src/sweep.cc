@@ -171,7 +171,9 @@ std::vector<RunResult> execute_run(const SweepConfig& c, const Run& run) {
     r.method = m.name;
     r.synth_seconds = synth_seconds;
     try {
-      const Model model = extract(data.tracks, m.options);
+      ExtractOptions options = m.options;
+      options.num_threads = 1;  // runs, not stages, share the cores
+      const Model model = extract(data.tracks, options);
       r.metrics = score(data.truth, model);
       r.timings = model.timings;
     } catch (const Error& e) {

@@ -1,12 +1,19 @@
 // Trajectories CSV and model JSON.
 #include "armature/io.h"
 
+#include <fcntl.h>
+#include <omp.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <fstream>
 #include <sstream>
 #include <system_error>
@@ -68,60 +75,125 @@ class RowParser {
 
 }  // namespace
 
-Trajectories parse_trajectories_csv(std::string_view text, const std::string& source) {
+namespace {
+
+// The rows of one chunk of lines, or the chunk's first error.
+struct Chunk {
+  std::string_view text;
   std::vector<Row> rows;
-  rows.reserve(text.size() / 24);  // rows are rarely shorter
-  size_t line = 0;
-  bool header_seen = false;
-  while (!text.empty()) {
-    const size_t eol = text.find('\n');
-    const std::string_view raw = text.substr(0, eol);
-    text.remove_prefix(eol == std::string_view::npos ? text.size() : eol + 1);
-    if (++line == UINT32_MAX) throw Error(source + ": more than 4294967294 lines");
-    const std::string_view content = trim(raw);
-    if (content.empty()) continue;
-    RowParser parser(source, line);
-    if (!header_seen) {
-      std::string header;
-      for (char c : content) {
-        if (c != ' ' && c != '\t') header += c;
-      }
-      if (header != kHeader) {
-        parser.fail("expected the header '" + std::string(kHeader) + "', got '" +
-                    std::string(content) + "'");
-      }
-      header_seen = true;
-      continue;
-    }
+  size_t lines = 0;        // lines in the chunk
+  size_t error_line = 0;   // chunk-relative, 1-based; 0: none
+  std::string error;
+};
+
+void parse_chunk(Chunk& chunk) {
+  std::string_view text = chunk.text;
+  chunk.rows.reserve(text.size() / 32);
+  const std::string no_source;
+  const char* p = text.data();
+  const char* const end = p + text.size();
+  while (p < end) {
+    // One scan of the line, cutting it at commas.
     std::string_view fields[4];
     size_t count = 0;
-    std::string_view rest = content;
-    for (;;) {
-      const size_t comma = rest.find(',');
-      if (count < 4) fields[count] = rest.substr(0, comma);
+    const char* field = p;
+    for (; p < end && *p != '\n'; ++p) {
+      if (*p != ',') continue;
+      if (count < 4) fields[count] = std::string_view(field, p - field);
       ++count;
-      if (comma == std::string_view::npos) break;
-      rest.remove_prefix(comma + 1);
+      field = p + 1;
     }
-    if (count != 4) {
-      parser.fail("expected 4 fields (frame,point,x,y), got " + std::to_string(count));
+    if (count < 4) fields[count] = std::string_view(field, p - field);
+    ++count;
+    const std::string_view raw(fields[0].data(), p - fields[0].data());
+    if (p < end) ++p;  // the newline
+    ++chunk.lines;
+    if (count == 1 && trim(raw).empty()) continue;  // a blank line
+    try {
+      const RowParser parser(no_source, 0);
+      if (count != 4) parser.fail("expected 4 fields (frame,point,x,y), got " + std::to_string(count));
+      chunk.rows.push_back({parser.parse_id(fields[0], "frame"), parser.parse_id(fields[1], "point"),
+                            parser.parse_coordinate(fields[2], "x"), parser.parse_coordinate(fields[3], "y"),
+                            static_cast<uint32_t>(chunk.lines)});
+    } catch (const Error& e) {
+      chunk.error_line = chunk.lines;
+      chunk.error = std::string(e.what()).substr(std::string(":0: ").size());
+      return;
     }
-    rows.push_back({parser.parse_id(fields[0], "frame"), parser.parse_id(fields[1], "point"),
-                    parser.parse_coordinate(fields[2], "x"), parser.parse_coordinate(fields[3], "y"),
-                    static_cast<uint32_t>(line)});
   }
-  if (!header_seen) throw Error(source + ": empty file; expected the header '" + std::string(kHeader) + "'");
-  if (rows.empty()) throw Error(source + ": no observations after the header");
+}
+
+}  // namespace
+
+Trajectories parse_trajectories_csv(std::string_view text, const std::string& source, int threads) {
+  // The header is the first non-blank line.
+  size_t header_line = 0;
+  for (bool found = false; !found;) {
+    if (text.empty()) throw Error(source + ": empty file; expected the header '" + std::string(kHeader) + "'");
+    const size_t eol = text.find('\n');
+    const std::string_view content = trim(text.substr(0, eol));
+    text.remove_prefix(eol == std::string_view::npos ? text.size() : eol + 1);
+    ++header_line;
+    if (content.empty()) continue;
+    std::string header;
+    for (char c : content) {
+      if (c != ' ' && c != '\t') header += c;
+    }
+    if (header != kHeader) {
+      throw Error(source + ":" + std::to_string(header_line) + ": expected the header '" +
+                  std::string(kHeader) + "', got '" + std::string(content) + "'");
+    }
+    found = true;
+  }
+  if (text.size() >= UINT32_MAX) throw Error(source + ": larger than 4 GiB");
+
+  // Chunks of whole lines, parsed in parallel; the first error in file order is reported.
+  const int workers = threads > 0 ? threads : omp_get_num_procs();
+  const int count = text.size() < (1u << 20) ? 1 : workers;
+  std::vector<Chunk> chunks(count);
+  for (size_t k = 0, start = 0; k < chunks.size(); ++k) {
+    size_t end = k + 1 == chunks.size() ? text.size() : text.size() * (k + 1) / chunks.size();
+    end = std::min(text.size(), text.find('\n', std::max<size_t>(end, start)) + 1);
+    if (end == 0) end = text.size();  // no newline after `end`
+    chunks[k].text = text.substr(start, end - start);
+    start = end;
+  }
+#pragma omp parallel for num_threads(count) schedule(static, 1)
+  for (int k = 0; k < count; ++k) parse_chunk(chunks[k]);
+  size_t first_line = header_line;  // lines before the chunk
+  size_t total = 0;
+  for (Chunk& c : chunks) {
+    if (c.error_line) throw Error(source + ":" + std::to_string(first_line + c.error_line) + ": " + c.error);
+    for (Row& r : c.rows) r.line += static_cast<uint32_t>(first_line);
+    first_line += c.lines;
+    total += c.rows.size();
+  }
+  if (total == 0) throw Error(source + ": no observations after the header");
+  auto for_each_row = [&chunks](auto&& f) {
+    for (const Chunk& c : chunks) {
+      for (const Row& r : c.rows) f(r);
+    }
+  };
 
   Trajectories tracks;
   int max_frame = 0;
-  for (const Row& r : rows) {
+  int max_id = 0;
+  for_each_row([&](const Row& r) {
     max_frame = std::max(max_frame, r.frame);
-    tracks.point_ids.push_back(r.point);
+    max_id = std::max(max_id, r.point);
+  });
+  if (max_id <= 4 * static_cast<double>(total)) {  // ids are dense enough for a table
+    std::vector<char> seen(static_cast<size_t>(max_id) + 1, 0);
+    for_each_row([&](const Row& r) { seen[r.point] = 1; });
+    for (int id = 0; id <= max_id; ++id) {
+      if (seen[id]) tracks.point_ids.push_back(id);
+    }
+  } else {
+    for_each_row([&](const Row& r) { tracks.point_ids.push_back(r.point); });
+    std::sort(tracks.point_ids.begin(), tracks.point_ids.end());
+    tracks.point_ids.erase(std::unique(tracks.point_ids.begin(), tracks.point_ids.end()),
+                           tracks.point_ids.end());
   }
-  std::sort(tracks.point_ids.begin(), tracks.point_ids.end());
-  tracks.point_ids.erase(std::unique(tracks.point_ids.begin(), tracks.point_ids.end()),
-                         tracks.point_ids.end());
   tracks.num_frames = max_frame + 1;
   const size_t n = tracks.point_ids.size();
   const bool dense = tracks.point_ids.back() + 1 == static_cast<int>(n);
@@ -131,9 +203,9 @@ Trajectories parse_trajectories_csv(std::string_view text, const std::string& so
                                                      tracks.point_ids.end(), id) -
                                     tracks.point_ids.begin());
   };
-  tracks.p_image.assign(n * tracks.num_frames, Eigen::Vector2d::Zero());
+  tracks.p_image.resize(n * tracks.num_frames);  // every slot is written below, or it is an error
   std::vector<uint32_t> line_of(n * tracks.num_frames, 0);
-  for (const Row& r : rows) {
+  for_each_row([&](const Row& r) {
     const size_t slot = static_cast<size_t>(r.frame) * n + index_of(r.point);
     if (line_of[slot] != 0) {
       throw Error(source + ":" + std::to_string(r.line) + ": point " + std::to_string(r.point) +
@@ -142,7 +214,8 @@ Trajectories parse_trajectories_csv(std::string_view text, const std::string& so
     }
     line_of[slot] = r.line;
     tracks.at(r.frame, index_of(r.point)) = {r.x, r.y};
-  }
+  });
+  chunks.clear();
   for (size_t slot = 0; slot < line_of.size(); ++slot) {
     if (line_of[slot] == 0) {
       throw Error(source + ": point " + std::to_string(tracks.point_ids[slot % n]) +
@@ -155,19 +228,51 @@ Trajectories parse_trajectories_csv(std::string_view text, const std::string& so
   return tracks;
 }
 
-std::string read_text_file(const std::string& path) {
+namespace {
+
+// The whole file in a buffer that is not zeroed first.
+std::pair<std::unique_ptr<char[]>, size_t> read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw Error(path + ": cannot open for reading");
   const std::streamsize size = in.tellg();
   if (size < 0) throw Error(path + ": cannot tell its size");
-  std::string text(static_cast<size_t>(size), '\0');
+  std::unique_ptr<char[]> buffer(new char[static_cast<size_t>(size) + 1]);
   in.seekg(0);
-  if (!in.read(text.data(), size)) throw Error(path + ": read error");
-  return text;
+  if (!in.read(buffer.get(), size)) throw Error(path + ": read error");
+  return {std::move(buffer), static_cast<size_t>(size)};
 }
 
-Trajectories read_trajectories_csv(const std::string& path) {
-  return parse_trajectories_csv(read_text_file(path), path);
+}  // namespace
+
+std::string read_text_file(const std::string& path) {
+  const auto [buffer, size] = read_file(path);
+  return std::string(buffer.get(), size);
+}
+
+Trajectories read_trajectories_csv(const std::string& path, int threads) {
+  // Mapped rather than read: the text is scanned once, and copying it would cost as much.
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) throw Error(path + ": cannot open for reading");
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    const auto [buffer, size] = read_file(path);  // not a regular file: read it as a stream
+    return parse_trajectories_csv(std::string_view(buffer.get(), size), path, threads);
+  }
+  const size_t size = static_cast<size_t>(st.st_size);
+  if (size == 0) {
+    ::close(fd);
+    return parse_trajectories_csv(std::string_view(), path, threads);
+  }
+  void* data = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+  ::close(fd);
+  if (data == MAP_FAILED) throw Error(path + ": cannot map for reading");
+  struct Unmap {
+    void* data;
+    size_t size;
+    ~Unmap() { ::munmap(data, size); }
+  } unmap{data, size};
+  return parse_trajectories_csv(std::string_view(static_cast<const char*>(data), size), path, threads);
 }
 
 std::string trajectories_to_csv(const Trajectories& tracks) {

@@ -21,9 +21,11 @@
 
 namespace armature {
 
-// `source` names the text in messages (usually the file's path).
-Trajectories parse_trajectories_csv(std::string_view text, const std::string& source);
-Trajectories read_trajectories_csv(const std::string& path);
+// `source` names the text in messages (usually the file's path). Large texts are parsed by
+// `threads` threads (0: every core); the result, and the error reported (the first in the
+// file), do not depend on it.
+Trajectories parse_trajectories_csv(std::string_view text, const std::string& source, int threads = 0);
+Trajectories read_trajectories_csv(const std::string& path, int threads = 0);
 
 std::string trajectories_to_csv(const Trajectories& tracks);
 void write_trajectories_csv(const Trajectories& tracks, const std::string& path);
