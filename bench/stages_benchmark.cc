@@ -12,6 +12,7 @@
 #include "bench_data.h"
 
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 
 #include <map>
 #include <memory>
@@ -76,8 +77,25 @@ void BM_Extract(benchmark::State& state) {
   const Trajectories& tr = tracks(state.range(0), state.range(1));
   ExtractOptions options;
   options.num_threads = state.range(2);
-  for (auto _ : state) benchmark::DoNotOptimize(extract(tr, options));
+  StageTimings sum;
+  for (auto _ : state) {
+    const Model model = extract(tr, options);
+    const StageTimings& s = model.timings;
+    for (auto [to, from] : {std::pair{&sum.triangulate, s.triangulate}, {&sum.filter, s.filter},
+                            {&sum.orientation, s.orientation}, {&sum.pyramid, s.pyramid},
+                            {&sum.parts, s.parts}, {&sum.joints, s.joints}}) {
+      *to += from;
+    }
+  }
   state.SetItemsProcessed(state.iterations() * tr.p_image.size());
+  // Where the time goes: milliseconds per extraction in each stage.
+  const double n = static_cast<double>(state.iterations());
+  state.counters["ms_triangulate"] = 1e3 * sum.triangulate / n;
+  state.counters["ms_filter"] = 1e3 * sum.filter / n;
+  state.counters["ms_orientation"] = 1e3 * sum.orientation / n;
+  state.counters["ms_pyramid"] = 1e3 * sum.pyramid / n;
+  state.counters["ms_parts"] = 1e3 * sum.parts / n;
+  state.counters["ms_joints"] = 1e3 * sum.joints / n;
 }
 BENCHMARK(BM_Extract)->Apply(points_frames_args);
 
@@ -107,7 +125,7 @@ void BM_Hypotheses(benchmark::State& state) {
   const HypothesesOptions h;
   const VerifyOptions v;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(verify_hypotheses(parts, generate_hypotheses(parts, frames, h, threads), v, threads));
+    benchmark::DoNotOptimize(find_joints(parts, frames, h, v, threads));
   }
   state.SetItemsProcessed(state.iterations() * count * (count - 1) / 2 * frames);
 }
@@ -120,4 +138,15 @@ BENCHMARK(BM_Hypotheses)
 }  // namespace
 }  // namespace armature::bench
 
-BENCHMARK_MAIN();
+// Freed memory stays with the process (no trimming, no per-block mmap), so that iterations after
+// the first reuse pages already faulted in: on these VMs a first touch costs about 15 µs per
+// 4 KiB page, which would otherwise dominate every stage (see results/BENCH.md).
+int main(int argc, char** argv) {
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, -1);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -81,6 +81,36 @@ TEST(Verify, NoJointWhenNoHypothesisBeatsEpsV) {
   EXPECT_EQ(verify_hypotheses({h.a, h.b}, {hypothesis(h, {0, 1})}, options).size(), 1u);
 }
 
+// The fused stage finds exactly the joints of generate_hypotheses + verify_hypotheses.
+TEST(Verify, FindJointsEqualsGenerateThenVerify) {
+  const Hinged h = make_hinged(80);
+  Part c = h.b;  // a third part, joined to nothing
+  for (int t = 0; t < 80; ++t) c.orientation[t] = -2 * h.b.orientation[t];
+  Part d = h.a;  // and a fourth, A with its centroid 4 px off in y (a joint about 4 px off)
+  for (auto& p : d.centroid) p.y() += 4;
+  const std::vector<Part> parts = {h.a, h.b, c, d};
+  for (double eps_v : {20.0, 3.0}) {
+    VerifyOptions v;
+    v.max_inaccuracy = eps_v;
+    const HypothesesOptions hyp;
+    for (int threads : {1, 2}) {
+      const auto fused = find_joints(parts, 80, hyp, v, threads);
+      const auto plain = verify_hypotheses(parts, generate_hypotheses(parts, 80, hyp), v);
+      ASSERT_EQ(fused.size(), plain.size());
+      ASSERT_FALSE(fused.empty());
+      for (size_t k = 0; k < fused.size(); ++k) {
+        EXPECT_EQ(fused[k].part_a, plain[k].part_a);
+        EXPECT_EQ(fused[k].part_b, plain[k].part_b);
+        EXPECT_EQ(fused[k].inaccuracy, plain[k].inaccuracy);
+        EXPECT_EQ(fused[k].t1, plain[k].t1);
+        EXPECT_EQ(fused[k].t2, plain[k].t2);
+        EXPECT_EQ(fused[k].c_part_a, plain[k].c_part_a);
+        EXPECT_EQ(fused[k].track, plain[k].track);
+      }
+    }
+  }
+}
+
 TEST(Verify, ValidateNamesTheField) {
   VerifyOptions o;
   EXPECT_TRUE(o.validate().empty());

@@ -215,7 +215,7 @@ std::string csv_header() {
   std::string h = "run,method,scene,frames,seed,sigma,elastic,outliers,sliding,eps_r,eps_a,eps_v,windows,"
                   "criterion,alpha,min_triangles,error";
   for (const MetricField& f : flatten(Metrics{})) h += "," + f.name;
-  h += ",seconds.synth,seconds.extract,seconds.pyramid,seconds.hypotheses,seconds.verify";
+  h += ",seconds.synth,seconds.extract,seconds.orientation,seconds.pyramid,seconds.joints";
   return h;
 }
 
@@ -244,8 +244,8 @@ std::string csv_row(const SweepConfig& c, const RunResult& r) {
     s << ",";
     if (r.error.empty() && !std::isnan(f.value)) s << number(f.value);
   }
-  s << "," << number(r.synth_seconds) << "," << number(r.timings.total) << "," << number(r.timings.pyramid)
-    << "," << number(r.timings.hypotheses) << "," << number(r.timings.verify);
+  s << "," << number(r.synth_seconds) << "," << number(r.timings.total) << "," << number(r.timings.orientation)
+    << "," << number(r.timings.pyramid) << "," << number(r.timings.joints);
   return s.str();
 }
 

@@ -76,11 +76,9 @@ Model extract(const Trajectories& tracks, const ExtractOptions& options) {
   model.timings.pyramid = clock.lap();
   const PartsResult parts = extract_parts(tracks, tri, filter, pyramid, options.parts);
   model.timings.parts = clock.lap();
-  const std::vector<Hypothesis> hypotheses =
-      generate_hypotheses(parts.parts, tracks.num_frames, options.hypotheses, threads);
-  model.timings.hypotheses = clock.lap();
-  const std::vector<Joint> joints = verify_hypotheses(parts.parts, hypotheses, options.verify, threads);
-  model.timings.verify = clock.lap();
+  const std::vector<Joint> joints =
+      find_joints(parts.parts, tracks.num_frames, options.hypotheses, options.verify, threads);
+  model.timings.joints = clock.lap();
   const KinematicTree tree = kinematic_tree(parts.parts, joints);
   model.timings.tree = clock.lap();
 
@@ -104,7 +102,7 @@ Model extract(const Trajectories& tracks, const ExtractOptions& options) {
   for (int i : parts.unassigned) model.unassigned.push_back(id[i]);
   model.timings.total = model.timings.triangulate + model.timings.filter +
                         model.timings.orientation + model.timings.pyramid + model.timings.parts +
-                        model.timings.hypotheses + model.timings.verify + model.timings.tree;
+                        model.timings.joints + model.timings.tree;
   return model;
 }
 

@@ -368,8 +368,8 @@ nlohmann::ordered_json model_to_json(const Model& model, bool with_timings) {
     const StageTimings& s = model.timings;
     j["timings"] = {{"triangulate", s.triangulate}, {"filter", s.filter},
                     {"orientation", s.orientation}, {"pyramid", s.pyramid},
-                    {"parts", s.parts},             {"hypotheses", s.hypotheses},
-                    {"verify", s.verify},           {"tree", s.tree},
+                    {"parts", s.parts},             {"joints", s.joints},
+                    {"tree", s.tree},
                     {"total", s.total}};
   }
   return j;

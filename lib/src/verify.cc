@@ -1,6 +1,8 @@
 // Stage 7 — inaccuracy μ of each hypothesis, selection of the best valid one per pair.
 #include "armature/verify.h"
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <optional>
 
@@ -21,6 +23,104 @@ double inaccuracy(const Part& a, const Part& b, const Hypothesis& h, double give
     mu = std::max(mu, (a.to_world(t, h.c_part_a) - b.to_world(t, h.c_part_b)).norm());
   }
   return mu;
+}
+
+namespace {
+
+// The joint of pair (a, b) from its chosen hypothesis.
+Joint make_joint(const Part& a, const Part& b, const Hypothesis& h, double mu) {
+  Joint j;
+  j.part_a = h.part_a;
+  j.part_b = h.part_b;
+  j.inaccuracy = mu;
+  j.t1 = h.t1;
+  j.t2 = h.t2;
+  j.c_part_a = h.c_part_a;
+  j.c_part_b = h.c_part_b;
+  j.track.resize(a.centroid.size());
+  for (size_t t = 0; t < j.track.size(); ++t) {
+    j.track[t] = (a.to_world(t, h.c_part_a) + b.to_world(t, h.c_part_b)) / 2;
+  }
+  return j;
+}
+
+// cos and sin of a part's orientation at every frame: what Part::to_world computes each time.
+struct PartRotations {
+  std::vector<double> cos, sin;
+  PartRotations() = default;
+  explicit PartRotations(const Part& p) : cos(p.orientation.size()), sin(p.orientation.size()) {
+    for (Eigen::Index t = 0; t < p.orientation.size(); ++t) {
+      const Eigen::Matrix2d r = Eigen::Rotation2Dd(p.orientation[t]).toRotationMatrix();
+      cos[t] = r(0, 0);
+      sin[t] = r(1, 0);
+    }
+  }
+};
+
+// Distance at frame t between the joint as seen from A and from B.
+double gap(const Part& a, const PartRotations& ra, const Eigen::Vector2d& ca, const Part& b,
+           const PartRotations& rb, const Eigen::Vector2d& cb, int t) {
+  Eigen::Matrix2d r;
+  r << ra.cos[t], -ra.sin[t], ra.sin[t], ra.cos[t];
+  const Eigen::Vector2d pa = a.centroid[t] + r * ca;
+  r << rb.cos[t], -rb.sin[t], rb.sin[t], rb.cos[t];
+  const Eigen::Vector2d pb = b.centroid[t] + r * cb;
+  return (pa - pb).norm();
+}
+
+}  // namespace
+
+std::vector<Joint> find_joints(const std::vector<Part>& parts, int num_frames,
+                               const HypothesesOptions& hypotheses, const VerifyOptions& verify,
+                               int threads) {
+  const int num_parts = static_cast<int>(parts.size());
+  std::vector<PartRotations> rotations(parts.size());
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (int p = 0; p < num_parts; ++p) rotations[p] = PartRotations(parts[p]);
+  const std::vector<int> instants = window_boundaries(num_frames, hypotheses.num_windows);
+  std::vector<std::pair<int, int>> pairs;
+  for (int ia = 0; ia < num_parts; ++ia) {
+    for (int ib = ia + 1; ib < num_parts; ++ib) pairs.push_back({ia, ib});
+  }
+  std::vector<std::optional<Joint>> chosen(pairs.size());
+  const int num_pairs = static_cast<int>(pairs.size());
+#pragma omp parallel for num_threads(threads) schedule(dynamic)
+  for (int k = 0; k < num_pairs; ++k) {
+    const auto [ia, ib] = pairs[k];
+    const Part& a = parts[ia];
+    const Part& b = parts[ib];
+    std::optional<Hypothesis> best;
+    double bound = verify.max_inaccuracy;  // beat ε_v and, strictly, the best so far
+    for (size_t j1 = 0; j1 < instants.size(); ++j1) {
+      for (size_t j2 = j1 + 1; j2 < instants.size(); ++j2) {
+        const int t1 = instants[j1], t2 = instants[j2];
+        const auto c = solve_joint(a, b, t1, t2, hypotheses.min_rotation);
+        if (!c) continue;
+        const Eigen::Vector2d ca = a.to_part(t1, *c), cb = b.to_part(t1, *c);
+        bool rejected = false;
+        for (int t : instants) {
+          if (gap(a, rotations[ia], ca, b, rotations[ib], cb, t) >= bound) {
+            rejected = true;
+            break;
+          }
+        }
+        if (rejected) continue;
+        double mu = 0;
+        for (int t = 0; t < num_frames && mu < bound; ++t) {
+          mu = std::max(mu, gap(a, rotations[ia], ca, b, rotations[ib], cb, t));
+        }
+        if (mu >= bound) continue;
+        best = Hypothesis{ia, ib, t1, t2, *c, ca, cb};
+        bound = mu;
+      }
+    }
+    if (best) chosen[k] = make_joint(a, b, *best, bound);
+  }
+  std::vector<Joint> joints;
+  for (auto& j : chosen) {
+    if (j) joints.push_back(std::move(*j));
+  }
+  return joints;
 }
 
 std::vector<Joint> verify_hypotheses(const std::vector<Part>& parts,
@@ -50,22 +150,7 @@ std::vector<Joint> verify_hypotheses(const std::vector<Part>& parts,
       best = &h;
       bound = mu;
     }
-    if (!best) continue;
-    const Part& a = parts[best->part_a];
-    const Part& b = parts[best->part_b];
-    Joint j;
-    j.part_a = best->part_a;
-    j.part_b = best->part_b;
-    j.inaccuracy = bound;
-    j.t1 = best->t1;
-    j.t2 = best->t2;
-    j.c_part_a = best->c_part_a;
-    j.c_part_b = best->c_part_b;
-    j.track.resize(a.centroid.size());
-    for (size_t t = 0; t < j.track.size(); ++t) {
-      j.track[t] = (a.to_world(t, best->c_part_a) + b.to_world(t, best->c_part_b)) / 2;
-    }
-    chosen[r] = std::move(j);
+    if (best) chosen[r] = make_joint(parts[best->part_a], parts[best->part_b], *best, bound);
   }
   std::vector<Joint> joints;
   for (auto& j : chosen) {

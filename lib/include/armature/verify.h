@@ -46,4 +46,12 @@ std::vector<Joint> verify_hypotheses(const std::vector<Part>& parts,
                                      const std::vector<Hypothesis>& hypotheses,
                                      const VerifyOptions& options, int threads = 1);
 
+// Stages 6 and 7 fused: the same joints as verify_hypotheses(generate_hypotheses(...)), made pair
+// by pair on `threads` threads without holding every hypothesis at once, with each part's
+// rotations computed once, and each hypothesis first checked at the window boundaries (a
+// violation there rejects it without a pass over every frame).
+std::vector<Joint> find_joints(const std::vector<Part>& parts, int num_frames,
+                               const HypothesesOptions& hypotheses, const VerifyOptions& verify,
+                               int threads = 1);
+
 }  // namespace armature
