@@ -4,6 +4,7 @@
 #
 #   ./run.sh demo   synthesise a human, extract its articulated model, draw it, say where it is
 #   ./run.sh test   run the whole test suite (ctest); non-zero exit on any failure
+#   ./run.sh bench  run the benchmarks; write results/bench.json and results/BENCH.md
 #   ./run.sh build  only set up and build
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -56,6 +57,19 @@ demo() {
   echo "outputs: $out/tracks.csv $out/truth.json $out/model.json $out/overlay.png"
 }
 
+bench() {
+  build
+  local out="$BUILD_DIR/bench-results"
+  mkdir -p "$out"
+  echo "== stages_benchmark (a few minutes)"
+  "$BUILD_DIR/bench/stages_benchmark" --benchmark_min_time=0.3 \
+    --benchmark_out="$out/stages.json" --benchmark_out_format=json
+  echo "== io_benchmark"
+  "$BUILD_DIR/bench/io_benchmark" --benchmark_min_time=1 \
+    --benchmark_out="$out/io.json" --benchmark_out_format=json
+  /usr/bin/python3 bench/bench_report.py results/bench.json results/BENCH.md "$out/stages.json" "$out/io.json"
+}
+
 run_tests() {
   build
   (cd "$BUILD_DIR" && ctest --output-on-failure -j "$JOBS")
@@ -64,6 +78,7 @@ run_tests() {
 case "${1:-}" in
   demo) demo ;;
   test) run_tests ;;
+  bench) bench ;;
   build) build ;;
-  *) echo "usage: ./run.sh demo|test|build" >&2; exit 2 ;;
+  *) echo "usage: ./run.sh demo|test|bench|build" >&2; exit 2 ;;
 esac

@@ -9,8 +9,10 @@
 
 namespace armature::bench {
 
-// `points` feature points spread evenly over a chain of `links` hinged 200 × 60 px links,
-// moving for `frames` frames with 0.5 px Gaussian noise.
+// `points` feature points spread evenly over a chain of `links` hinged links of aspect 200 : 60,
+// sized so that there is one point per 100 px² (neighbours about 10 px apart, as a tracker
+// spaces its corners) whatever the number of points, moving for `frames` frames with 0.5 px
+// Gaussian noise.
 Trajectories chain_tracks(int points, int frames, int links = 6, uint64_t seed = 1);
 
 // `parts` rigid parts hinged in a chain (each joined to the previous), given directly as part

@@ -74,7 +74,7 @@ Model extract(const Trajectories& tracks, const ExtractOptions& options) {
   const Pyramid pyramid = build_pyramid(*base, options.pyramid, threads);
   base.reset();
   model.timings.pyramid = clock.lap();
-  const PartsResult parts = extract_parts(tracks, tri, filter, pyramid, options.parts);
+  const PartsResult parts = extract_parts(tracks, tri, filter, pyramid, options.parts, threads);
   model.timings.parts = clock.lap();
   const std::vector<Joint> joints =
       find_joints(parts.parts, tracks.num_frames, options.hypotheses, options.verify, threads);

@@ -23,7 +23,7 @@ std::string PartsOptions::validate() const {
 
 PartsResult extract_parts(const Trajectories& tracks, const Triangulation& tri,
                           const FilterResult& filter, const Pyramid& pyramid,
-                          const PartsOptions& options) {
+                          const PartsOptions& options, int threads) {
   const int n = tracks.num_points();
   std::vector<const PyramidVertex*> top;
   for (const PyramidVertex& v : pyramid.top().vertices) {
@@ -51,11 +51,18 @@ PartsResult extract_parts(const Trajectories& tracks, const Triangulation& tri,
     std::sort(part.frame_points.begin(), part.frame_points.end());
     part.frame_points.erase(std::unique(part.frame_points.begin(), part.frame_points.end()),
                             part.frame_points.end());
+  }
+  // Centroids, one trajectory after another (the storage order), summed in point order.
+  const int num_parts = static_cast<int>(out.parts.size());
+#pragma omp parallel for num_threads(threads) schedule(dynamic)
+  for (int id = 0; id < num_parts; ++id) {
+    Part& part = out.parts[id];
     part.centroid.assign(tracks.num_frames, Eigen::Vector2d::Zero());
-    for (int t = 0; t < tracks.num_frames; ++t) {
-      for (int i : part.frame_points) part.centroid[t] += tracks.at(t, i);
-      part.centroid[t] /= static_cast<double>(part.frame_points.size());
+    for (int i : part.frame_points) {
+      const Eigen::Vector2d* p = tracks.track(i);
+      for (int t = 0; t < tracks.num_frames; ++t) part.centroid[t] += p[t];
     }
+    for (auto& c : part.centroid) c /= static_cast<double>(part.frame_points.size());
   }
 
   out.part_of_point.assign(n, -1);

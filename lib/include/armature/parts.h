@@ -58,6 +58,6 @@ struct PartsResult {
 
 PartsResult extract_parts(const Trajectories& tracks, const Triangulation& tri,
                           const FilterResult& filter, const Pyramid& pyramid,
-                          const PartsOptions& options);
+                          const PartsOptions& options, int threads = 1);
 
 }  // namespace armature
