@@ -45,11 +45,12 @@ Fan make_fan(const std::vector<std::vector<int>>& part_triangles) {
   fan.filter.object.assign(3, 0);
   fan.filter.num_objects = 1;
   PyramidLevel top;
+  top.signals.resize(4, static_cast<Eigen::Index>(part_triangles.size()));
   for (const auto& members : part_triangles) {
     PyramidVertex v;
     for (int m : members) v.receptive_field.push_back(ids[m]);
     std::sort(v.receptive_field.begin(), v.receptive_field.end());
-    v.signal = Eigen::VectorXd::LinSpaced(4, 0, 0.3);
+    top.signals.col(top.vertices.size()) = Eigen::VectorXd::LinSpaced(4, 0, 0.3);
     top.vertices.push_back(v);
   }
   fan.pyramid.levels.push_back(top);

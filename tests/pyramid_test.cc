@@ -31,7 +31,9 @@ void expect_consistent(const Pyramid& pyramid, const PyramidInput& in, const Mer
     const PyramidLevel& level = pyramid.levels[k];
     // Every base triangle lies in exactly one receptive field.
     std::vector<int> seen;
-    for (const auto& v : level.vertices) {
+    ASSERT_EQ(level.signals.cols(), static_cast<Eigen::Index>(level.vertices.size()));
+    for (size_t index = 0; index < level.vertices.size(); ++index) {
+      const PyramidVertex& v = level.vertices[index];
       EXPECT_TRUE(std::is_sorted(v.receptive_field.begin(), v.receptive_field.end()));
       seen.insert(seen.end(), v.receptive_field.begin(), v.receptive_field.end());
       // The carried signal is the mean of the base signals of the receptive field.
@@ -41,7 +43,7 @@ void expect_consistent(const Pyramid& pyramid, const PyramidInput& in, const Mer
         mean += in.signals.col(base - in.triangle_ids.begin());
       }
       mean /= v.size();
-      EXPECT_LT((v.signal - mean).cwiseAbs().maxCoeff(), 1e-12) << "level " << k;
+      EXPECT_LT((level.signal(index) - mean).cwiseAbs().maxCoeff(), 1e-12) << "level " << k;
     }
     std::sort(seen.begin(), seen.end());
     EXPECT_EQ(seen, std::vector<int>(in.triangle_ids.begin(), in.triangle_ids.end())) << "level " << k;
@@ -60,7 +62,7 @@ void expect_consistent(const Pyramid& pyramid, const PyramidInput& in, const Mer
         }
         if (lightest < 0) continue;
         const auto& edge = level.edges[lightest];
-        EXPECT_FALSE(rule.contract(level.vertices[edge.u], level.vertices[edge.v], edge.weight));
+        EXPECT_FALSE(rule.contract(level, edge.u, edge.v, edge.weight));
       }
       continue;
     }
@@ -167,8 +169,8 @@ TEST(Pyramid, BaseLevelIsTheDualGraphOfRelevantTriangles) {
 
 TEST(Pyramid, MergeRuleIsPluggable) {
   struct NeverContract : MergeRule {
-    double weight(const PyramidVertex&, const PyramidVertex&, double w) const override { return w; }
-    bool contract(const PyramidVertex&, const PyramidVertex&, double) const override { return false; }
+    double weight(const PyramidLevel&, int, int, double w) const override { return w; }
+    bool contract(const PyramidLevel&, int, int, double) const override { return false; }
   };
   const PyramidInput in = strip(10, [](int) { return 0.0; });
   const Pyramid pyramid = build_pyramid(in, NeverContract{});

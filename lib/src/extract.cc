@@ -71,7 +71,7 @@ Model extract(const Trajectories& tracks, const ExtractOptions& options) {
   auto base = std::make_unique<PyramidInput>(
       dual_graph(tri, filter, triangle_orientations(tri, edge_orientations(tracks, tri, threads), threads)));
   model.timings.orientation = clock.lap();
-  const Pyramid pyramid = build_pyramid(*base, options.pyramid, threads);
+  const Pyramid pyramid = build_pyramid(std::move(*base), options.pyramid, threads);
   base.reset();
   model.timings.pyramid = clock.lap();
   const PartsResult parts = extract_parts(tracks, tri, filter, pyramid, options.parts, threads);

@@ -25,9 +25,9 @@ PartsResult extract_parts(const Trajectories& tracks, const Triangulation& tri,
                           const FilterResult& filter, const Pyramid& pyramid,
                           const PartsOptions& options, int threads) {
   const int n = tracks.num_points();
-  std::vector<const PyramidVertex*> top;
-  for (const PyramidVertex& v : pyramid.top().vertices) {
-    if (v.size() >= options.min_triangles) top.push_back(&v);
+  std::vector<int> top;  // the top-level vertices that are parts
+  for (int v = 0; v < static_cast<int>(pyramid.top().vertices.size()); ++v) {
+    if (pyramid.top().vertices[v].size() >= options.min_triangles) top.push_back(v);
   }
   PartsResult out;
   out.parts.resize(top.size());
@@ -36,8 +36,8 @@ PartsResult extract_parts(const Trajectories& tracks, const Triangulation& tri,
   std::vector<std::vector<std::pair<int, int>>> incident(n);
   for (size_t id = 0; id < top.size(); ++id) {
     Part& part = out.parts[id];
-    part.triangles = top[id]->receptive_field;
-    part.orientation = top[id]->signal;
+    part.triangles = pyramid.top().vertices[top[id]].receptive_field;
+    part.orientation = pyramid.top().signal(top[id]);
     part.object = filter.object[part.triangles.front()];
     for (int r : part.triangles) {
       assert(filter.object[r] == part.object);

@@ -20,11 +20,11 @@ bool contrast_test(const PyramidVertex& a, const PyramidVertex& b, double w, dou
 class MstContrastRule : public MergeRule {
  public:
   explicit MstContrastRule(double alpha) : alpha_(alpha) {}
-  double weight(const PyramidVertex&, const PyramidVertex&, double least_parallel) const override {
+  double weight(const PyramidLevel&, int, int, double least_parallel) const override {
     return least_parallel;
   }
-  bool contract(const PyramidVertex& a, const PyramidVertex& b, double w) const override {
-    return contrast_test(a, b, w, alpha_);
+  bool contract(const PyramidLevel& level, int a, int b, double w) const override {
+    return contrast_test(level.vertices[a], level.vertices[b], w, alpha_);
   }
 
  private:
@@ -34,11 +34,11 @@ class MstContrastRule : public MergeRule {
 class PartSignalRule : public MergeRule {
  public:
   explicit PartSignalRule(double alpha) : alpha_(alpha) {}
-  double weight(const PyramidVertex& a, const PyramidVertex& b, double) const override {
-    return dissimilarity(a.signal, b.signal);
+  double weight(const PyramidLevel& level, int a, int b, double) const override {
+    return dissimilarity(level.signal(a), level.signal(b));
   }
-  bool contract(const PyramidVertex& a, const PyramidVertex& b, double w) const override {
-    return contrast_test(a, b, w, alpha_);
+  bool contract(const PyramidLevel& level, int a, int b, double w) const override {
+    return contrast_test(level.vertices[a], level.vertices[b], w, alpha_);
   }
 
  private:
@@ -48,8 +48,7 @@ class PartSignalRule : public MergeRule {
 // Edges of the next level: one per pair of distinct parents, keeping the least parallel weight
 // before the rule turns it into the new edge's weight.
 std::vector<PyramidEdge> contract_edges(const std::vector<PyramidEdge>& edges,
-                                        const std::vector<int>& parent,
-                                        const std::vector<PyramidVertex>& next_vertices,
+                                        const std::vector<int>& parent, const PyramidLevel& next,
                                         const MergeRule& rule, int threads) {
   std::vector<PyramidEdge> out;
   out.reserve(edges.size());
@@ -67,7 +66,7 @@ std::vector<PyramidEdge> contract_edges(const std::vector<PyramidEdge>& edges,
   const int n = static_cast<int>(out.size());
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (int k = 0; k < n; ++k) {
-    out[k].weight = rule.weight(next_vertices[out[k].u], next_vertices[out[k].v], out[k].weight);
+    out[k].weight = rule.weight(next, out[k].u, out[k].v, out[k].weight);
   }
   return out;
 }
@@ -120,19 +119,21 @@ PyramidInput dual_graph(const Triangulation& tri, const FilterResult& filter,
   return in;
 }
 
-Pyramid build_pyramid(const PyramidInput& input, const PyramidOptions& options, int threads) {
-  return build_pyramid(input, *make_merge_rule(options), threads);
+Pyramid build_pyramid(PyramidInput input, const PyramidOptions& options, int threads) {
+  return build_pyramid(std::move(input), *make_merge_rule(options), threads);
 }
 
-Pyramid build_pyramid(const PyramidInput& input, const MergeRule& rule, int threads) {
+Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads) {
   const int n = static_cast<int>(input.triangle_ids.size());
   Pyramid pyramid;
   PyramidLevel base;
   base.vertices.resize(n);
-  for (int v = 0; v < n; ++v) {
-    base.vertices[v].receptive_field = {input.triangle_ids[v]};
-    base.vertices[v].signal = input.signals.col(v);
+  for (int v = 0; v < n; ++v) base.vertices[v].receptive_field = {input.triangle_ids[v]};
+  if (input.signals.cols() != n) {
+    throw Error("build_pyramid: " + std::to_string(input.signals.cols()) + " signals for " +
+                std::to_string(n) + " base vertices");
   }
+  base.signals = std::move(input.signals);
   std::vector<std::array<int, 2>> adjacency = input.adjacency;
   for (auto& uv : adjacency) {
     if (uv[0] == uv[1] || uv[0] < 0 || uv[1] < 0 || uv[0] >= n || uv[1] >= n) {
@@ -148,9 +149,8 @@ Pyramid build_pyramid(const PyramidInput& input, const MergeRule& rule, int thre
   const int num_base_edges = static_cast<int>(adjacency.size());
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (int k = 0; k < num_base_edges; ++k) {
-    const PyramidVertex& a = base.vertices[adjacency[k][0]];
-    const PyramidVertex& b = base.vertices[adjacency[k][1]];
-    base.edges[k] = {adjacency[k][0], adjacency[k][1], rule.weight(a, b, dissimilarity(a.signal, b.signal))};
+    const int u = adjacency[k][0], v = adjacency[k][1];
+    base.edges[k] = {u, v, rule.weight(base, u, v, dissimilarity(base.signal(u), base.signal(v)))};
   }
   pyramid.levels.push_back(std::move(base));
 
@@ -176,7 +176,7 @@ Pyramid build_pyramid(const PyramidInput& input, const MergeRule& rule, int thre
     for (int e : lightest) {
       if (e < 0 || contracted[e]) continue;
       const PyramidEdge& edge = level.edges[e];
-      contracted[e] = rule.contract(level.vertices[edge.u], level.vertices[edge.v], edge.weight);
+      contracted[e] = rule.contract(level, edge.u, edge.v, edge.weight);
     }
     for (int e = 0; e < num_edges; ++e) {
       if (contracted[e]) level.kernel_edges.push_back(e);
@@ -188,7 +188,8 @@ Pyramid build_pyramid(const PyramidInput& input, const MergeRule& rule, int thre
     for (int e : level.kernel_edges) kernels.unite(level.edges[e].u, level.edges[e].v);
     level.parent.assign(num_vertices, -1);
     level.survivor.assign(num_vertices, false);
-    std::vector<PyramidVertex> next;
+    PyramidLevel up;
+    std::vector<PyramidVertex>& next = up.vertices;
     for (int v = 0; v < num_vertices; ++v) {
       if (kernels.find(v) != v) continue;
       level.survivor[v] = true;
@@ -201,21 +202,22 @@ Pyramid build_pyramid(const PyramidInput& input, const MergeRule& rule, int thre
     // whatever the number of threads.
     std::vector<std::vector<int>> members(next.size());
     for (int v = 0; v < num_vertices; ++v) members[level.parent[v]].push_back(v);
-    const Eigen::Index frames = level.vertices[0].signal.size();
     const int num_next = static_cast<int>(next.size());
+    up.signals.resize(level.signals.rows(), num_next);
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 64)
     for (int k = 0; k < num_next; ++k) {
       PyramidVertex& p = next[k];
-      p.signal = Eigen::VectorXd::Zero(frames);
+      auto signal = up.signals.col(k);
+      signal.setZero();
       for (int v : members[k]) {
         const PyramidVertex& child = level.vertices[v];
         p.receptive_field.insert(p.receptive_field.end(), child.receptive_field.begin(),
                                  child.receptive_field.end());
         p.internal = std::max(p.internal, child.internal);
-        p.signal += child.size() * child.signal;
+        signal += child.size() * level.signal(v);
       }
       std::sort(p.receptive_field.begin(), p.receptive_field.end());
-      p.signal /= static_cast<double>(p.size());
+      signal /= static_cast<double>(p.size());
     }
     for (int e : level.kernel_edges) {
       PyramidVertex& p = next[level.parent[level.edges[e].u]];
@@ -223,9 +225,7 @@ Pyramid build_pyramid(const PyramidInput& input, const MergeRule& rule, int thre
     }
 
     // 4. Parallel edges become one, self-loops go.
-    PyramidLevel up;
-    up.edges = contract_edges(level.edges, level.parent, next, rule, threads);
-    up.vertices = std::move(next);
+    up.edges = contract_edges(level.edges, level.parent, up, rule, threads);
     pyramid.levels.push_back(std::move(up));  // invalidates `level`
   }
   return pyramid;

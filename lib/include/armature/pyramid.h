@@ -60,7 +60,6 @@ struct PyramidOptions {
 struct PyramidVertex {
   std::vector<int> receptive_field;  // triangle ids of the base level, ascending
   double internal = 0;               // Int(C), radians
-  Eigen::VectorXd signal;            // O_P(t), radians, one value per frame
   int size() const { return static_cast<int>(receptive_field.size()); }
 };
 
@@ -71,7 +70,11 @@ struct PyramidEdge {
 
 struct PyramidLevel {
   std::vector<PyramidVertex> vertices;
+  // F × V: column v is vertex v's part signal O_P(t), the mean of O_r over its receptive field
+  // (radians). One matrix per level keeps a level's signals together; G_0's are the input's.
+  Signals signals;
   std::vector<PyramidEdge> edges;  // sorted by (u, v)
+  Eigen::Ref<const Eigen::VectorXd> signal(int v) const { return signals.col(v); }
   // The contraction into the next level; empty on the top level.
   std::vector<int> parent;        // per vertex: the vertex of the next level it belongs to
   std::vector<bool> survivor;     // per vertex: it is its contraction kernel's surviving vertex
@@ -94,23 +97,24 @@ struct PyramidInput {
 PyramidInput dual_graph(const Triangulation& tri, const FilterResult& filter,
                         const Signals& triangle_signals);
 
-// Decides the weight of edges above the base and which picked edges are contracted.
+// Decides the weight of edges above the base and which picked edges are contracted; a and b
+// are vertex indices of `level`.
 class MergeRule {
  public:
   virtual ~MergeRule() = default;
   // Weight of the edge between new vertices a and b that replaces parallel edges whose least
   // weight is `least_parallel`. Also gives the base weight, with least_parallel = Δ(r1, r2).
-  virtual double weight(const PyramidVertex& a, const PyramidVertex& b,
-                        double least_parallel) const = 0;
+  virtual double weight(const PyramidLevel& level, int a, int b, double least_parallel) const = 0;
   // Whether the picked edge of weight w between a and b is contracted.
-  virtual bool contract(const PyramidVertex& a, const PyramidVertex& b, double w) const = 0;
+  virtual bool contract(const PyramidLevel& level, int a, int b, double w) const = 0;
 };
 
 std::unique_ptr<MergeRule> make_merge_rule(const PyramidOptions& options);
 
 // Edge weights and carried signals are computed by `threads` threads; the pyramid does not
 // depend on it. A MergeRule must be safe to call from several threads at once.
-Pyramid build_pyramid(const PyramidInput& input, const PyramidOptions& options, int threads = 1);
-Pyramid build_pyramid(const PyramidInput& input, const MergeRule& rule, int threads = 1);
+// The input's signals become G_0's (move it in to spare a copy).
+Pyramid build_pyramid(PyramidInput input, const PyramidOptions& options, int threads = 1);
+Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads = 1);
 
 }  // namespace armature
