@@ -2,8 +2,9 @@
 include(GoogleTest)
 
 # Helpers shared by the tests: scenes with analytic ground truth.
-add_library(armature_test_support STATIC support/hinged_scene.cc)
+add_library(armature_test_support STATIC support/hinged_scene.cc support/cli_run.cc)
 target_include_directories(armature_test_support PUBLIC support)
+target_compile_definitions(armature_test_support PRIVATE ARMATURE_CLI="$<TARGET_FILE:armature>")
 target_link_libraries(armature_test_support PUBLIC armature::core)
 target_compile_options(armature_test_support PRIVATE ${ARMATURE_WARNINGS})
 
@@ -11,9 +12,7 @@ function(armature_add_test name)
   add_executable(${name} ${name}.cc)
   target_link_libraries(${name} PRIVATE armature_test_support GTest::gtest GTest::gtest_main ${ARGN})
   target_compile_options(${name} PRIVATE ${ARMATURE_WARNINGS})
-  target_compile_definitions(${name} PRIVATE
-    ARMATURE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    ARMATURE_CLI="$<TARGET_FILE:armature>")
+  target_compile_definitions(${name} PRIVATE ARMATURE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 

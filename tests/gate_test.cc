@@ -2,31 +2,19 @@
 #include "armature/eval/gate.h"
 
 #include "armature/io.h"
+#include "cli_run.h"
 
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <filesystem>
-#include <sys/wait.h>
 
 namespace armature::eval {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int status;
-  std::string output;
-};
-
-CliRun run(const std::string& args) {
-  FILE* pipe = popen((std::string(ARMATURE_CLI) + " " + args + " 2>&1").c_str(), "r");
-  std::string output;
-  char buf[4096];
-  for (size_t n; (n = fread(buf, 1, sizeof buf, pipe)) > 0;) output.append(buf, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+using armature::testing::CliRun;
+CliRun run(const std::string& args) { return armature::testing::run_cli(args); }
 
 const char* kBaseline = R"({
   "config": {"name": "g", "frames": 120, "seeds": [1, 2],

@@ -39,6 +39,16 @@ TEST(Orientation, DoesNotDependOnTheEdgesDirection) {
   EXPECT_LT((ab - ba).cwiseAbs().maxCoeff(), 1e-12);
 }
 
+// The triangulation of points 0, 1, 2: one triangle, edges (0,1), (0,2), (1,2).
+Triangulation one_triangle() {
+  Triangulation tri;
+  tri.triangles = {{0, 1, 2}};
+  tri.edges = {{0, 1}, {0, 2}, {1, 2}};
+  tri.triangle_edges = {{0, 2, 1}};
+  tri.edge_triangles = {{0, -1}, {0, -1}, {0, -1}};
+  return tri;
+}
+
 TEST(Orientation, RigidTriangleSignalIsItsRotation) {
   const std::vector<Eigen::Vector2d> shape = {{0, 0}, {40, 5}, {12, 30}};
   std::vector<std::vector<Eigen::Vector2d>> p(50);
@@ -47,11 +57,7 @@ TEST(Orientation, RigidTriangleSignalIsItsRotation) {
     for (const auto& q : shape) p[t].push_back(Eigen::Vector2d(100 + t, 80) + r * q);
   }
   const Trajectories tracks = Trajectories::from_frames(p);
-  Triangulation tri;
-  tri.triangles = {{0, 1, 2}};
-  tri.edges = {{0, 1}, {0, 2}, {1, 2}};
-  tri.triangle_edges = {{0, 2, 1}};
-  tri.edge_triangles = {{0, -1}, {0, -1}, {0, -1}};
+  const Triangulation tri = one_triangle();
   const Signals edges = edge_orientations(tracks, tri);
   const Signals triangles = triangle_orientations(tri, edges);
   for (int t = 0; t < 50; ++t) {
@@ -64,11 +70,7 @@ TEST(Orientation, TriangleSignalIsTheMeanOfItsEdges) {
   std::vector<std::vector<Eigen::Vector2d>> p(20);
   for (int t = 0; t < 20; ++t) p[t] = {{0, 0}, {30 + t, 2.0 * t}, {-3.0 * t, 25}};
   const Trajectories tracks = Trajectories::from_frames(p);
-  Triangulation tri;
-  tri.triangles = {{0, 1, 2}};
-  tri.edges = {{0, 1}, {0, 2}, {1, 2}};
-  tri.triangle_edges = {{0, 2, 1}};
-  tri.edge_triangles = {{0, -1}, {0, -1}, {0, -1}};
+  const Triangulation tri = one_triangle();
   const Signals triangles = triangle_orientations(tri, edge_orientations(tracks, tri));
   const Eigen::VectorXd mean = (edge_orientation(tracks, 0, 1) + edge_orientation(tracks, 0, 2) +
                                 edge_orientation(tracks, 1, 2)) / 3;

@@ -45,27 +45,36 @@ std::optional<Eigen::Vector2d> solve_joint(const Part& a, const Part& b, int t1,
   return Eigen::Vector2d(p * rhs.x() + q * rhs.y(), -q * rhs.x() + p * rhs.y()) / (p * p + q * q);
 }
 
+std::vector<std::pair<int, int>> part_pairs(int num_parts) {
+  std::vector<std::pair<int, int>> pairs;
+  for (int a = 0; a < num_parts; ++a) {
+    for (int b = a + 1; b < num_parts; ++b) pairs.push_back({a, b});
+  }
+  return pairs;
+}
+
+std::vector<Hypothesis> pair_hypotheses(const std::vector<Part>& parts, int a, int b,
+                                        const std::vector<int>& instants, double min_rotation) {
+  std::vector<Hypothesis> out;
+  for (size_t j1 = 0; j1 < instants.size(); ++j1) {
+    for (size_t j2 = j1 + 1; j2 < instants.size(); ++j2) {
+      const int t1 = instants[j1], t2 = instants[j2];
+      const auto c = solve_joint(parts[a], parts[b], t1, t2, min_rotation);
+      if (c) out.push_back({a, b, t1, t2, *c, parts[a].to_part(t1, *c), parts[b].to_part(t1, *c)});
+    }
+  }
+  return out;
+}
+
 std::vector<Hypothesis> generate_hypotheses(const std::vector<Part>& parts, int num_frames,
                                             const HypothesesOptions& options, int threads) {
   const std::vector<int> instants = window_boundaries(num_frames, options.num_windows);
-  const int num_parts = static_cast<int>(parts.size());
-  std::vector<std::pair<int, int>> pairs;
-  for (int ia = 0; ia < num_parts; ++ia) {
-    for (int ib = ia + 1; ib < num_parts; ++ib) pairs.push_back({ia, ib});
-  }
+  const std::vector<std::pair<int, int>> pairs = part_pairs(static_cast<int>(parts.size()));
   std::vector<std::vector<Hypothesis>> per_pair(pairs.size());
   const int num_pairs = static_cast<int>(pairs.size());
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
   for (int k = 0; k < num_pairs; ++k) {
-    const auto [ia, ib] = pairs[k];
-    for (size_t j1 = 0; j1 < instants.size(); ++j1) {
-      for (size_t j2 = j1 + 1; j2 < instants.size(); ++j2) {
-        const int t1 = instants[j1], t2 = instants[j2];
-        const auto c = solve_joint(parts[ia], parts[ib], t1, t2, options.min_rotation);
-        if (!c) continue;
-        per_pair[k].push_back({ia, ib, t1, t2, *c, parts[ia].to_part(t1, *c), parts[ib].to_part(t1, *c)});
-      }
-    }
+    per_pair[k] = pair_hypotheses(parts, pairs[k].first, pairs[k].second, instants, options.min_rotation);
   }
   std::vector<Hypothesis> out;
   for (auto& h : per_pair) out.insert(out.end(), h.begin(), h.end());

@@ -78,10 +78,7 @@ std::vector<Joint> find_joints(const std::vector<Part>& parts, int num_frames,
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (int p = 0; p < num_parts; ++p) rotations[p] = PartRotations(parts[p]);
   const std::vector<int> instants = window_boundaries(num_frames, hypotheses.num_windows);
-  std::vector<std::pair<int, int>> pairs;
-  for (int ia = 0; ia < num_parts; ++ia) {
-    for (int ib = ia + 1; ib < num_parts; ++ib) pairs.push_back({ia, ib});
-  }
+  const std::vector<std::pair<int, int>> pairs = part_pairs(num_parts);
   std::vector<std::optional<Joint>> chosen(pairs.size());
   const int num_pairs = static_cast<int>(pairs.size());
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
@@ -89,30 +86,26 @@ std::vector<Joint> find_joints(const std::vector<Part>& parts, int num_frames,
     const auto [ia, ib] = pairs[k];
     const Part& a = parts[ia];
     const Part& b = parts[ib];
+    const PartRotations& ra = rotations[ia];
+    const PartRotations& rb = rotations[ib];
     std::optional<Hypothesis> best;
     double bound = verify.max_inaccuracy;  // beat ε_v and, strictly, the best so far
-    for (size_t j1 = 0; j1 < instants.size(); ++j1) {
-      for (size_t j2 = j1 + 1; j2 < instants.size(); ++j2) {
-        const int t1 = instants[j1], t2 = instants[j2];
-        const auto c = solve_joint(a, b, t1, t2, hypotheses.min_rotation);
-        if (!c) continue;
-        const Eigen::Vector2d ca = a.to_part(t1, *c), cb = b.to_part(t1, *c);
-        bool rejected = false;
-        for (int t : instants) {
-          if (gap(a, rotations[ia], ca, b, rotations[ib], cb, t) >= bound) {
-            rejected = true;
-            break;
-          }
+    for (const Hypothesis& h : pair_hypotheses(parts, ia, ib, instants, hypotheses.min_rotation)) {
+      bool rejected = false;
+      for (int t : instants) {
+        if (gap(a, ra, h.c_part_a, b, rb, h.c_part_b, t) >= bound) {
+          rejected = true;
+          break;
         }
-        if (rejected) continue;
-        double mu = 0;
-        for (int t = 0; t < num_frames && mu < bound; ++t) {
-          mu = std::max(mu, gap(a, rotations[ia], ca, b, rotations[ib], cb, t));
-        }
-        if (mu >= bound) continue;
-        best = Hypothesis{ia, ib, t1, t2, *c, ca, cb};
-        bound = mu;
       }
+      if (rejected) continue;
+      double mu = 0;
+      for (int t = 0; t < num_frames && mu < bound; ++t) {
+        mu = std::max(mu, gap(a, ra, h.c_part_a, b, rb, h.c_part_b, t));
+      }
+      if (mu >= bound) continue;
+      best = h;
+      bound = mu;
     }
     if (best) chosen[k] = make_joint(a, b, *best, bound);
   }

@@ -52,6 +52,13 @@ std::vector<int> window_boundaries(int num_frames, int num_windows);
 std::optional<Eigen::Vector2d> solve_joint(const Part& a, const Part& b, int t1, int t2,
                                            double min_rotation);
 
+// Every pair (a, b), a < b, of `num_parts` parts, in order.
+std::vector<std::pair<int, int>> part_pairs(int num_parts);
+
+// The hypotheses of parts a < b at every pair of `instants`, ordered by (t1, t2).
+std::vector<Hypothesis> pair_hypotheses(const std::vector<Part>& parts, int a, int b,
+                                        const std::vector<int>& instants, double min_rotation);
+
 // Every hypothesis for every pair of parts (part_a < part_b), ordered by (part_a, part_b, t1, t2);
 // pairs are shared among `threads` threads, the result does not depend on it.
 std::vector<Hypothesis> generate_hypotheses(const std::vector<Part>& parts, int num_frames,
