@@ -153,6 +153,25 @@ TEST_F(Cli, SynthWritesTracksAndTruthThatExtractReads) {
   EXPECT_EQ(read_text_file(path("o.png")).substr(1, 3), "PNG");
 }
 
+TEST_F(Cli, ScoreReadsTruthAndModelAndRefusesMismatchedOnes) {
+  ASSERT_EQ(run("synth --scene chain --frames 100 --sigma 0.5 --seed 2 -o " + path("a")).status, 0);
+  ASSERT_EQ(run("synth --scene chain --frames 90 --seed 2 -o " + path("b")).status, 0);
+  ASSERT_EQ(run("extract " + path("a/tracks.csv") + " -o " + path("a/model.json")).status, 0);
+  const CliRun ok = run("score " + path("a/truth.json") + " " + path("a/model.json"));
+  ASSERT_EQ(ok.status, 0) << ok.output;
+  const auto metrics = nlohmann::json::parse(ok.output);
+  EXPECT_EQ(metrics["joints"]["true"], 2);
+  EXPECT_EQ(metrics["grouping"]["parts_true"], 3);
+  EXPECT_NE(run("score " + path("a/truth.json") + " " + path("a/model.json") + " --text").output.find("misclassified"),
+            std::string::npos);
+  const CliRun bad = run("score " + path("b/truth.json") + " " + path("a/model.json"));
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.output.find("the model has 100 frames, the truth 90"), std::string::npos) << bad.output;
+  const CliRun broken = run("score " + file("t.json", "{\"scene\": 3}") + " " + path("a/model.json"));
+  EXPECT_NE(broken.status, 0);
+  EXPECT_NE(broken.output.find("t.json.scene: wrong type"), std::string::npos) << broken.output;
+}
+
 TEST_F(Cli, SynthListsScenesWithParameters) {
   const CliRun r = run("synth --list");
   ASSERT_EQ(r.status, 0);

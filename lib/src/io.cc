@@ -35,13 +35,14 @@ struct Row {
   uint32_t line;
 };
 
+// What is wrong with a field; the caller adds the file and line.
+struct FieldError {
+  std::string what;
+};
+
 class RowParser {
  public:
-  RowParser(const std::string& source, size_t line) : source_(source), line_(line) {}
-
-  [[noreturn]] void fail(const std::string& what) const {
-    throw Error(source_ + ":" + std::to_string(line_) + ": " + what);
-  }
+  [[noreturn]] void fail(const std::string& what) const { throw FieldError{what}; }
 
   int parse_id(std::string_view field, const char* name) const {
     field = trim(field);
@@ -67,10 +68,6 @@ class RowParser {
     }
     return value;
   }
-
- private:
-  const std::string& source_;
-  size_t line_;
 };
 
 }  // namespace
@@ -89,7 +86,6 @@ struct Chunk {
 void parse_chunk(Chunk& chunk) {
   std::string_view text = chunk.text;
   chunk.rows.reserve(text.size() / 32);
-  const std::string no_source;
   const char* p = text.data();
   const char* const end = p + text.size();
   while (p < end) {
@@ -110,14 +106,14 @@ void parse_chunk(Chunk& chunk) {
     ++chunk.lines;
     if (count == 1 && trim(raw).empty()) continue;  // a blank line
     try {
-      const RowParser parser(no_source, 0);
+      const RowParser parser;
       if (count != 4) parser.fail("expected 4 fields (frame,point,x,y), got " + std::to_string(count));
       chunk.rows.push_back({parser.parse_id(fields[0], "frame"), parser.parse_id(fields[1], "point"),
                             parser.parse_coordinate(fields[2], "x"), parser.parse_coordinate(fields[3], "y"),
                             static_cast<uint32_t>(chunk.lines)});
-    } catch (const Error& e) {
+    } catch (const FieldError& e) {
       chunk.error_line = chunk.lines;
-      chunk.error = std::string(e.what()).substr(std::string(":0: ").size());
+      chunk.error = e.what;
       return;
     }
   }
