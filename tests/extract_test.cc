@@ -43,7 +43,7 @@ class ExtractBoth : public ::testing::TestWithParam<bool> {
 };
 
 INSTANTIATE_TEST_SUITE_P(Settings, ExtractBoth, ::testing::Values(true, false),
-                         [](const auto& info) { return info.param ? "paper" : "defaults"; });
+                         [](const auto& p) { return p.param ? "paper" : "defaults"; });
 
 TEST_P(ExtractBoth, TwoHingedRectanglesNoNoise) {
   ChainSceneOptions o;

@@ -92,7 +92,9 @@ TEST(Hypotheses, EveryPairOfPartsAndInstantsInOrder) {
   }
   // Between the true hinge pair, every hypothesis is the hinge.
   for (const Hypothesis& x : hyps) {
-    if (x.part_a == 0 && x.part_b == 1) EXPECT_LT((x.c_world_t1 - h.joint[x.t1]).norm(), 1e-9);
+    if (x.part_a == 0 && x.part_b == 1) {
+      EXPECT_LT((x.c_world_t1 - h.joint[x.t1]).norm(), 1e-9);
+    }
   }
 }
 

@@ -161,7 +161,9 @@ TEST(Synth, ExtraTracksAreLabelled) {
     outliers += p.kind == PointKind::kOutlier;
     sliding += p.kind == PointKind::kSliding;
     links += p.kind == PointKind::kLink;
-    if (p.kind != PointKind::kLink) EXPECT_EQ(p.part, -1);
+    if (p.kind != PointKind::kLink) {
+      EXPECT_EQ(p.part, -1);
+    }
   }
   EXPECT_EQ(sliding, 4);
   EXPECT_EQ(outliers, static_cast<int>(std::lround(0.1 * (links + sliding))));

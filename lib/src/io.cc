@@ -277,15 +277,17 @@ std::string trajectories_to_csv(const Trajectories& tracks) {
   char buf[128];
   for (int t = 0; t < tracks.num_frames; ++t) {
     for (int i = 0; i < tracks.num_points(); ++i) {
-      // to_chars without a precision writes the shortest text that reads back to the same double.
+      // to_chars without a precision writes the shortest text that reads back to the same double;
+      // two ints and two doubles take at most 11 + 11 + 24 + 24 characters, well inside buf.
       char* p = buf;
-      p = std::to_chars(p, buf + sizeof buf, t).ptr;
+      char* const end = buf + sizeof buf - 1;  // room for each separator
+      p = std::to_chars(p, end, t).ptr;
       *p++ = ',';
-      p = std::to_chars(p, buf + sizeof buf, tracks.point_ids[i]).ptr;
+      p = std::to_chars(p, end, tracks.point_ids[i]).ptr;
       *p++ = ',';
-      p = std::to_chars(p, buf + sizeof buf, tracks.at(t, i).x()).ptr;
+      p = std::to_chars(p, end, tracks.at(t, i).x()).ptr;
       *p++ = ',';
-      p = std::to_chars(p, buf + sizeof buf, tracks.at(t, i).y()).ptr;
+      p = std::to_chars(p, end, tracks.at(t, i).y()).ptr;
       *p++ = '\n';
       out.append(buf, p);
     }
