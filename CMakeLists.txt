@@ -24,12 +24,13 @@ pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 # Warnings for our own targets only.
 set(ARMATURE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
 
+include(CTest)
+
 add_subdirectory(lib)
 add_subdirectory(synth)
 add_subdirectory(eval)
 add_subdirectory(bench)
 
-include(CTest)
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
