@@ -42,6 +42,14 @@ void run_extract(const ExtractArgs& args) {
   for (const auto& [parent, child] : model.tree) std::cout << " " << parent << "->" << child;
   std::cout << (model.tree.empty() ? " (no joints)" : "") << "\n";
   std::cout << "wrote " << args.model << "\n";
+  if (model.parts.empty()) {
+    std::cerr << "armature: note: no part found: either every triangle has an edge whose length "
+                 "varies by eps_r = "
+              << options.filter.max_length_variation
+              << " px or more (noisy tracks need a larger --eps-r), or every group of relevant "
+                 "triangles is smaller than --min-triangles = "
+              << options.parts.min_triangles << "\n";
+  }
 }
 
 }  // namespace

@@ -91,6 +91,14 @@ TEST_F(Cli, OptionsReachTheModel) {
   EXPECT_EQ(o["pyramid"]["criterion"], "part-signal");
 }
 
+TEST_F(Cli, AModelWithoutPartsSaysWhy) {
+  const CliRun r = run("extract " + chain_csv() + " --eps-r 0.001 -o " + path("model.json"));
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("0 part(s)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("note: no part found"), std::string::npos) << r.output;
+  EXPECT_TRUE(nlohmann::json::parse(read_text_file(path("model.json")))["parts"].empty());
+}
+
 TEST_F(Cli, HelpExplainsOptionsWithUnits) {
   const CliRun r = run("extract --help");
   EXPECT_EQ(r.status, 0);
