@@ -44,9 +44,10 @@ void run_extract(const ExtractArgs& args) {
   std::cout << "wrote " << args.model << "\n";
   if (model.parts.empty()) {
     std::cerr << "armature: note: no part found: either every triangle has an edge whose length "
-                 "varies by eps_r = "
-              << options.filter.max_length_variation
-              << " px or more (noisy tracks need a larger --eps-r), or every group of relevant "
+                 "varies by "
+              << model.relevance_threshold
+              << " px or more (the threshold used; noisy tracks need a larger --eps-r), or every "
+                 "group of relevant "
                  "triangles is smaller than --min-triangles = "
               << options.parts.min_triangles << "\n";
   }
@@ -74,6 +75,9 @@ void add_extract_command(CLI::App& app) {
       cmd->add_option("--eps-r", o.filter.max_length_variation,
                       "eps_r, px: a triangle is relevant iff each edge's length varies by less")
           ->capture_default_str(),
+      cmd->add_flag("--adaptive-eps-r,!--fixed-eps-r", o.filter.adaptive,
+                    "Raise eps_r above its value when the tracks' length noise needs it "
+                    "(default; --fixed-eps-r keeps eps_r as given, as the paper does)"),
       cmd->add_option("--criterion", args->criterion,
                       "Pyramid merge criterion: mst (edge weight = least triangle dissimilarity "
                       "between two parts) or part-signal (max_t |O_P1 - O_P2| of part signals)")

@@ -92,7 +92,7 @@ TEST_F(Cli, OptionsReachTheModel) {
 }
 
 TEST_F(Cli, AModelWithoutPartsSaysWhy) {
-  const CliRun r = run("extract " + chain_csv() + " --eps-r 0.001 -o " + path("model.json"));
+  const CliRun r = run("extract " + chain_csv() + " --eps-r 0.001 --fixed-eps-r -o " + path("model.json"));
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("0 part(s)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("note: no part found"), std::string::npos) << r.output;

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <set>
 
 namespace armature {
@@ -19,6 +21,7 @@ TEST(Filter, LengthVariationIsMaxMinusMinLength) {
   ASSERT_EQ(tri.num_triangles(), 1);
   FilterOptions options;
   options.max_length_variation = 15;
+  options.adaptive = false;
   const FilterResult f = filter_triangles(tracks, tri, options);
   // edges sorted: (0,1), (0,2), (1,2)
   EXPECT_NEAR(f.length_variation[0], 0, 1e-12);
@@ -73,6 +76,44 @@ TEST(Filter, ObjectsAreComponentsOfRelevantTriangles) {
   int first_relevant = 0;
   while (!f.relevant[first_relevant]) ++first_relevant;
   EXPECT_EQ(f.object[first_relevant], 0);
+}
+
+// The adaptive threshold estimates the per-frame length noise s = σ√2 of σ px tracker noise and
+// keeps ε_r where the noise is small.
+TEST(Filter, AdaptiveThresholdFollowsTheTrackerNoise) {
+  for (double sigma : {0.5, 2.0, 4.0}) {
+    testing::ChainSceneOptions o;
+    o.links = 3;
+    o.frames = 300;
+    o.sigma = sigma;
+    const testing::Scene scene = testing::make_chain(o);
+    const Triangulation tri = triangulate(first_frame(scene.tracks));
+    const FilterResult f = filter_triangles(scene.tracks, tri, {});
+    EXPECT_NEAR(f.length_noise, sigma * std::sqrt(2.0), 0.1 * sigma) << sigma;
+    const double range = 2 * std::sqrt(2 * std::log(300.0));
+    EXPECT_DOUBLE_EQ(f.threshold, std::max(15.0, 1.25 * f.length_noise * range));
+    FilterOptions fixed;
+    fixed.adaptive = false;
+    EXPECT_EQ(filter_triangles(scene.tracks, tri, fixed).threshold, 15.0);
+  }
+}
+
+// At σ = 2 px a fixed ε_r = 15 px makes every rigid triangle separating; the adaptive one keeps
+// them relevant.
+TEST(Filter, AdaptiveThresholdKeepsNoisyLinksRelevant) {
+  testing::ChainSceneOptions o;
+  o.links = 3;
+  o.frames = 300;
+  o.sigma = 2;
+  const testing::Scene scene = testing::make_chain(o);
+  const Triangulation tri = triangulate(first_frame(scene.tracks));
+  FilterOptions fixed;
+  fixed.adaptive = false;
+  const FilterResult paper = filter_triangles(scene.tracks, tri, fixed);
+  const FilterResult adaptive = filter_triangles(scene.tracks, tri, {});
+  const auto count = [](const std::vector<bool>& v) { return std::count(v.begin(), v.end(), true); };
+  EXPECT_LT(count(paper.relevant), tri.num_triangles() / 4);
+  EXPECT_GT(count(adaptive.relevant), tri.num_triangles() / 2);
 }
 
 TEST(Filter, ValidateNamesTheField) {

@@ -45,8 +45,8 @@ TEST_F(Gate, PassesOnItsBaselineAndFailsOnDegradedOptions) {
   const CliRun same = run("gate " + baseline_);
   EXPECT_EQ(same.status, 0) << same.output;
   EXPECT_NE(same.output.find("0 regressed"), std::string::npos) << same.output;
-  // ε_r = 0.01 px makes every triangle separating: no parts, no joints.
-  const CliRun degraded = run("gate " + baseline_ + " --set eps_r=0.01");
+  // ε_r = 0.01 px, not raised with the noise, makes every triangle separating: no parts, no joints.
+  const CliRun degraded = run("gate " + baseline_ + " --set eps_r=0.01 --set adaptive_eps_r=false");
   EXPECT_NE(degraded.status, 0) << degraded.output;
   EXPECT_NE(degraded.output.find("REGRESSION"), std::string::npos) << degraded.output;
   EXPECT_NE(degraded.output.find("regressed beyond tolerance"), std::string::npos) << degraded.output;

@@ -68,6 +68,9 @@ TEST(SweepConfig, RejectsUnknownKeysAndBadValues) {
   j["methods"]["default"]["eps_a"] = 7;
   expect_config_error(j, "hypotheses.min_rotation");
   j = small_config();
+  j["methods"]["with, comma"] = nlohmann::ordered_json::object();
+  expect_config_error(j, "without commas");
+  j = small_config();
   j["seeds"] = nlohmann::ordered_json::array();
   expect_config_error(j, "seeds: needs at least one seed");
   j = small_config();

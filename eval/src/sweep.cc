@@ -56,10 +56,12 @@ std::string SceneEntry::label() const {
 }
 
 void apply_method_settings(const Json& settings, const std::string& where, ExtractOptions* o) {
-  check_keys(settings, {"paper", "eps_r", "eps_a", "eps_v", "windows", "criterion", "alpha", "min_triangles"},
+  check_keys(settings, {"paper", "eps_r", "adaptive_eps_r", "eps_a", "eps_v", "windows", "criterion", "alpha",
+                        "min_triangles"},
              where);
   if (settings.contains("paper") && json_field<bool>(settings, "paper", where)) *o = ExtractOptions::paper();
   if (settings.contains("eps_r")) o->filter.max_length_variation = json_field<double>(settings, "eps_r", where);
+  if (settings.contains("adaptive_eps_r")) o->filter.adaptive = json_field<bool>(settings, "adaptive_eps_r", where);
   if (settings.contains("eps_a")) o->hypotheses.min_rotation = json_field<double>(settings, "eps_a", where);
   if (settings.contains("eps_v")) o->verify.max_inaccuracy = json_field<double>(settings, "eps_v", where);
   if (settings.contains("windows")) o->hypotheses.num_windows = json_field<int>(settings, "windows", where);
@@ -127,6 +129,10 @@ SweepConfig parse_sweep_config(const Json& j, const std::string& source) {
     throw Error(source + ".methods: needs an object of at least one named method");
   }
   for (const auto& [name, settings] : j["methods"].items()) {
+    if (name.empty() || name.find_first_of(",\"\n\r") != std::string::npos) {
+      throw Error(source + ".methods: the name \"" + name +
+                  "\" must be non-empty, without commas, quotes or line breaks (it is a CSV field)");
+    }
     MethodSpec m;
     m.name = name;
     apply_method_settings(settings, source + ": methods." + name, &m.options);
@@ -212,7 +218,7 @@ void execute_runs(const SweepConfig& c, const std::vector<Run>& runs, int jobs,
 std::string row_key(int run, const std::string& method) { return std::to_string(run) + "," + method; }
 
 std::string csv_header() {
-  std::string h = "run,method,scene,frames,seed,sigma,elastic,outliers,sliding,eps_r,eps_a,eps_v,windows,"
+  std::string h = "run,method,scene,frames,seed,sigma,elastic,outliers,sliding,eps_r,adaptive_eps_r,eps_a,eps_v,windows,"
                   "criterion,alpha,min_triangles,error";
   for (const MetricField& f : flatten(Metrics{})) h += "," + f.name;
   h += ",seconds.synth,seconds.extract,seconds.orientation,seconds.pyramid,seconds.joints";
@@ -236,7 +242,8 @@ std::string csv_row(const SweepConfig& c, const RunResult& r) {
   for (char& ch : error) {
     if (ch == ',' || ch == '\n' || ch == '"') ch = ';';
   }
-  s << csv_run_prefix(c, r.run, r.method) << "," << number(o.filter.max_length_variation)
+  s << csv_run_prefix(c, r.run, r.method) << "," << number(o.filter.max_length_variation) << ","
+    << (o.filter.adaptive ? 1 : 0)
     << "," << number(o.hypotheses.min_rotation) << "," << number(o.verify.max_inaccuracy) << ","
     << o.hypotheses.num_windows << "," << to_string(o.pyramid.criterion) << "," << number(o.pyramid.alpha)
     << "," << o.parts.min_triangles << "," << error;

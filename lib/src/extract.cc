@@ -35,6 +35,7 @@ ExtractOptions ExtractOptions::paper() {
   o.pyramid.criterion = MergeCriterion::kMstContrast;
   o.pyramid.alpha = 1.0;
   o.parts.min_triangles = 1;
+  o.filter.adaptive = false;
   return o;
 }
 
@@ -65,6 +66,8 @@ Model extract(const Trajectories& tracks, const ExtractOptions& options) {
   model.timings.triangulate = clock.lap();
   const FilterResult filter = filter_triangles(tracks, tri, options.filter, threads);
   model.num_objects = filter.num_objects;
+  model.length_noise = filter.length_noise;
+  model.relevance_threshold = filter.threshold;
   model.timings.filter = clock.lap();
   // The signals are dropped as soon as the next stage has its own copy: they are the largest
   // data of the pipeline (frames × edges).

@@ -329,6 +329,7 @@ nlohmann::ordered_json xy(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
 nlohmann::ordered_json options_to_json(const ExtractOptions& o) {
   nlohmann::ordered_json j;
   j["filter"]["max_length_variation"] = o.filter.max_length_variation;
+  j["filter"]["adaptive"] = o.filter.adaptive;
   j["pyramid"]["criterion"] = to_string(o.pyramid.criterion);
   j["pyramid"]["alpha"] = o.pyramid.alpha;
   j["parts"]["min_triangles"] = o.parts.min_triangles;
@@ -344,6 +345,7 @@ nlohmann::ordered_json model_to_json(const Model& model, bool with_timings) {
   j["points"] = model.num_points;
   j["objects"] = model.num_objects;
   j["options"] = options_to_json(model.options);
+  j["filter"] = {{"length_noise", model.length_noise}, {"threshold", model.relevance_threshold}};
   j["parts"] = nlohmann::ordered_json::array();
   for (const ModelPart& p : model.parts) {
     j["parts"].push_back(
@@ -402,6 +404,7 @@ ExtractOptions options_from_json(const nlohmann::ordered_json& j, const std::str
   ExtractOptions o;
   const auto& filter = j.at("filter");
   o.filter.max_length_variation = json_field<double>(filter, "max_length_variation", where + ".filter");
+  o.filter.adaptive = json_field<bool>(filter, "adaptive", where + ".filter");
   const auto& pyramid = j.at("pyramid");
   o.pyramid.criterion = parse_merge_criterion(json_field<std::string>(pyramid, "criterion", where + ".pyramid"));
   o.pyramid.alpha = json_field<double>(pyramid, "alpha", where + ".pyramid");
@@ -433,6 +436,10 @@ Model parse_model_json(const std::string& text, const std::string& source) {
     }
   }
   m.options = options_from_json(j["options"], source + ": options");
+  if (j.contains("filter")) {
+    m.length_noise = json_field<double>(j["filter"], "length_noise", source + ".filter");
+    m.relevance_threshold = json_field<double>(j["filter"], "threshold", source + ".filter");
+  }
   const auto& parts = json_array(j, "parts", source);
   for (size_t i = 0; i < parts.size(); ++i) {
     const std::string where = source + ": parts[" + std::to_string(i) + "]";

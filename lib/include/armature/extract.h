@@ -31,8 +31,9 @@ struct ExtractOptions {
 
   // The paper-faithful method with its settings for the synthetic sequence (Table 1, sequence
   // 3): ε_r = 15 px, ε_a = 0.4 rad, ε_v = 20 px, W = 20, the MST contrast pyramid (α = 1) and
-  // every part kept. The defaults share the thresholds but group with the part-signal criterion
-  // (α = 2) and drop parts of fewer than 4 triangles; results/sweep_noise.md compares the two.
+  // every part kept. The defaults share the thresholds but raise ε_r with the tracks' noise
+  // (FilterOptions::adaptive), group with the part-signal criterion (α = 2) and drop parts of
+  // fewer than 4 triangles; results/sweep_noise.md compares the two.
   static ExtractOptions paper();
 
   // Empty when valid, else every violated constraint, one per line, each naming its field.
@@ -59,6 +60,8 @@ struct Model {
   int num_points = 0;
   int num_objects = 0;
   ExtractOptions options;
+  double length_noise = 0;         // the filter's estimate of per-frame length noise, px
+  double relevance_threshold = 0;  // the ε_r the filter used, px
   std::vector<ModelPart> parts;
   std::vector<ModelJoint> joints;
   std::vector<std::array<int, 2>> tree;  // [parent, child] part ids
