@@ -108,7 +108,13 @@ void BM_Pyramid(benchmark::State& state) {
   const PyramidInput in =
       dual_graph(tri, filter, triangle_orientations(tri, edge_orientations(tr, tri, 2), 2));
   PyramidOptions options;
-  for (auto _ : state) benchmark::DoNotOptimize(build_pyramid(in, options, state.range(2)));
+  for (auto _ : state) {
+    // extract() moves its input into the pyramid; the copy made for each iteration is not timed.
+    state.PauseTiming();
+    PyramidInput copy = in;
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(build_pyramid(std::move(copy), options, state.range(2)));
+  }
   state.SetItemsProcessed(state.iterations() * in.triangle_ids.size() * frames);
   state.counters["T"] = static_cast<double>(in.triangle_ids.size());
 }
