@@ -62,10 +62,12 @@ bench() {
   local out="$BUILD_DIR/bench-results"
   mkdir -p "$out"
   echo "== stages_benchmark (a few minutes)"
-  "$BUILD_DIR/bench/stages_benchmark" --benchmark_min_time=0.3 \
+  "$BUILD_DIR/bench/stages_benchmark" --benchmark_min_time=0.1 --benchmark_repetitions=3 \
+    --benchmark_report_aggregates_only=true \
     --benchmark_out="$out/stages.json" --benchmark_out_format=json
   echo "== io_benchmark"
-  "$BUILD_DIR/bench/io_benchmark" --benchmark_min_time=1 \
+  "$BUILD_DIR/bench/io_benchmark" --benchmark_min_time=0.5 --benchmark_repetitions=3 \
+    --benchmark_report_aggregates_only=true \
     --benchmark_out="$out/io.json" --benchmark_out_format=json
   /usr/bin/python3 bench/bench_report.py results/bench.json results/BENCH.md "$out/stages.json" "$out/io.json"
 }

@@ -39,7 +39,11 @@ def main():
     for path in inputs:
         data = json.load(open(path))
         merged["context"] = merged["context"] or data["context"]
-        merged["benchmarks"] += [b for b in data["benchmarks"] if b.get("run_type", "iteration") == "iteration"]
+        # With repetitions, the medians stand for each benchmark (named without "_median").
+        medians = [b for b in data["benchmarks"] if b.get("aggregate_name") == "median"]
+        for b in medians:
+            b["name"] = b["name"][: -len("_median")]
+        merged["benchmarks"] += medians or [b for b in data["benchmarks"] if b.get("run_type", "iteration") == "iteration"]
     with open(out_json, "w") as f:
         json.dump(merged, f, indent=1)
 
@@ -63,8 +67,9 @@ def main():
     md = ["# Benchmarks", ""]
     md.append(f"Measured by `./run.sh bench` on {ctx['date']}: {nproc} cores ({cpu_model()}), "
               f"Google Benchmark {ctx.get('library_version', '')}, {ctx.get('library_build_type', '')} "
-              "benchmark library, armature built Release. Absolute times drift on these shared machines; "
-              "the ratios below come from one run. Raw numbers: `results/bench.json`.")
+              "benchmark library, armature built Release. Each figure is the median of 3 repetitions "
+              "within one run; absolute times drift on these shared machines (the other core is "
+              "sometimes busy), ratios less so. Raw numbers: `results/bench.json`.")
     md.append("")
 
     # Targets.
