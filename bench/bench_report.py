@@ -42,7 +42,8 @@ def main():
         # With repetitions, the medians stand for each benchmark (named without "_median").
         medians = [b for b in data["benchmarks"] if b.get("aggregate_name") == "median"]
         for b in medians:
-            b["name"] = b["name"][: -len("_median")]
+            if b["name"].endswith("_median"):
+                b["name"] = b["name"][: -len("_median")]
         merged["benchmarks"] += medians or [b for b in data["benchmarks"] if b.get("run_type", "iteration") == "iteration"]
     with open(out_json, "w") as f:
         json.dump(merged, f, indent=1)
