@@ -10,7 +10,6 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
-#include <thread>
 
 namespace armature::cli {
 namespace {
@@ -19,7 +18,7 @@ struct GateArgs {
   std::string baseline;
   std::vector<std::string> settings;
   bool update = false;
-  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int jobs = 1;
 };
 
 std::string cell(double v) {
@@ -93,7 +92,7 @@ void add_gate_command(CLI::App& app) {
   cmd->add_option("baseline", args->baseline, "Baseline JSON (config, tolerances, metrics)")->required();
   cmd->add_option("--set", args->settings, "KEY=VALUE method setting applied to every method (repeatable)");
   cmd->add_flag("--update", args->update, "Write the measured metrics as the new baseline");
-  cmd->add_option("-j,--jobs", args->jobs, "Worker threads")->check(CLI::Range(1, 256))->capture_default_str();
+  add_jobs_option(cmd, &args->jobs);
   cmd->callback([args] { run_gate(*args); });
 }
 

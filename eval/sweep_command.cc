@@ -14,7 +14,6 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <thread>
 
 namespace armature::cli {
 namespace {
@@ -24,7 +23,7 @@ namespace fs = std::filesystem;
 struct SweepArgs {
   std::string config, dir = "results", shard;
   std::vector<std::string> merge;
-  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int jobs = 1;
   bool no_report = false;
 };
 
@@ -186,7 +185,7 @@ void add_sweep_command(CLI::App& app) {
                "resuming an interrupted one; writes DIR/NAME.csv, DIR/NAME.md and DIR/NAME-*.png");
   cmd->add_option("config", args->config, "Sweep config JSON (see eval/include/armature/eval/sweep.h)")->required();
   cmd->add_option("-o,--output", args->dir, "Directory for the CSV, summary and plots")->capture_default_str();
-  cmd->add_option("-j,--jobs", args->jobs, "Worker threads")->check(CLI::Range(1, 256))->capture_default_str();
+  add_jobs_option(cmd, &args->jobs);
   cmd->add_option("--shard", args->shard, "K/N: run only every N-th run, starting with the K-th (1-based)");
   cmd->add_option("--merge", args->merge, "Join these shard CSVs into DIR/NAME.csv and report");
   cmd->add_flag("--no-report", args->no_report, "Write only the CSV");
