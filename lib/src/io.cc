@@ -353,12 +353,10 @@ nlohmann::ordered_json model_to_json(const Model& model, bool with_timings) {
   }
   j["joints"] = nlohmann::ordered_json::array();
   for (const ModelJoint& joint : model.joints) {
-    nlohmann::ordered_json track = nlohmann::ordered_json::array();
-    for (const auto& p : joint.track) track.push_back(xy(p));
     j["joints"].push_back({{"parts", joint.parts},
                            {"inaccuracy", joint.inaccuracy},
                            {"local", {{"a", xy(joint.local_a)}, {"b", xy(joint.local_b)}}},
-                           {"track", std::move(track)}});
+                           {"track", track_to_json(joint.track)}});
   }
   j["tree"] = nlohmann::ordered_json::array();
   for (const auto& edge : model.tree) j["tree"].push_back(edge);
@@ -396,6 +394,25 @@ const nlohmann::ordered_json& json_array(const nlohmann::ordered_json& j, const 
     throw Error(where + ": \"" + key + "\" must be an array");
   }
   return j.at(key);
+}
+
+nlohmann::ordered_json track_to_json(const std::vector<Eigen::Vector2d>& track) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const auto& p : track) out.push_back({p.x(), p.y()});
+  return out;
+}
+
+std::vector<Eigen::Vector2d> json_track(const nlohmann::ordered_json& j, const char* key, int frames,
+                                        const std::string& where) {
+  const auto xys = json_field<std::vector<std::array<double, 2>>>(j, key, where);
+  if (static_cast<int>(xys.size()) != frames) {
+    throw Error(where + "." + key + ": expected " + std::to_string(frames) +
+                " positions (one per frame), got " + std::to_string(xys.size()));
+  }
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(xys.size());
+  for (const auto& xy : xys) out.emplace_back(xy[0], xy[1]);
+  return out;
 }
 
 namespace {
@@ -464,12 +481,7 @@ Model parse_model_json(const std::string& text, const std::string& source) {
     if (!joints[i].contains("local")) throw Error(where + ": missing field \"local\"");
     joint.local_a = json_xy(joints[i]["local"], "a", where + ".local");
     joint.local_b = json_xy(joints[i]["local"], "b", where + ".local");
-    const auto track = json_field<std::vector<std::array<double, 2>>>(joints[i], "track", where);
-    if (static_cast<int>(track.size()) != m.frames) {
-      throw Error(where + ".track: expected " + std::to_string(m.frames) +
-                  " positions (one per frame), got " + std::to_string(track.size()));
-    }
-    for (const auto& xy : track) joint.track.emplace_back(xy[0], xy[1]);
+    joint.track = json_track(joints[i], "track", m.frames, where);
     m.joints.push_back(std::move(joint));
   }
   m.tree = json_field<std::vector<std::array<int, 2>>>(j, "tree", source);

@@ -39,9 +39,7 @@ Json truth_to_json(const Truth& t) {
   j["joints"] = Json::array();
   j["tree"] = Json::array();
   for (const TruthJoint& joint : t.joints) {
-    Json track = Json::array();
-    for (const auto& p : joint.track) track.push_back({p.x(), p.y()});
-    j["joints"].push_back({{"parts", joint.parts}, {"track", std::move(track)},
+    j["joints"].push_back({{"parts", joint.parts}, {"track", track_to_json(joint.track)},
                            {"constraint_error", joint.constraint_error}});
     j["tree"].push_back(joint.parts);
   }
@@ -95,12 +93,7 @@ Truth parse_truth_json(const std::string& text, const std::string& source) {
     for (int p : joint.parts) {
       if (p < 0 || p >= static_cast<int>(t.parts.size())) throw Error(where + ".parts: no part " + std::to_string(p));
     }
-    const auto track = json_field<std::vector<std::array<double, 2>>>(joints[i], "track", where);
-    if (static_cast<int>(track.size()) != t.frames) {
-      throw Error(where + ".track: expected " + std::to_string(t.frames) + " positions (one per frame), got " +
-                  std::to_string(track.size()));
-    }
-    for (const auto& xy : track) joint.track.emplace_back(xy[0], xy[1]);
+    joint.track = json_track(joints[i], "track", t.frames, where);
     joint.constraint_error = json_field<double>(joints[i], "constraint_error", where);
     t.joints.push_back(std::move(joint));
   }

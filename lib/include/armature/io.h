@@ -48,6 +48,11 @@ std::string read_text_file(const std::string& path);
 nlohmann::ordered_json parse_json(const std::string& text, const std::string& source);
 const nlohmann::ordered_json& json_array(const nlohmann::ordered_json& j, const char* key,
                                          const std::string& where);
+// A per-frame track as JSON ([[x, y] per frame]), and back; reading checks that there are
+// `frames` positions, naming `where`.key.
+nlohmann::ordered_json track_to_json(const std::vector<Eigen::Vector2d>& track);
+std::vector<Eigen::Vector2d> json_track(const nlohmann::ordered_json& j, const char* key, int frames,
+                                        const std::string& where);
 template <typename T>
 T json_field(const nlohmann::ordered_json& j, const char* key, const std::string& where) {
   if (!j.is_object() || !j.contains(key)) throw Error(where + ": missing field \"" + key + "\"");
