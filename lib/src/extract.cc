@@ -9,7 +9,6 @@
 #include <omp.h>
 
 #include <chrono>
-#include <memory>
 
 namespace armature {
 namespace {
@@ -69,13 +68,12 @@ Model extract(const Trajectories& tracks, const ExtractOptions& options) {
   model.length_noise = filter.length_noise;
   model.relevance_threshold = filter.threshold;
   model.timings.filter = clock.lap();
-  // The signals are dropped as soon as the next stage has its own copy: they are the largest
-  // data of the pipeline (frames × edges).
-  auto base = std::make_unique<PyramidInput>(
-      dual_graph(tri, filter, triangle_orientations(tri, edge_orientations(tracks, tri, threads), threads)));
+  // The signals are the pipeline's largest data (frames × edges): the edge and triangle signals
+  // are temporaries gone once G_0 has its copy, which then moves into the pyramid.
+  PyramidInput base =
+      dual_graph(tri, filter, triangle_orientations(tri, edge_orientations(tracks, tri, threads), threads));
   model.timings.orientation = clock.lap();
-  const Pyramid pyramid = build_pyramid(std::move(*base), options.pyramid, threads);
-  base.reset();
+  const Pyramid pyramid = build_pyramid(std::move(base), options.pyramid, threads);
   model.timings.pyramid = clock.lap();
   const PartsResult parts = extract_parts(tracks, tri, filter, pyramid, options.parts, threads);
   model.timings.parts = clock.lap();
