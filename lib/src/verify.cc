@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -68,52 +69,64 @@ double gap(const Part& a, const PartRotations& ra, const Eigen::Vector2d& ca, co
   return (pa - pb).norm();
 }
 
-}  // namespace
-
-std::vector<Joint> find_joints(const std::vector<Part>& parts, int num_frames,
-                               const HypothesesOptions& hypotheses, const VerifyOptions& verify,
-                               int threads) {
-  const int num_parts = static_cast<int>(parts.size());
-  std::vector<PartRotations> rotations(parts.size());
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (int p = 0; p < num_parts; ++p) rotations[p] = PartRotations(parts[p]);
-  const std::vector<int> instants = window_boundaries(num_frames, hypotheses.num_windows);
-  const std::vector<std::pair<int, int>> pairs = part_pairs(num_parts);
-  std::vector<std::optional<Joint>> chosen(pairs.size());
-  const int num_pairs = static_cast<int>(pairs.size());
-#pragma omp parallel for num_threads(threads) schedule(dynamic)
-  for (int k = 0; k < num_pairs; ++k) {
-    const auto [ia, ib] = pairs[k];
-    const Part& a = parts[ia];
-    const Part& b = parts[ib];
-    const PartRotations& ra = rotations[ia];
-    const PartRotations& rb = rotations[ib];
-    std::optional<Hypothesis> best;
-    double bound = verify.max_inaccuracy;  // beat ε_v and, strictly, the best so far
-    for (const Hypothesis& h : pair_hypotheses(parts, ia, ib, instants, hypotheses.min_rotation)) {
-      bool rejected = false;
-      for (int t : instants) {
-        if (gap(a, ra, h.c_part_a, b, rb, h.c_part_b, t) >= bound) {
-          rejected = true;
-          break;
-        }
-      }
-      if (rejected) continue;
-      double mu = 0;
-      for (int t = 0; t < num_frames && mu < bound; ++t) {
-        mu = std::max(mu, gap(a, ra, h.c_part_a, b, rb, h.c_part_b, t));
-      }
-      if (mu >= bound) continue;
-      best = h;
-      bound = mu;
+// The least-μ valid hypothesis of one pair among [first, last), as a joint. Each is checked at
+// `check_first` frames before the pass over every frame: a violation there rejects it early.
+std::optional<Joint> select_joint(const Part& a, const PartRotations& ra, const Part& b,
+                                  const PartRotations& rb, const Hypothesis* first,
+                                  const Hypothesis* last, const std::vector<int>& check_first,
+                                  double max_inaccuracy) {
+  const int frames = static_cast<int>(a.centroid.size());
+  const Hypothesis* best = nullptr;
+  double bound = max_inaccuracy;  // beat ε_v and, strictly, the best so far
+  for (const Hypothesis* h = first; h != last; ++h) {
+    auto at = [&](int t) { return gap(a, ra, h->c_part_a, b, rb, h->c_part_b, t); };
+    if (std::any_of(check_first.begin(), check_first.end(), [&](int t) { return at(t) >= bound; })) {
+      continue;
     }
-    if (best) chosen[k] = make_joint(a, b, *best, bound);
+    double mu = 0;
+    for (int t = 0; t < frames && mu < bound; ++t) mu = std::max(mu, at(t));
+    if (mu >= bound) continue;
+    best = h;
+    bound = mu;
   }
+  if (!best) return {};
+  return make_joint(a, b, *best, bound);
+}
+
+std::vector<PartRotations> rotations_of(const std::vector<Part>& parts, int threads) {
+  std::vector<PartRotations> out(parts.size());
+  const int n = static_cast<int>(parts.size());
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (int p = 0; p < n; ++p) out[p] = PartRotations(parts[p]);
+  return out;
+}
+
+std::vector<Joint> found(std::vector<std::optional<Joint>>& chosen) {
   std::vector<Joint> joints;
   for (auto& j : chosen) {
     if (j) joints.push_back(std::move(*j));
   }
   return joints;
+}
+
+}  // namespace
+
+std::vector<Joint> find_joints(const std::vector<Part>& parts, int num_frames,
+                               const HypothesesOptions& hypotheses, const VerifyOptions& verify,
+                               int threads) {
+  const std::vector<PartRotations> rotations = rotations_of(parts, threads);
+  const std::vector<int> instants = window_boundaries(num_frames, hypotheses.num_windows);
+  const std::vector<std::pair<int, int>> pairs = part_pairs(static_cast<int>(parts.size()));
+  std::vector<std::optional<Joint>> chosen(pairs.size());
+  const int num_pairs = static_cast<int>(pairs.size());
+#pragma omp parallel for num_threads(threads) schedule(dynamic)
+  for (int k = 0; k < num_pairs; ++k) {
+    const auto [ia, ib] = pairs[k];
+    const std::vector<Hypothesis> h = pair_hypotheses(parts, ia, ib, instants, hypotheses.min_rotation);
+    chosen[k] = select_joint(parts[ia], rotations[ia], parts[ib], rotations[ib], h.data(),
+                             h.data() + h.size(), instants, verify.max_inaccuracy);
+  }
+  return found(chosen);
 }
 
 std::vector<Joint> verify_hypotheses(const std::vector<Part>& parts,
@@ -129,27 +142,17 @@ std::vector<Joint> verify_hypotheses(const std::vector<Part>& parts,
     }
     runs.back().second = k + 1;
   }
+  const std::vector<PartRotations> rotations = rotations_of(parts, threads);
   std::vector<std::optional<Joint>> chosen(runs.size());
   const int num_runs = static_cast<int>(runs.size());
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
   for (int r = 0; r < num_runs; ++r) {
-    // The best valid hypothesis so far: it must beat ε_v and, strictly, the best before it.
-    const Hypothesis* best = nullptr;
-    double bound = options.max_inaccuracy;
-    for (size_t k = runs[r].first; k < runs[r].second; ++k) {
-      const Hypothesis& h = hypotheses[k];
-      const double mu = inaccuracy(parts[h.part_a], parts[h.part_b], h, bound);
-      if (mu >= bound) continue;
-      best = &h;
-      bound = mu;
-    }
-    if (best) chosen[r] = make_joint(parts[best->part_a], parts[best->part_b], *best, bound);
+    const Hypothesis& h = hypotheses[runs[r].first];
+    chosen[r] = select_joint(parts[h.part_a], rotations[h.part_a], parts[h.part_b], rotations[h.part_b],
+                             hypotheses.data() + runs[r].first, hypotheses.data() + runs[r].second, {},
+                             options.max_inaccuracy);
   }
-  std::vector<Joint> joints;
-  for (auto& j : chosen) {
-    if (j) joints.push_back(std::move(*j));
-  }
-  return joints;
+  return found(chosen);
 }
 
 }  // namespace armature
