@@ -16,6 +16,7 @@
 
 #include <map>
 #include <memory>
+#include <numeric>
 
 namespace armature::bench {
 namespace {
@@ -66,10 +67,12 @@ BENCHMARK(BM_Filter)->Apply(points_frames_args);
 void BM_Orientation(benchmark::State& state) {
   const Trajectories& tr = tracks(state.range(0), state.range(1));
   const Triangulation tri = triangulate(first_frame(tr));
+  std::vector<int> every(tri.num_triangles());
+  std::iota(every.begin(), every.end(), 0);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(triangle_orientations(tri, edge_orientations(tr, tri, state.range(2)), state.range(2)));
+    benchmark::DoNotOptimize(triangle_orientations(tr, tri, every, state.range(2)));
   }
-  state.SetItemsProcessed(state.iterations() * tri.num_edges() * tr.num_frames);
+  state.SetItemsProcessed(state.iterations() * tri.num_triangles() * tr.num_frames);
 }
 BENCHMARK(BM_Orientation)->Apply(points_frames_args);
 
@@ -105,8 +108,7 @@ void BM_Pyramid(benchmark::State& state) {
   const Trajectories& tr = tracks(triangles / 2 + 2, frames);
   const Triangulation tri = triangulate(first_frame(tr));
   const FilterResult filter = filter_triangles(tr, tri, {}, 2);
-  const PyramidInput in =
-      dual_graph(tri, filter, triangle_orientations(tri, edge_orientations(tr, tri, 2), 2));
+  const PyramidInput in = dual_graph(tr, tri, filter, 2);
   PyramidOptions options;
   for (auto _ : state) {
     // extract() moves its input into the pyramid; the copy made for each iteration is not timed.

@@ -17,4 +17,5 @@ target_include_directories(armature_core PUBLIC include PRIVATE src)
 target_link_libraries(armature_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE opencv_core opencv_imgproc OpenMP::OpenMP_CXX)
-target_compile_options(armature_core PRIVATE ${ARMATURE_WARNINGS})
+# No fused multiply-add: the SIMD clones (src/simd.h) must round alike on every CPU.
+target_compile_options(armature_core PRIVATE ${ARMATURE_WARNINGS} -ffp-contract=off)

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <random>
 
 namespace armature {
 namespace {
@@ -57,9 +59,7 @@ TEST(Orientation, RigidTriangleSignalIsItsRotation) {
     for (const auto& q : shape) p[t].push_back(Eigen::Vector2d(100 + t, 80) + r * q);
   }
   const Trajectories tracks = Trajectories::from_frames(p);
-  const Triangulation tri = one_triangle();
-  const Signals edges = edge_orientations(tracks, tri);
-  const Signals triangles = triangle_orientations(tri, edges);
+  const Signals triangles = triangle_orientations(tracks, one_triangle(), {0});
   for (int t = 0; t < 50; ++t) {
     EXPECT_NEAR(triangles(t, 0), 0.1 * t - 0.002 * t * t, 1e-12) << "frame " << t;
   }
@@ -70,11 +70,47 @@ TEST(Orientation, TriangleSignalIsTheMeanOfItsEdges) {
   std::vector<std::vector<Eigen::Vector2d>> p(20);
   for (int t = 0; t < 20; ++t) p[t] = {{0, 0}, {30 + t, 2.0 * t}, {-3.0 * t, 25}};
   const Trajectories tracks = Trajectories::from_frames(p);
-  const Triangulation tri = one_triangle();
-  const Signals triangles = triangle_orientations(tri, edge_orientations(tracks, tri));
+  const Signals triangles = triangle_orientations(tracks, one_triangle(), {0});
   const Eigen::VectorXd mean = (edge_orientation(tracks, 0, 1) + edge_orientation(tracks, 0, 2) +
                                 edge_orientation(tracks, 1, 2)) / 3;
-  EXPECT_LT((triangles.col(0) - mean).cwiseAbs().maxCoeff(), 1e-15);
+  // The triangle sums its edges' turns before accumulating them: the same sum in another order.
+  EXPECT_LT((triangles.col(0) - mean).cwiseAbs().maxCoeff(), 1e-14);
+}
+
+// A turn between two frames agrees with std::atan2 of cross and dot product to 2 ε relative (about
+// 2 ulp), in every octant, on both sides of the reduction at 22.5°, and for a segment of length
+// zero (0/0, which the fast path leaves to std::atan2).
+TEST(Orientation, TurnsAgreeWithAtan2) {
+  std::mt19937_64 random(7);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI), length(0.5, 80), coordinate(-500, 500);
+  std::vector<double> turns;
+  for (double small : {0.0, 1e-9, 0.3926990816987241, 0.39269908169872414, 0.3926990816987242}) {
+    turns.push_back(small);
+    turns.push_back(-small);
+  }
+  for (int k = 0; k < 20000; ++k) turns.push_back(k % 2 ? angle(random) : angle(random) / 8);
+  int wide = 0;
+  double worst = 0;
+  for (double turn : turns) {
+    const Eigen::Vector2d a(coordinate(random), coordinate(random));
+    const double start = angle(random);
+    const Eigen::Vector2d u0 = length(random) * Eigen::Vector2d(std::cos(start), std::sin(start));
+    const Eigen::Vector2d u1 =
+        length(random) * Eigen::Vector2d(std::cos(start + turn), std::sin(start + turn));
+    const Trajectories tracks = Trajectories::from_frames({{a, a + u0}, {a, a + u1}});
+    const Eigen::Vector2d v0 = tracks.at(0, 1) - tracks.at(0, 0), v1 = tracks.at(1, 1) - tracks.at(1, 0);
+    const double expected = std::atan2(v0.x() * v1.y() - v0.y() * v1.x(), v0.dot(v1));
+    const double got = edge_orientation(tracks, 0, 1)[1];
+    worst = std::max(worst, std::abs(got - expected) / (std::numeric_limits<double>::epsilon() * std::abs(expected)));
+    wide += std::abs(turn) > M_PI / 8;
+  }
+  EXPECT_LE(worst, 2.0);  // measured 1.25
+  EXPECT_GT(wide, 5000);  // both paths were taken
+  // A segment of length zero in a frame turns by 0, as std::atan2(0, 0) says.
+  const Trajectories still = Trajectories::from_frames({{{1, 1}, {4, 5}}, {{2, 2}, {2, 2}}, {{0, 0}, {3, 4}}});
+  const Eigen::VectorXd o = edge_orientation(still, 0, 1);
+  EXPECT_EQ(o[1], 0.0);
+  EXPECT_EQ(o[2], 0.0);
 }
 
 TEST(Orientation, DissimilarityIsTheLargestAbsoluteDifference) {

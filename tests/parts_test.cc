@@ -114,8 +114,7 @@ TEST(Parts, ChainPartsHoldOneLinkEach) {
   const testing::Scene scene = testing::make_chain(o);
   const Triangulation tri = triangulate(first_frame(scene.tracks));
   const FilterResult filter = filter_triangles(scene.tracks, tri, {});
-  const Signals signals = triangle_orientations(tri, edge_orientations(scene.tracks, tri));
-  const Pyramid pyramid = build_pyramid(dual_graph(tri, filter, signals), PyramidOptions{});
+  const Pyramid pyramid = build_pyramid(dual_graph(scene.tracks, tri, filter), PyramidOptions{});
   const PartsResult parts = extract_parts(scene.tracks, tri, filter, pyramid, PartsOptions{});
   ASSERT_EQ(parts.parts.size(), 3u);
   for (const Part& part : parts.parts) {

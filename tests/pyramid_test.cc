@@ -151,8 +151,7 @@ TEST(Pyramid, BaseLevelIsTheDualGraphOfRelevantTriangles) {
   const testing::Scene scene = testing::make_chain(o);
   const Triangulation tri = triangulate(first_frame(scene.tracks));
   const FilterResult filter = filter_triangles(scene.tracks, tri, {});
-  const Signals signals = triangle_orientations(tri, edge_orientations(scene.tracks, tri));
-  const PyramidInput in = dual_graph(tri, filter, signals);
+  const PyramidInput in = dual_graph(scene.tracks, tri, filter);
   const int relevant = std::count(filter.relevant.begin(), filter.relevant.end(), true);
   ASSERT_EQ(static_cast<int>(in.triangle_ids.size()), relevant);
   for (const auto& [u, v] : in.adjacency) {

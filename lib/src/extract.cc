@@ -68,10 +68,9 @@ Model extract(const Trajectories& tracks, const ExtractOptions& options) {
   model.length_noise = filter.length_noise;
   model.relevance_threshold = filter.threshold;
   model.timings.filter = clock.lap();
-  // The signals are the pipeline's largest data (frames × edges): the edge and triangle signals
-  // are temporaries gone once G_0 has its copy, which then moves into the pyramid.
-  PyramidInput base =
-      dual_graph(tri, filter, triangle_orientations(tri, edge_orientations(tracks, tri, threads), threads));
+  // The signals are the pipeline's largest data (frames × relevant triangles): made for G_0 only,
+  // they move into the pyramid.
+  PyramidInput base = dual_graph(tracks, tri, filter, threads);
   model.timings.orientation = clock.lap();
   const Pyramid pyramid = build_pyramid(std::move(base), options.pyramid, threads);
   model.timings.pyramid = clock.lap();

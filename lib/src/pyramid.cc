@@ -98,8 +98,8 @@ std::unique_ptr<MergeRule> make_merge_rule(const PyramidOptions& options) {
   return std::make_unique<MstContrastRule>(options.alpha);
 }
 
-PyramidInput dual_graph(const Triangulation& tri, const FilterResult& filter,
-                        const Signals& triangle_signals) {
+PyramidInput dual_graph(const Trajectories& tracks, const Triangulation& tri,
+                        const FilterResult& filter, int threads) {
   PyramidInput in;
   std::vector<int> vertex_of(tri.num_triangles(), -1);
   for (int r = 0; r < tri.num_triangles(); ++r) {
@@ -107,10 +107,7 @@ PyramidInput dual_graph(const Triangulation& tri, const FilterResult& filter,
     vertex_of[r] = static_cast<int>(in.triangle_ids.size());
     in.triangle_ids.push_back(r);
   }
-  in.signals.resize(triangle_signals.rows(), static_cast<Eigen::Index>(in.triangle_ids.size()));
-  for (size_t v = 0; v < in.triangle_ids.size(); ++v) {
-    in.signals.col(v) = triangle_signals.col(in.triangle_ids[v]);
-  }
+  in.signals = triangle_orientations(tracks, tri, in.triangle_ids, threads);
   for (const auto& owners : tri.edge_triangles) {
     if (owners[1] < 0) continue;
     const int a = vertex_of[owners[0]], b = vertex_of[owners[1]];

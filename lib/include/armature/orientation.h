@@ -6,6 +6,11 @@
 // direction at t. O_e is accumulated, never wrapped: three full CCW turns end at +6π.
 // A triangle's signal is the mean of its three edges': O_r(t) = (O_e1 + O_e2 + O_e3)(t) / 3, and
 // the dissimilarity of two triangles is Δ(r1, r2) = max_t |O_r1(t) − O_r2(t)|.
+//
+// Computed as O_r(t) = O_r(t−1) + (θ_e1 + θ_e2 + θ_e3)(t) / 3 (the same sum in another order),
+// straight from the tracks of the triangle's corners. θ is computed by a branch-free atan2 that
+// vectorises (octant reduction to |z| ≤ tan(π/8), a degree-21 odd polynomial): within 2 ε
+// relative of std::atan2 (tests/orientation_test.cc), which it falls back to for 0/0.
 #pragma once
 
 #include "armature/triangulate.h"
@@ -13,7 +18,6 @@
 
 #include <Eigen/Core>
 
-#include <array>
 #include <vector>
 
 namespace armature {
@@ -24,12 +28,10 @@ using Signals = Eigen::MatrixXd;
 // O_e(t) of the directed segment from point a to point b.
 Eigen::VectorXd edge_orientation(const Trajectories& tracks, int a, int b);
 
-// O_e(t) for every edge of the triangulation (F × E), edges shared among `threads` threads.
-Signals edge_orientations(const Trajectories& tracks, const Triangulation& tri, int threads = 1);
-
-// O_r(t) for every triangle (F × T), from the edge signals.
-Signals triangle_orientations(const Triangulation& tri, const Signals& edge_signals,
-                              int threads = 1);
+// O_r(t) of the triangles tri.triangles[triangles[k]], k = 0..K−1 (F × K), shared among
+// `threads` threads; the result does not depend on their number.
+Signals triangle_orientations(const Trajectories& tracks, const Triangulation& tri,
+                              const std::vector<int>& triangles, int threads = 1);
 
 // Δ(r1, r2) = max_t |s1(t) − s2(t)|, radians.
 double dissimilarity(const Eigen::Ref<const Eigen::VectorXd>& s1,

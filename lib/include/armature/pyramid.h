@@ -93,9 +93,10 @@ struct PyramidInput {
   std::vector<std::array<int, 2>> adjacency;  // pairs of base vertices (u < v), any order
 };
 
-// G_0 of the paper: the relevant triangles and their edge-sharing adjacency.
-PyramidInput dual_graph(const Triangulation& tri, const FilterResult& filter,
-                        const Signals& triangle_signals);
+// G_0 of the paper: the relevant triangles, their signals O_r (stage 3, computed here for these
+// triangles only, by `threads` threads) and their edge-sharing adjacency.
+PyramidInput dual_graph(const Trajectories& tracks, const Triangulation& tri,
+                        const FilterResult& filter, int threads = 1);
 
 // Decides the weight of edges above the base and which picked edges are contracted; a and b
 // are vertex indices of `level`.
