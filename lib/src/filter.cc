@@ -1,6 +1,9 @@
 // Stage 2 — edge length variation Δ(e), relevant/separating triangles, objects.
 #include "armature/filter.h"
 
+#include "simd.h"
+#include "spatial_order.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -15,31 +18,78 @@ std::string FilterOptions::validate() const {
   return {};
 }
 
+namespace {
+
+// Per edge, over the frames.
+struct LengthStatistics {
+  double lo = 0, hi = 0;  // min_t ‖e_t‖², max_t ‖e_t‖²
+  double steps = 0;       // Σ_t |‖e_t‖ − ‖e_{t−1}‖|, when asked for
+};
+
+// The statistics of the segment between tracks a and b (x, y interleaved); the sum in kLanes
+// partial sums added in a fixed order. `buffer` holds `frames` doubles.
+ARMATURE_CLONES LengthStatistics length_statistics(const double* a, const double* b, int frames,
+                                                   bool steps, double* buffer) {
+  double* q = buffer;
+  for (int t = 0; t < frames; ++t) {
+    const double dx = b[2 * t] - a[2 * t], dy = b[2 * t + 1] - a[2 * t + 1];
+    q[t] = dx * dx + dy * dy;
+  }
+  constexpr int L = simd::kLanes;
+  simd::Vec lo = simd::broadcast(q[0]), hi = lo;
+  int t = 0;
+  for (; t + L <= frames; t += L) {
+    const simd::Vec x = simd::load(q + t);
+    lo = simd::min(lo, x);
+    hi = simd::max(hi, x);
+  }
+  LengthStatistics out;
+  out.lo = lo[0];
+  out.hi = hi[0];
+  for (int k = 0; k < L; ++k) {
+    out.lo = std::min(out.lo, lo[k]);
+    out.hi = std::max(out.hi, hi[k]);
+  }
+  for (; t < frames; ++t) {
+    out.lo = std::min(out.lo, q[t]);
+    out.hi = std::max(out.hi, q[t]);
+  }
+  if (!steps) return out;
+  for (t = 0; t < frames; ++t) q[t] = std::sqrt(q[t]);
+  simd::Vec sum = {};
+  for (t = 1; t + L <= frames; t += L) sum += simd::abs(simd::load(q + t) - simd::load(q + t - 1));
+  for (int k = 0; k < L; ++k) out.steps += sum[k];
+  for (; t < frames; ++t) out.steps += std::abs(q[t] - q[t - 1]);
+  return out;
+}
+
+}  // namespace
+
 FilterResult filter_triangles(const Trajectories& tracks, const Triangulation& tri,
                               const FilterOptions& options, int threads) {
   FilterResult out;
   out.length_variation.resize(tri.num_edges());
-  std::vector<double> mean_change(tri.num_edges(), 0);  // mean_t |‖e_t‖ − ‖e_t−1‖|
+  std::vector<double> mean_change(tri.num_edges(), 0);  // mean_t |d_e(t)|
   const int frames = tracks.num_frames;
-#pragma omp parallel for num_threads(threads) schedule(static)
+  std::vector<Eigen::Vector2d> midpoints(tri.num_edges());
   for (int e = 0; e < tri.num_edges(); ++e) {
-    const Eigen::Vector2d* a = tracks.track(tri.edges[e][0]);
-    const Eigen::Vector2d* b = tracks.track(tri.edges[e][1]);
-    // Squared lengths for the extremes: the square root is monotone, so it is taken of them only.
-    double lo = std::numeric_limits<double>::infinity(), hi = 0, previous = 0, change = 0;
-    for (int t = 0; t < frames; ++t) {
-      const double dx = b[t].x() - a[t].x(), dy = b[t].y() - a[t].y();
-      const double squared = dx * dx + dy * dy;
-      lo = std::min(lo, squared);
-      hi = std::max(hi, squared);
-      if (options.adaptive) {
-        const double length = std::sqrt(squared);
-        if (t > 0) change += std::abs(length - previous);
-        previous = length;
-      }
+    midpoints[e] = (tracks.at(0, tri.edges[e][0]) + tracks.at(0, tri.edges[e][1])) / 2;
+  }
+  const std::vector<int> order = spatial_order(midpoints);
+#pragma omp parallel num_threads(threads)
+  {
+    std::vector<double> buffer(frames);
+#pragma omp for schedule(static)
+    for (int k = 0; k < tri.num_edges(); ++k) {
+      const int e = order[k];
+      const LengthStatistics s =
+          length_statistics(tracks.track(tri.edges[e][0])->data(),
+                            tracks.track(tri.edges[e][1])->data(), frames, options.adaptive,
+                            buffer.data());
+      // The square root is monotone: Δ(e) from the squared extremes.
+      out.length_variation[e] = std::sqrt(s.hi) - std::sqrt(s.lo);
+      mean_change[e] = s.steps / (frames - 1);
     }
-    out.length_variation[e] = std::sqrt(hi) - std::sqrt(lo);
-    mean_change[e] = change / (frames - 1);
   }
   out.threshold = options.max_length_variation;
   if (options.adaptive && !mean_change.empty()) {

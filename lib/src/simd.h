@@ -13,9 +13,27 @@
 #define ARMATURE_CLONES
 #endif
 
+#include <cstring>
+
 namespace armature::simd {
 
 // Width of the explicit partial reductions: one AVX-512 register of doubles.
 constexpr int kLanes = 8;
+
+// kLanes doubles as one GCC/Clang vector: one AVX-512 register, two AVX2 or four SSE2 ones, the
+// same lane-by-lane arithmetic on each. The helpers are inlined into each clone.
+typedef double Vec __attribute__((vector_size(8 * kLanes)));
+
+#define ARMATURE_SIMD_INLINE inline __attribute__((always_inline))
+ARMATURE_SIMD_INLINE Vec load(const double* p) {
+  Vec v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+ARMATURE_SIMD_INLINE Vec broadcast(double x) { return Vec{} + x; }
+ARMATURE_SIMD_INLINE Vec min(Vec a, Vec b) { return a < b ? a : b; }
+ARMATURE_SIMD_INLINE Vec max(Vec a, Vec b) { return a > b ? a : b; }
+ARMATURE_SIMD_INLINE Vec abs(Vec a) { return a < 0 ? -a : a; }
+#undef ARMATURE_SIMD_INLINE
 
 }  // namespace armature::simd
