@@ -2,9 +2,14 @@
 #include "armature/orientation.h"
 
 #include "simd.h"
+#include "spatial_order.h"
+
+#include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 
 namespace armature {
 
@@ -58,30 +63,30 @@ inline void cross_dot(const double* a, const double* b, int t, double* cross, do
   *dot = ux0 * ux1 + uy0 * uy1;
 }
 
-// theta[t] = θ(t) = atan2(cross, dot) of the segment from track a to track b, t = 1..F−1.
-ARMATURE_CLONES void turns(const double* a, const double* b, int frames, double* theta) {
+// theta[t − begin] = θ(t) = atan2(cross, dot) of the segment from track a to track b, for the
+// frames begin ≤ t < end (begin ≥ 1).
+ARMATURE_CLONES void turns(const double* a, const double* b, int begin, int end, double* theta) {
   int any_nan = 0;
-  for (int t = 1; t < frames; ++t) {
+  for (int t = begin; t < end; ++t) {
     double cross, dot;
     cross_dot(a, b, t, &cross, &dot);
-    theta[t] = atan2_octant(cross, dot);
-    any_nan |= theta[t] != theta[t];
+    theta[t - begin] = atan2_octant(cross, dot);
+    any_nan |= theta[t - begin] != theta[t - begin];
   }
   if (!any_nan) return;
-  for (int t = 1; t < frames; ++t) {
-    if (theta[t] != theta[t]) {  // a segment of length zero, or an overflow
+  for (int t = begin; t < end; ++t) {
+    if (theta[t - begin] != theta[t - begin]) {  // a segment of length zero, or an overflow
       double cross, dot;
       cross_dot(a, b, t, &cross, &dot);
-      theta[t] = std::atan2(cross, dot);
+      theta[t - begin] = std::atan2(cross, dot);
     }
   }
 }
 
-// out[0] = 0, out[t] = (θ1 + θ2 + θ3)(t) / 3: a triangle's mean increment.
-ARMATURE_CLONES void mean_of_three(const double* t1, const double* t2, const double* t3,
-                                   int frames, double* out) {
-  out[0] = 0;
-  for (int t = 1; t < frames; ++t) out[t] = (t1[t] + t2[t] + t3[t]) / 3.0;
+// out[t] = (θ1 + θ2 + θ3)(t) / 3, t < n: a triangle's mean turn.
+ARMATURE_CLONES void mean_of_three(const double* t1, const double* t2, const double* t3, int n,
+                                   double* out) {
+  for (int t = 0; t < n; ++t) out[t] = (t1[t] + t2[t] + t3[t]) / 3.0;
 }
 
 ARMATURE_CLONES double max_abs_difference(const double* a, const double* b, int n) {
@@ -105,8 +110,8 @@ const double* coordinates(const Trajectories& tracks, int point) { return tracks
 
 Eigen::VectorXd edge_orientation(const Trajectories& tracks, int a, int b) {
   Eigen::VectorXd o(tracks.num_frames);
-  turns(coordinates(tracks, a), coordinates(tracks, b), tracks.num_frames, o.data());
   o[0] = 0;
+  turns(coordinates(tracks, a), coordinates(tracks, b), 1, tracks.num_frames, o.data() + 1);
   for (int t = 1; t < tracks.num_frames; ++t) o[t] += o[t - 1];
   return o;
 }
@@ -115,27 +120,59 @@ Signals triangle_orientations(const Trajectories& tracks, const Triangulation& t
                               const std::vector<int>& triangles, int threads) {
   const int frames = tracks.num_frames, n = static_cast<int>(triangles.size());
   Signals out(frames, n);
+  if (n == 0) return out;
+  out.row(0).setZero();
+  // The work is split, never the arithmetic: each column is made the same way whoever makes it.
+  // Each thread takes a spatially compact share of the triangles (Morton order of centroids), so
+  // that it needs few edges, each edge's turns are computed once per share, and frames go in
+  // tiles whose turns stay in cache while the triangles read them.
+  std::vector<Eigen::Vector2d> centroids(n);
+  for (int k = 0; k < n; ++k) {
+    const auto& v = tri.triangles[triangles[k]];
+    centroids[k] = (tracks.at(0, v[0]) + tracks.at(0, v[1]) + tracks.at(0, v[2])) / 3;
+  }
+  const std::vector<int> order = spatial_order(centroids);
+  constexpr int kTile = 64;
   // Triangles go in groups whose running sums advance together, frame by frame: one sum alone
   // would wait on each addition before the next.
   constexpr int kGroup = 8;
-  const int groups = (n + kGroup - 1) / kGroup;
 #pragma omp parallel num_threads(threads)
   {
-    std::vector<double> t1(frames), t2(frames), t3(frames);
-#pragma omp for schedule(static)
-    for (int g = 0; g < groups; ++g) {
-      const int begin = g * kGroup, end = std::min(n, begin + kGroup);
-      for (int k = begin; k < end; ++k) {
-        const auto& v = tri.triangles[triangles[k]];
-        const double *p0 = coordinates(tracks, v[0]), *p1 = coordinates(tracks, v[1]),
-                     *p2 = coordinates(tracks, v[2]);
-        turns(p0, p1, frames, t1.data());
-        turns(p1, p2, frames, t2.data());
-        turns(p0, p2, frames, t3.data());
-        mean_of_three(t1.data(), t2.data(), t3.data(), frames, out.col(k).data());
+    const int share = omp_get_thread_num(), shares = omp_get_num_threads();
+    const int begin = static_cast<int>(static_cast<int64_t>(n) * share / shares);
+    const int end = static_cast<int>(static_cast<int64_t>(n) * (share + 1) / shares);
+    // This share's edges, each with its tile of turns.
+    std::vector<int> local(tri.num_edges(), -1), edges;
+    std::vector<std::array<int, 3>> corners;  // per triangle of the share: its edges' local ids
+    for (int i = begin; i < end; ++i) {
+      std::array<int, 3> c;
+      for (int j = 0; j < 3; ++j) {
+        const int e = tri.triangle_edges[triangles[order[i]]][j];
+        if (local[e] < 0) {
+          local[e] = static_cast<int>(edges.size());
+          edges.push_back(e);
+        }
+        c[j] = local[e];
       }
-      for (int t = 1; t < frames; ++t) {
-        for (int k = begin; k < end; ++k) out(t, k) += out(t - 1, k);
+      corners.push_back(c);
+    }
+    std::vector<double> theta(edges.size() * kTile);
+    for (int t0 = 1; t0 < frames; t0 += kTile) {
+      const int t1 = std::min(frames, t0 + kTile);
+      for (size_t j = 0; j < edges.size(); ++j) {
+        const auto& ab = tri.edges[edges[j]];
+        turns(coordinates(tracks, ab[0]), coordinates(tracks, ab[1]), t0, t1, &theta[j * kTile]);
+      }
+      for (int g = begin; g < end; g += kGroup) {
+        const int g_end = std::min(end, g + kGroup);
+        for (int i = g; i < g_end; ++i) {
+          const auto& c = corners[i - begin];
+          mean_of_three(&theta[c[0] * kTile], &theta[c[1] * kTile], &theta[c[2] * kTile], t1 - t0,
+                        &out(t0, order[i]));
+        }
+        for (int t = t0; t < t1; ++t) {
+          for (int i = g; i < g_end; ++i) out(t, order[i]) += out(t - 1, order[i]);
+        }
       }
     }
   }
