@@ -1,11 +1,30 @@
 // Construction and validation of trajectories.
 #include "armature/types.h"
 
+#include "simd.h"
+
 #include <algorithm>
 #include <numeric>
 #include <sstream>
 
 namespace armature {
+namespace {
+
+// Whether v[0..n) are all finite: x − x is 0 for a finite x and NaN for ±∞ and NaN.
+ARMATURE_CLONES bool all_finite(const double* v, size_t n) {
+  simd::Vec lanes = {};
+  size_t i = 0;
+  for (; i + simd::kLanes <= n; i += simd::kLanes) {
+    const simd::Vec x = simd::load(v + i);
+    lanes += x - x;
+  }
+  double sum = 0;
+  for (int k = 0; k < simd::kLanes; ++k) sum += lanes[k];
+  for (; i < n; ++i) sum += v[i] - v[i];
+  return sum == 0;
+}
+
+}  // namespace
 
 Trajectories Trajectories::from_frames(const std::vector<std::vector<Eigen::Vector2d>>& p_frames) {
   Trajectories out;
@@ -45,7 +64,9 @@ void validate_trajectories(const Trajectories& tracks, const std::string& source
   if (const auto dup = std::adjacent_find(ids.begin(), ids.end()); dup != ids.end()) {
     throw Error(source + ": point id " + std::to_string(*dup) + " appears twice");
   }
-  for (int t = 0; t < tracks.num_frames; ++t) {
+  // One pass in memory order; the first bad position in frame order is looked for only if there is one.
+  const bool finite = all_finite(tracks.p_image.data()->data(), 2 * tracks.p_image.size());
+  for (int t = 0; !finite && t < tracks.num_frames; ++t) {
     for (int i = 0; i < n; ++i) {
       if (!tracks.at(t, i).allFinite()) {
         std::ostringstream msg;
