@@ -2,6 +2,7 @@
 #include "armature/pyramid.h"
 
 #include "disjoint_sets.h"
+#include "simd.h"
 
 #include <algorithm>
 #include <cmath>
@@ -34,7 +35,10 @@ class MstContrastRule : public MergeRule {
 class PartSignalRule : public MergeRule {
  public:
   explicit PartSignalRule(double alpha) : alpha_(alpha) {}
-  double weight(const PyramidLevel& level, int a, int b, double) const override {
+  double weight(const PyramidLevel& level, int a, int b, double least_parallel) const override {
+    // Two single triangles carry their own signals, joined by one base edge of weight Δ(r1, r2):
+    // that is the dissimilarity of their signals already (on G_0, every edge).
+    if (level.vertices[a].size() == 1 && level.vertices[b].size() == 1) return least_parallel;
     return dissimilarity(level.signal(a), level.signal(b));
   }
   bool contract(const PyramidLevel& level, int a, int b, double w) const override {
@@ -44,6 +48,19 @@ class PartSignalRule : public MergeRule {
  private:
   double alpha_;
 };
+
+// y = w·x (first) or y += w·x, over n frames.
+ARMATURE_CLONES void weighted_add(bool first, double w, const double* x, int n, double* y) {
+  if (first) {
+    for (int t = 0; t < n; ++t) y[t] = w * x[t];
+  } else {
+    for (int t = 0; t < n; ++t) y[t] += w * x[t];
+  }
+}
+
+ARMATURE_CLONES void divide(double d, int n, double* y) {
+  for (int t = 0; t < n; ++t) y[t] /= d;
+}
 
 // Edges of the next level: one per pair of distinct parents, keeping the least parallel weight
 // before the rule turns it into the new edge's weight.
@@ -200,21 +217,22 @@ Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads) {
     std::vector<std::vector<int>> members(next.size());
     for (int v = 0; v < num_vertices; ++v) members[level.parent[v]].push_back(v);
     const int num_next = static_cast<int>(next.size());
-    up.signals.resize(level.signals.rows(), num_next);
+    const int frames = static_cast<int>(level.signals.rows());
+    up.signals.resize(frames, num_next);
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 64)
     for (int k = 0; k < num_next; ++k) {
       PyramidVertex& p = next[k];
-      auto signal = up.signals.col(k);
-      signal.setZero();
+      double* signal = up.signals.col(k).data();
       for (int v : members[k]) {
         const PyramidVertex& child = level.vertices[v];
         p.receptive_field.insert(p.receptive_field.end(), child.receptive_field.begin(),
                                  child.receptive_field.end());
         p.internal = std::max(p.internal, child.internal);
-        signal += child.size() * level.signal(v);
+        weighted_add(v == members[k].front(), child.size(), level.signals.col(v).data(), frames,
+                     signal);
       }
       std::sort(p.receptive_field.begin(), p.receptive_field.end());
-      signal /= static_cast<double>(p.size());
+      divide(static_cast<double>(p.size()), frames, signal);
     }
     for (int e : level.kernel_edges) {
       PyramidVertex& p = next[level.parent[level.edges[e].u]];
