@@ -1,11 +1,14 @@
 // Stage 1 — Delaunay triangulation of frame 0 with cv::Subdiv2D.
 #include "armature/triangulate.h"
 
+#include "spatial_order.h"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <map>
+#include <cstdint>
+#include <utility>
 #include <sstream>
 
 namespace armature {
@@ -52,14 +55,16 @@ Triangulation triangulate(const std::vector<Eigen::Vector2d>& p_frame0) {
   const int y1 = static_cast<int>(std::ceil(hi.y())) + 2;
   cv::Subdiv2D subdiv(cv::Rect(x0, y0, x1 - x0, y1 - y0));
 
+  // Inserted in Morton order: Subdiv2D locates each new point by walking from the previous one,
+  // a short walk when they are neighbours. The Delaunay triangulation does not depend on it.
   std::vector<int> point_of_vertex;  // Subdiv2D vertex id -> point index
-  for (int i = 0; i < n; ++i) {
+  for (int i : spatial_order(p_frame0)) {
     const int vertex = subdiv.insert(cv::Point2f(static_cast<float>(p_frame0[i].x()),
                                                  static_cast<float>(p_frame0[i].y())));
     if (vertex < static_cast<int>(point_of_vertex.size()) + kFirstRealVertex) {
       const int other = point_of_vertex.at(vertex - kFirstRealVertex);
       std::ostringstream msg;
-      msg << "triangulate: points index " << other << " and " << i
+      msg << "triangulate: points index " << std::min(other, i) << " and " << std::max(other, i)
           << " coincide in frame 0 (at (" << p_frame0[i].x() << ", " << p_frame0[i].y()
           << ")); every point needs its own position";
       throw Error(msg.str());
@@ -85,7 +90,10 @@ Triangulation triangulate(const std::vector<Eigen::Vector2d>& p_frame0) {
       triangles.push_back(v);
     }
   }
-  std::sort(triangles.begin(), triangles.end());
+  std::sort(triangles.begin(), triangles.end(), [](const auto& x, const auto& y) {
+    return x[0] != y[0] ? x[0] < y[0] : x[1] != y[1] ? x[1] < y[1] : x[2] < y[2];
+  });
+  // Each triangle was met from each of its edges.
   triangles.erase(std::unique(triangles.begin(), triangles.end()), triangles.end());
   if (triangles.empty()) {
     throw Error("triangulate: the " + std::to_string(n) +
@@ -94,30 +102,30 @@ Triangulation triangulate(const std::vector<Eigen::Vector2d>& p_frame0) {
 
   Triangulation tri;
   tri.triangles = std::move(triangles);
-  std::map<std::array<int, 2>, int> edge_index;
-  for (const auto& t : tri.triangles) {
-    for (int k = 0; k < 3; ++k) {
-      const int a = t[k], b = t[(k + 1) % 3];
-      edge_index.emplace(std::array<int, 2>{std::min(a, b), std::max(a, b)}, 0);
-    }
-  }
-  tri.edges.reserve(edge_index.size());
-  for (auto& [edge, index] : edge_index) {
-    index = static_cast<int>(tri.edges.size());
-    tri.edges.push_back(edge);
-  }
-  tri.edge_triangles.assign(tri.edges.size(), {-1, -1});
-  tri.triangle_edges.resize(tri.triangles.size());
+  // Every triangle side as (lower point, higher point) in one 64-bit key, with 3·triangle + side;
+  // sorted, equal keys are one edge, numbered in order.
+  std::vector<std::pair<uint64_t, int>> sides;
+  sides.reserve(3 * tri.triangles.size());
   for (int r = 0; r < tri.num_triangles(); ++r) {
     const auto& t = tri.triangles[r];
     for (int k = 0; k < 3; ++k) {
-      const int a = t[k], b = t[(k + 1) % 3];
-      const int e = edge_index.at({std::min(a, b), std::max(a, b)});
-      tri.triangle_edges[r][k] = e;
-      auto& owners = tri.edge_triangles[e];
-      // Delaunay triangles meet edge to edge: an edge has at most two triangles.
-      (owners[0] < 0 ? owners[0] : owners[1]) = r;
+      const auto a = static_cast<uint32_t>(t[k]), b = static_cast<uint32_t>(t[(k + 1) % 3]);
+      sides.push_back({uint64_t{std::min(a, b)} << 32 | std::max(a, b), 3 * r + k});
     }
+  }
+  std::sort(sides.begin(), sides.end());
+  tri.triangle_edges.resize(tri.triangles.size());
+  for (size_t i = 0; i < sides.size(); ++i) {
+    const int r = sides[i].second / 3, k = sides[i].second % 3;
+    if (i == 0 || sides[i].first != sides[i - 1].first) {
+      tri.edges.push_back({static_cast<int>(sides[i].first >> 32),
+                           static_cast<int>(sides[i].first & 0xffffffffu)});
+      tri.edge_triangles.push_back({r, -1});
+    } else {
+      // Delaunay triangles meet edge to edge: an edge has at most two triangles.
+      tri.edge_triangles.back()[1] = r;
+    }
+    tri.triangle_edges[r][k] = tri.num_edges() - 1;
   }
   return tri;
 }
