@@ -90,17 +90,14 @@ ARMATURE_CLONES void mean_of_three(const double* t1, const double* t2, const dou
 }
 
 ARMATURE_CLONES double max_abs_difference(const double* a, const double* b, int n) {
-  double lane[simd::kLanes] = {};
+  simd::Vec lanes = {};
   int t = 0;
   for (; t + simd::kLanes <= n; t += simd::kLanes) {
-    for (int k = 0; k < simd::kLanes; ++k) {
-      const double d = std::abs(a[t + k] - b[t + k]);
-      lane[k] = d > lane[k] ? d : lane[k];
-    }
+    lanes = simd::max(lanes, simd::abs(simd::load(a + t) - simd::load(b + t)));
   }
   double out = 0;
+  for (int k = 0; k < simd::kLanes; ++k) out = std::max(out, lanes[k]);
   for (; t < n; ++t) out = std::max(out, std::abs(a[t] - b[t]));
-  for (double d : lane) out = std::max(out, d);
   return out;
 }
 

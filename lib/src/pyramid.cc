@@ -62,6 +62,48 @@ ARMATURE_CLONES void divide(double d, int n, double* y) {
   for (int t = 0; t < n; ++t) y[t] /= d;
 }
 
+// The edges in breadth-first order of their vertices, to compute their weights in: consecutive
+// edges then read the signals of nearby vertices, which are still in cache, and each thread's
+// share of the order is a compact region. Only the order of work, never a result, follows it.
+std::vector<int> breadth_first_order(int num_vertices, const std::vector<PyramidEdge>& edges) {
+  std::vector<int> start(num_vertices + 1, 0), incident(2 * edges.size());
+  for (const PyramidEdge& e : edges) {
+    ++start[e.u + 1];
+    ++start[e.v + 1];
+  }
+  for (int v = 0; v < num_vertices; ++v) start[v + 1] += start[v];
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (int k = 0; k < static_cast<int>(edges.size()); ++k) {
+    incident[fill[edges[k].u]++] = k;
+    incident[fill[edges[k].v]++] = k;
+  }
+  std::vector<int> order, queue;
+  order.reserve(edges.size());
+  queue.reserve(num_vertices);
+  std::vector<bool> seen(num_vertices, false), listed(edges.size(), false);
+  for (int root = 0; root < num_vertices; ++root) {
+    if (seen[root]) continue;
+    seen[root] = true;
+    queue.push_back(root);
+    for (size_t head = queue.size() - 1; head < queue.size(); ++head) {
+      const int v = queue[head];
+      for (int i = start[v]; i < start[v + 1]; ++i) {
+        const int k = incident[i];
+        if (!listed[k]) {
+          listed[k] = true;
+          order.push_back(k);
+        }
+        const int w = edges[k].u == v ? edges[k].v : edges[k].u;
+        if (!seen[w]) {
+          seen[w] = true;
+          queue.push_back(w);
+        }
+      }
+    }
+  }
+  return order;
+}
+
 // Edges of the next level: one per pair of distinct parents, keeping the least parallel weight
 // before the rule turns it into the new edge's weight.
 std::vector<PyramidEdge> contract_edges(const std::vector<PyramidEdge>& edges,
@@ -80,10 +122,12 @@ std::vector<PyramidEdge> contract_edges(const std::vector<PyramidEdge>& edges,
   out.erase(std::unique(out.begin(), out.end(),
                         [](const PyramidEdge& x, const PyramidEdge& y) { return x.u == y.u && x.v == y.v; }),
             out.end());
+  const std::vector<int> order = breadth_first_order(static_cast<int>(next.vertices.size()), out);
   const int n = static_cast<int>(out.size());
 #pragma omp parallel for num_threads(threads) schedule(static)
-  for (int k = 0; k < n; ++k) {
-    out[k].weight = rule.weight(next, out[k].u, out[k].v, out[k].weight);
+  for (int i = 0; i < n; ++i) {
+    PyramidEdge& e = out[order[i]];
+    e.weight = rule.weight(next, e.u, e.v, e.weight);
   }
   return out;
 }
@@ -159,12 +203,13 @@ Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads) {
   }
   std::sort(adjacency.begin(), adjacency.end());
   adjacency.erase(std::unique(adjacency.begin(), adjacency.end()), adjacency.end());
-  base.edges.resize(adjacency.size());
-  const int num_base_edges = static_cast<int>(adjacency.size());
+  for (const auto& [u, v] : adjacency) base.edges.push_back({u, v, 0});
+  const std::vector<int> order = breadth_first_order(n, base.edges);
+  const int num_base_edges = static_cast<int>(base.edges.size());
 #pragma omp parallel for num_threads(threads) schedule(static)
-  for (int k = 0; k < num_base_edges; ++k) {
-    const int u = adjacency[k][0], v = adjacency[k][1];
-    base.edges[k] = {u, v, rule.weight(base, u, v, dissimilarity(base.signal(u), base.signal(v)))};
+  for (int i = 0; i < num_base_edges; ++i) {
+    PyramidEdge& e = base.edges[order[i]];
+    e.weight = rule.weight(base, e.u, e.v, dissimilarity(base.signal(e.u), base.signal(e.v)));
   }
   pyramid.levels.push_back(std::move(base));
 
