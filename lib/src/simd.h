@@ -13,6 +13,7 @@
 #define ARMATURE_CLONES
 #endif
 
+#include <cmath>
 #include <cstring>
 
 namespace armature::simd {
@@ -23,6 +24,7 @@ constexpr int kLanes = 8;
 // kLanes doubles as one GCC/Clang vector: one AVX-512 register, two AVX2 or four SSE2 ones, the
 // same lane-by-lane arithmetic on each. The helpers are inlined into each clone.
 typedef double Vec __attribute__((vector_size(8 * kLanes)));
+typedef long long VecBits __attribute__((vector_size(8 * kLanes)));  // comparison results, bits
 
 #define ARMATURE_SIMD_INLINE inline __attribute__((always_inline))
 ARMATURE_SIMD_INLINE Vec load(const double* p) {
@@ -30,10 +32,13 @@ ARMATURE_SIMD_INLINE Vec load(const double* p) {
   std::memcpy(&v, p, sizeof v);
   return v;
 }
+ARMATURE_SIMD_INLINE void store(double* p, Vec v) { std::memcpy(p, &v, sizeof v); }
 ARMATURE_SIMD_INLINE Vec broadcast(double x) { return Vec{} + x; }
 ARMATURE_SIMD_INLINE Vec min(Vec a, Vec b) { return a < b ? a : b; }
 ARMATURE_SIMD_INLINE Vec max(Vec a, Vec b) { return a > b ? a : b; }
-ARMATURE_SIMD_INLINE Vec abs(Vec a) { return a < 0 ? -a : a; }
+// |a| by clearing the sign bit, as std::abs does (−0 becomes +0).
+ARMATURE_SIMD_INLINE Vec abs(Vec a) { return (Vec)((VecBits)a & 0x7fffffffffffffffLL); }
+ARMATURE_SIMD_INLINE double abs(double a) { return std::fabs(a); }
 #undef ARMATURE_SIMD_INLINE
 
 }  // namespace armature::simd
