@@ -153,7 +153,8 @@ Signals triangle_orientations(const Trajectories& tracks, const Triangulation& t
       }
       corners.push_back(c);
     }
-    std::vector<double> theta(edges.size() * kTile);
+    std::vector<double> theta(edges.size() * kTile), mean(kGroup * kTile);
+    double running[kGroup];
     for (int t0 = 1; t0 < frames; t0 += kTile) {
       const int t1 = std::min(frames, t0 + kTile);
       for (size_t j = 0; j < edges.size(); ++j) {
@@ -165,10 +166,14 @@ Signals triangle_orientations(const Trajectories& tracks, const Triangulation& t
         for (int i = g; i < g_end; ++i) {
           const auto& c = corners[i - begin];
           mean_of_three(&theta[c[0] * kTile], &theta[c[1] * kTile], &theta[c[2] * kTile], t1 - t0,
-                        &out(t0, order[i]));
+                        &mean[(i - g) * kTile]);
         }
+        for (int i = g; i < g_end; ++i) running[i - g] = out(t0 - 1, order[i]);
         for (int t = t0; t < t1; ++t) {
-          for (int i = g; i < g_end; ++i) out(t, order[i]) += out(t - 1, order[i]);
+          for (int i = g; i < g_end; ++i) {
+            running[i - g] += mean[(i - g) * kTile + t - t0];
+            out(t, order[i]) = running[i - g];
+          }
         }
       }
     }
