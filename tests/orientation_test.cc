@@ -1,11 +1,13 @@
 // Stage 3: accumulated edge orientation, triangle orientation, dissimilarity.
 #include "armature/orientation.h"
+#include "hinged_scene.h"
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <random>
 
 namespace armature {
@@ -111,6 +113,36 @@ TEST(Orientation, TurnsAgreeWithAtan2) {
   const Eigen::VectorXd o = edge_orientation(still, 0, 1);
   EXPECT_EQ(o[1], 0.0);
   EXPECT_EQ(o[2], 0.0);
+}
+
+// The Δ of column pairs taken tile by tile while the signals are made is the dissimilarity of the
+// finished columns, bit for bit, at any thread count (pairs within one thread's share of the
+// triangles and across shares alike); the signals do not depend on the thread count either.
+TEST(Orientation, PairDissimilaritiesAreThoseOfTheFinishedSignals) {
+  testing::ChainSceneOptions o;
+  o.links = 3;
+  o.frames = 301;  // tiles of 64 frames and a partial one
+  o.sigma = 0.5;
+  const testing::Scene scene = testing::make_chain(o);
+  const Triangulation tri = triangulate(first_frame(scene.tracks));
+  std::vector<int> every(tri.num_triangles());
+  std::iota(every.begin(), every.end(), 0);
+  std::vector<std::array<int, 2>> pairs;
+  for (const auto& owners : tri.edge_triangles) {
+    if (owners[1] >= 0) pairs.push_back({owners[0], owners[1]});
+  }
+  ASSERT_GT(pairs.size(), 100u);
+  const Signals one = triangle_orientations(scene.tracks, tri, every, 1);
+  for (int threads : {1, 2, 3}) {
+    std::vector<double> delta;
+    const Signals signals = triangle_orientations(scene.tracks, tri, every, threads, &pairs, &delta);
+    ASSERT_EQ(delta.size(), pairs.size());
+    EXPECT_TRUE(signals == one) << threads << " threads";
+    for (size_t k = 0; k < pairs.size(); ++k) {
+      ASSERT_EQ(delta[k], dissimilarity(signals.col(pairs[k][0]), signals.col(pairs[k][1])))
+          << "pair " << k << ", " << threads << " threads";
+    }
+  }
 }
 
 TEST(Orientation, DissimilarityIsTheLargestAbsoluteDifference) {

@@ -114,9 +114,13 @@ Eigen::VectorXd edge_orientation(const Trajectories& tracks, int a, int b) {
 }
 
 Signals triangle_orientations(const Trajectories& tracks, const Triangulation& tri,
-                              const std::vector<int>& triangles, int threads) {
+                              const std::vector<int>& triangles, int threads,
+                              const std::vector<std::array<int, 2>>* pairs,
+                              std::vector<double>* pair_dissimilarity) {
   const int frames = tracks.num_frames, n = static_cast<int>(triangles.size());
   Signals out(frames, n);
+  const int num_pairs = pairs ? static_cast<int>(pairs->size()) : 0;
+  if (pairs) pair_dissimilarity->assign(num_pairs, 0.0);
   if (n == 0) return out;
   out.row(0).setZero();
   // The work is split, never the arithmetic: each column is made the same way whoever makes it.
@@ -129,6 +133,9 @@ Signals triangle_orientations(const Trajectories& tracks, const Triangulation& t
     centroids[k] = (tracks.at(0, v[0]) + tracks.at(0, v[1]) + tracks.at(0, v[2])) / 3;
   }
   const std::vector<int> order = spatial_order(centroids);
+  std::vector<int> position(n);  // of each column in `order`
+  for (int i = 0; i < n; ++i) position[order[i]] = i;
+  std::vector<char> pair_done(num_pairs, 0);
   constexpr int kTile = 64;
   // Triangles go in groups whose running sums advance together, frame by frame: one sum alone
   // would wait on each addition before the next.
@@ -153,6 +160,12 @@ Signals triangle_orientations(const Trajectories& tracks, const Triangulation& t
       }
       corners.push_back(c);
     }
+    // The pairs within this share, whose Δ grows tile by tile.
+    std::vector<int> own_pairs;
+    for (int k = 0; k < num_pairs; ++k) {
+      const int p = position[(*pairs)[k][0]], q = position[(*pairs)[k][1]];
+      if (p >= begin && p < end && q >= begin && q < end) own_pairs.push_back(k);
+    }
     std::vector<double> theta(edges.size() * kTile), mean(kGroup * kTile);
     double running[kGroup];
     for (int t0 = 1; t0 < frames; t0 += kTile) {
@@ -176,6 +189,18 @@ Signals triangle_orientations(const Trajectories& tracks, const Triangulation& t
           }
         }
       }
+      for (int k : own_pairs) {
+        const auto& [c1, c2] = (*pairs)[k];
+        double& d = (*pair_dissimilarity)[k];
+        d = std::max(d, max_abs_difference(&out(t0, c1), &out(t0, c2), t1 - t0));
+      }
+    }
+    for (int k : own_pairs) pair_done[k] = 1;
+  }
+  for (int k = 0; k < num_pairs; ++k) {  // the pairs across shares, from the whole columns
+    if (!pair_done[k]) {
+      const auto& [c1, c2] = (*pairs)[k];
+      (*pair_dissimilarity)[k] = max_abs_difference(out.col(c1).data(), out.col(c2).data(), frames);
     }
   }
   return out;

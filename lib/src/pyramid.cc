@@ -168,12 +168,13 @@ PyramidInput dual_graph(const Trajectories& tracks, const Triangulation& tri,
     vertex_of[r] = static_cast<int>(in.triangle_ids.size());
     in.triangle_ids.push_back(r);
   }
-  in.signals = triangle_orientations(tracks, tri, in.triangle_ids, threads);
   for (const auto& owners : tri.edge_triangles) {
     if (owners[1] < 0) continue;
     const int a = vertex_of[owners[0]], b = vertex_of[owners[1]];
     if (a >= 0 && b >= 0) in.adjacency.push_back({std::min(a, b), std::max(a, b)});
   }
+  in.signals = triangle_orientations(tracks, tri, in.triangle_ids, threads, &in.adjacency,
+                                     &in.dissimilarity);
   return in;
 }
 
@@ -192,24 +193,36 @@ Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads) {
                 std::to_string(n) + " base vertices");
   }
   base.signals = std::move(input.signals);
-  std::vector<std::array<int, 2>> adjacency = input.adjacency;
-  for (auto& uv : adjacency) {
+  const bool given = !input.dissimilarity.empty();
+  if (given && input.dissimilarity.size() != input.adjacency.size()) {
+    throw Error("build_pyramid: " + std::to_string(input.dissimilarity.size()) +
+                " dissimilarities for " + std::to_string(input.adjacency.size()) + " adjacent pairs");
+  }
+  // (u, v, index into the input) with u < v, sorted; a pair given twice is one edge.
+  std::vector<std::array<int, 3>> adjacency;
+  for (size_t k = 0; k < input.adjacency.size(); ++k) {
+    auto uv = input.adjacency[k];
     if (uv[0] == uv[1] || uv[0] < 0 || uv[1] < 0 || uv[0] >= n || uv[1] >= n) {
       throw Error("build_pyramid: adjacency (" + std::to_string(uv[0]) + ", " +
                   std::to_string(uv[1]) + ") does not join two base vertices of " +
                   std::to_string(n));
     }
     if (uv[1] < uv[0]) std::swap(uv[0], uv[1]);
+    adjacency.push_back({uv[0], uv[1], static_cast<int>(k)});
   }
   std::sort(adjacency.begin(), adjacency.end());
-  adjacency.erase(std::unique(adjacency.begin(), adjacency.end()), adjacency.end());
-  for (const auto& [u, v] : adjacency) base.edges.push_back({u, v, 0});
+  adjacency.erase(std::unique(adjacency.begin(), adjacency.end(),
+                              [](const auto& x, const auto& y) { return x[0] == y[0] && x[1] == y[1]; }),
+                  adjacency.end());
+  for (const auto& [u, v, k] : adjacency) base.edges.push_back({u, v, 0});
   const std::vector<int> order = breadth_first_order(n, base.edges);
   const int num_base_edges = static_cast<int>(base.edges.size());
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (int i = 0; i < num_base_edges; ++i) {
     PyramidEdge& e = base.edges[order[i]];
-    e.weight = rule.weight(base, e.u, e.v, dissimilarity(base.signal(e.u), base.signal(e.v)));
+    const double delta = given ? input.dissimilarity[adjacency[order[i]][2]]
+                               : dissimilarity(base.signal(e.u), base.signal(e.v));
+    e.weight = rule.weight(base, e.u, e.v, delta);
   }
   pyramid.levels.push_back(std::move(base));
 

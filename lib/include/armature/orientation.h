@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <vector>
 
 namespace armature {
@@ -29,9 +30,13 @@ using Signals = Eigen::MatrixXd;
 Eigen::VectorXd edge_orientation(const Trajectories& tracks, int a, int b);
 
 // O_r(t) of the triangles tri.triangles[triangles[k]], k = 0..K−1 (F × K), shared among
-// `threads` threads; the result does not depend on their number.
+// `threads` threads; the result does not depend on their number. With `pairs` (of columns
+// 0..K−1), also Δ of each pair into *pair_dissimilarity, taken tile by tile of frames while the
+// signals are still in cache (the same values as dissimilarity() of the finished columns).
 Signals triangle_orientations(const Trajectories& tracks, const Triangulation& tri,
-                              const std::vector<int>& triangles, int threads = 1);
+                              const std::vector<int>& triangles, int threads = 1,
+                              const std::vector<std::array<int, 2>>* pairs = nullptr,
+                              std::vector<double>* pair_dissimilarity = nullptr);
 
 // Δ(r1, r2) = max_t |s1(t) − s2(t)|, radians.
 double dissimilarity(const Eigen::Ref<const Eigen::VectorXd>& s1,

@@ -91,10 +91,12 @@ struct PyramidInput {
   std::vector<int> triangle_ids;              // base vertex v stands for triangle triangle_ids[v]
   Signals signals;                            // F × V: O_r of each base vertex
   std::vector<std::array<int, 2>> adjacency;  // pairs of base vertices (u < v), any order
+  // Δ(r1, r2) of each adjacency pair, in its order; empty: build_pyramid computes them.
+  std::vector<double> dissimilarity;
 };
 
 // G_0 of the paper: the relevant triangles, their signals O_r (stage 3, computed here for these
-// triangles only, by `threads` threads) and their edge-sharing adjacency.
+// triangles only, by `threads` threads), their edge-sharing adjacency and its Δ.
 PyramidInput dual_graph(const Trajectories& tracks, const Triangulation& tri,
                         const FilterResult& filter, int threads = 1);
 
