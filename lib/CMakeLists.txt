@@ -7,6 +7,7 @@ add_library(armature_core
   src/orientation.cc
   src/parts.cc
   src/pyramid.cc
+  src/simd.cc
   src/tree.cc
   src/triangulate.cc
   src/types.cc

@@ -1,6 +1,8 @@
 // Stage 5 — parts from the pyramid's top level: point labels, centroids, frames.
 #include "armature/parts.h"
 
+#include "simd.h"
+
 #include <algorithm>
 #include <cassert>
 
@@ -57,12 +59,13 @@ PartsResult extract_parts(const Trajectories& tracks, const Triangulation& tri,
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
   for (int id = 0; id < num_parts; ++id) {
     Part& part = out.parts[id];
-    part.centroid.assign(tracks.num_frames, Eigen::Vector2d::Zero());
+    part.centroid.resize(tracks.num_frames);
+    double* sum = part.centroid.data()->data();  // (x, y) per frame, as a track
     for (int i : part.frame_points) {
-      const Eigen::Vector2d* p = tracks.track(i);
-      for (int t = 0; t < tracks.num_frames; ++t) part.centroid[t] += p[t];
+      simd::weighted_add(i == part.frame_points.front(), 1.0, tracks.track(i)->data(),
+                         2 * tracks.num_frames, sum);
     }
-    for (auto& c : part.centroid) c /= static_cast<double>(part.frame_points.size());
+    simd::divide(static_cast<double>(part.frame_points.size()), 2 * tracks.num_frames, sum);
   }
 
   out.part_of_point.assign(n, -1);

@@ -49,19 +49,6 @@ class PartSignalRule : public MergeRule {
   double alpha_;
 };
 
-// y = w·x (first) or y += w·x, over n frames.
-ARMATURE_CLONES void weighted_add(bool first, double w, const double* x, int n, double* y) {
-  if (first) {
-    for (int t = 0; t < n; ++t) y[t] = w * x[t];
-  } else {
-    for (int t = 0; t < n; ++t) y[t] += w * x[t];
-  }
-}
-
-ARMATURE_CLONES void divide(double d, int n, double* y) {
-  for (int t = 0; t < n; ++t) y[t] /= d;
-}
-
 // The edges in breadth-first order of their vertices, to compute their weights in: consecutive
 // edges then read the signals of nearby vertices, which are still in cache, and each thread's
 // share of the order is a compact region. Only the order of work, never a result, follows it.
@@ -286,11 +273,11 @@ Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads) {
         p.receptive_field.insert(p.receptive_field.end(), child.receptive_field.begin(),
                                  child.receptive_field.end());
         p.internal = std::max(p.internal, child.internal);
-        weighted_add(v == members[k].front(), child.size(), level.signals.col(v).data(), frames,
+        simd::weighted_add(v == members[k].front(), child.size(), level.signals.col(v).data(), frames,
                      signal);
       }
       std::sort(p.receptive_field.begin(), p.receptive_field.end());
-      divide(static_cast<double>(p.size()), frames, signal);
+      simd::divide(static_cast<double>(p.size()), frames, signal);
     }
     for (int e : level.kernel_edges) {
       PyramidVertex& p = next[level.parent[level.edges[e].u]];

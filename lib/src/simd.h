@@ -41,4 +41,9 @@ ARMATURE_SIMD_INLINE Vec abs(Vec a) { return (Vec)((VecBits)a & 0x7fffffffffffff
 ARMATURE_SIMD_INLINE double abs(double a) { return std::fabs(a); }
 #undef ARMATURE_SIMD_INLINE
 
+// y = w·x (first) or y += w·x, elementwise over n doubles (simd.cc).
+void weighted_add(bool first, double w, const double* x, int n, double* y);
+// y /= d, elementwise over n doubles.
+void divide(double d, int n, double* y);
+
 }  // namespace armature::simd
