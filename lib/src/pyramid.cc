@@ -264,7 +264,7 @@ Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads) {
     const int num_next = static_cast<int>(next.size());
     const int frames = static_cast<int>(level.signals.rows());
     up.signals.resize(frames, num_next);
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 64)
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 4)
     for (int k = 0; k < num_next; ++k) {
       PyramidVertex& p = next[k];
       double* signal = up.signals.col(k).data();
