@@ -1,5 +1,5 @@
 # armature::core — the extraction library: one header per stage, extract() composing them.
-add_library(armature_core
+set(ARMATURE_CORE_SOURCES
   src/extract.cc
   src/filter.cc
   src/hypotheses.cc
@@ -13,14 +13,25 @@ add_library(armature_core
   src/types.cc
   src/verify.cc
 )
+list(TRANSFORM ARMATURE_CORE_SOURCES PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
+set(ARMATURE_CORE_SOURCES "${ARMATURE_CORE_SOURCES}" PARENT_SCOPE)  # for the tests' builds
+
+# The library from these sources with extra compile options; the tests also build it for one
+# instruction set at a time (ARMATURE_NO_CLONES) to check that every build gives the same bits.
+function(armature_core_library name)
+  add_library(${name} ${ARMATURE_CORE_SOURCES})
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/include
+                             PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/src)
+  target_link_libraries(${name}
+    PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+    PRIVATE opencv_core opencv_imgproc OpenMP::OpenMP_CXX)
+  # No fused multiply-add: the SIMD clones (src/simd.h) must round alike on every CPU. No errno
+  # from math functions and no floating-point traps (nothing reads either), so that std::sqrt and
+  # the selects of branch-free code vectorise on AVX2 as on AVX-512; values do not change. The
+  # inlined SIMD helpers pass 64-byte vectors, which -Wpsabi would flag in the baseline clone.
+  target_compile_options(${name} PRIVATE ${ARMATURE_WARNINGS} -ffp-contract=off -fno-math-errno
+    -fno-trapping-math -Wno-psabi ${ARGN})
+endfunction()
+
+armature_core_library(armature_core)
 add_library(armature::core ALIAS armature_core)
-target_include_directories(armature_core PUBLIC include PRIVATE src)
-target_link_libraries(armature_core
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE opencv_core opencv_imgproc OpenMP::OpenMP_CXX)
-# No fused multiply-add: the SIMD clones (src/simd.h) must round alike on every CPU. No errno
-# from math functions and no floating-point traps (nothing reads either), so that std::sqrt and
-# the selects of branch-free code vectorise on AVX2 as on AVX-512; values do not change. The
-# inlined SIMD helpers pass 64-byte vectors, which -Wpsabi would flag in the baseline clone.
-target_compile_options(armature_core PRIVATE ${ARMATURE_WARNINGS} -ffp-contract=off -fno-math-errno
-  -fno-trapping-math -Wno-psabi)

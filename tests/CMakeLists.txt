@@ -36,3 +36,29 @@ armature_add_test(gate_test armature::eval)
 add_dependencies(sweep_test armature)
 add_dependencies(gate_test armature)
 armature_add_test(hopkins_test armature::eval)
+
+# The same extraction from every build of the library: SIMD clones picked at load time (the
+# library everyone links), baseline x86-64 only, and AVX2 only. Their outputs must be identical
+# bit for bit (src/simd.h says why they are); compare_outputs.cmake runs the probes and compares.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  # Every translation unit of a probe is built with its library's instruction set: Eigen's
+  # alignment differs with AVX, and must agree across a program.
+  set(isa_armature_core "")
+  set(isa_armature_core_x86_64 -DARMATURE_NO_CLONES)
+  set(isa_armature_core_avx2 -DARMATURE_NO_CLONES -mavx2)
+  armature_core_library(armature_core_x86_64 ${isa_armature_core_x86_64})
+  armature_core_library(armature_core_avx2 ${isa_armature_core_avx2})
+  set(probes)
+  foreach(core armature_core armature_core_x86_64 armature_core_avx2)
+    add_executable(isa_probe_${core} isa_probe.cc support/hinged_scene.cc)
+    target_include_directories(isa_probe_${core} PRIVATE support)
+    target_link_libraries(isa_probe_${core} PRIVATE ${core})
+    target_compile_options(isa_probe_${core} PRIVATE ${ARMATURE_WARNINGS} ${isa_${core}})
+    list(APPEND probes $<TARGET_FILE:isa_probe_${core}>)
+  endforeach()
+  add_test(NAME Isa.EveryBuildOfTheLibraryGivesTheSameBits
+           COMMAND ${CMAKE_COMMAND} "-DPROBES=${probes}"
+                   -DINPUT=${PROJECT_SOURCE_DIR}/tests/data/three_link_chain.csv
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/isa_probe
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_outputs.cmake)
+endif()
