@@ -166,6 +166,37 @@ TEST(Pyramid, BaseLevelIsTheDualGraphOfRelevantTriangles) {
   expect_consistent(pyramid, in, *make_merge_rule(PyramidOptions{}));
 }
 
+// G_0's Δ handed over by dual_graph (computed with the signals) builds the same pyramid as Δ the
+// pyramid computes itself, with either criterion.
+TEST(Pyramid, GivenBaseDissimilaritiesBuildTheSamePyramid) {
+  testing::ChainSceneOptions o;
+  o.links = 3;
+  o.sigma = 0.7;
+  const testing::Scene scene = testing::make_chain(o);
+  const Triangulation tri = triangulate(first_frame(scene.tracks));
+  const FilterResult filter = filter_triangles(scene.tracks, tri, {});
+  const PyramidInput given = dual_graph(scene.tracks, tri, filter, 2);
+  ASSERT_EQ(given.dissimilarity.size(), given.adjacency.size());
+  PyramidInput computed = given;
+  computed.dissimilarity.clear();
+  for (MergeCriterion criterion : {MergeCriterion::kPartSignal, MergeCriterion::kMstContrast}) {
+    PyramidOptions options;
+    options.criterion = criterion;
+    const Pyramid a = build_pyramid(given, options), b = build_pyramid(computed, options);
+    ASSERT_EQ(a.levels.size(), b.levels.size());
+    for (size_t k = 0; k < a.levels.size(); ++k) {
+      ASSERT_EQ(a.levels[k].edges.size(), b.levels[k].edges.size());
+      for (size_t e = 0; e < a.levels[k].edges.size(); ++e) {
+        EXPECT_EQ(a.levels[k].edges[e].weight, b.levels[k].edges[e].weight) << "level " << k;
+      }
+      EXPECT_EQ(a.levels[k].parent, b.levels[k].parent) << "level " << k;
+    }
+  }
+  PyramidInput short_of_one = given;
+  short_of_one.dissimilarity.pop_back();
+  EXPECT_THROW(build_pyramid(short_of_one, PyramidOptions{}), Error);
+}
+
 TEST(Pyramid, MergeRuleIsPluggable) {
   struct NeverContract : MergeRule {
     double weight(const PyramidLevel&, int, int, double w) const override { return w; }

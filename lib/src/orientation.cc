@@ -19,8 +19,9 @@ constexpr double kTanPi8 = 0.41421356237309503, kPi = 3.141592653589793,
                  kPi2 = 1.5707963267948966, kPi4 = 0.7853981633974483;
 
 // atan(z) = z + z·s·g(s), s = z², for |z| ≤ tan(π/8): g is the Chebyshev fit of degree 10 to
-// (atan(√s)/√s − 1)/s on [0, tan²(π/8)], kAtanG[k] the coefficient of s^k. Against atan
-// evaluated in 50 digits its error is below 0.7 ulp over the range (Horner's rule).
+// (atan(√s)/√s − 1)/s on [0, tan²(π/8)], kAtanG[k] the coefficient of s^k (mpmath.chebyfit, 50
+// digits). Evaluated by Horner's rule, z + z·s·g(s) is within 0.7 ulp of atan over the range;
+// the whole of atan2_octant below is tested against std::atan2 (tests/orientation_test.cc).
 constexpr double kAtanG[] = {
     -0.3333333333333333,  0.1999999999999552,  -0.14285714284666542, 0.11111111015256361,
     -0.09090904578123903, 0.07692183190826087, -0.06664511447381948, 0.0585814891280221,
@@ -120,7 +121,16 @@ Signals triangle_orientations(const Trajectories& tracks, const Triangulation& t
   const int frames = tracks.num_frames, n = static_cast<int>(triangles.size());
   Signals out(frames, n);
   const int num_pairs = pairs ? static_cast<int>(pairs->size()) : 0;
-  if (pairs) pair_dissimilarity->assign(num_pairs, 0.0);
+  if (pairs) {
+    if (!pair_dissimilarity) throw Error("triangle_orientations: pairs given without an output for their Δ");
+    for (const auto& [c1, c2] : *pairs) {
+      if (c1 < 0 || c2 < 0 || c1 >= n || c2 >= n) {
+        throw Error("triangle_orientations: pair (" + std::to_string(c1) + ", " +
+                    std::to_string(c2) + ") is not of two of the " + std::to_string(n) + " columns");
+      }
+    }
+    pair_dissimilarity->assign(num_pairs, 0.0);
+  }
   if (n == 0) return out;
   out.row(0).setZero();
   // The work is split, never the arithmetic: each column is made the same way whoever makes it.
