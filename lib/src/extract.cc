@@ -8,7 +8,9 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
+#include <exception>
 
 namespace armature {
 namespace {
@@ -26,6 +28,39 @@ class StageClock {
  private:
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
+
+// The triangulation of frame 0, made while the whole input is checked (validate_trajectories,
+// which reads every coordinate) on a second thread when there is one. Bad input fails with the
+// check's message; the triangulation's own errors count only for input that passed.
+Triangulation checked_triangulation(const Trajectories& tracks, int threads) {
+  const bool laid_out = tracks.num_points() >= 3 && tracks.num_frames >= 2 &&
+                        tracks.p_image.size() == static_cast<size_t>(tracks.num_points()) * tracks.num_frames;
+  if (!laid_out) validate_trajectories(tracks, "trajectories");  // throws; frame 0 is not safe to read
+  std::exception_ptr check_error, triangulation_error;
+  Triangulation tri;
+#pragma omp parallel sections num_threads(std::min(threads, 2))
+  {
+#pragma omp section
+    {
+      try {
+        validate_trajectories(tracks, "trajectories");
+      } catch (...) {
+        check_error = std::current_exception();
+      }
+    }
+#pragma omp section
+    {
+      try {
+        tri = triangulate(first_frame(tracks));
+      } catch (...) {
+        triangulation_error = std::current_exception();
+      }
+    }
+  }
+  if (check_error) std::rethrow_exception(check_error);
+  if (triangulation_error) std::rethrow_exception(triangulation_error);
+  return tri;
+}
 
 }  // namespace
 
@@ -53,7 +88,6 @@ std::string ExtractOptions::validate() const {
 
 Model extract(const Trajectories& tracks, const ExtractOptions& options) {
   if (const std::string error = options.validate(); !error.empty()) throw Error(error);
-  validate_trajectories(tracks, "trajectories");
   const int threads = options.num_threads > 0 ? options.num_threads : omp_get_num_procs();
   StageClock clock;
   Model model;
@@ -61,7 +95,7 @@ Model extract(const Trajectories& tracks, const ExtractOptions& options) {
   model.num_points = tracks.num_points();
   model.options = options;
 
-  const Triangulation tri = triangulate(first_frame(tracks));
+  const Triangulation tri = checked_triangulation(tracks, threads);
   model.timings.triangulate = clock.lap();
   const FilterResult filter = filter_triangles(tracks, tri, options.filter, threads);
   model.num_objects = filter.num_objects;

@@ -47,8 +47,9 @@ struct Trajectories {
 // `source` names the input in the message (a file name, or "trajectories").
 void validate_trajectories(const Trajectories& tracks, const std::string& source);
 
-// Seconds spent in each stage of extract(); `joints` is hypotheses and verification, which
-// run fused pair by pair (find_joints in verify.h).
+// Seconds spent in each stage of extract(); `triangulate` includes checking the input, which runs
+// beside it, `joints` is hypotheses and verification, which run fused pair by pair (find_joints
+// in verify.h).
 struct StageTimings {
   double triangulate = 0, filter = 0, orientation = 0, pyramid = 0, parts = 0, joints = 0,
          tree = 0, total = 0;
