@@ -172,6 +172,7 @@ TEST(Pyramid, GivenBaseDissimilaritiesBuildTheSamePyramid) {
   testing::ChainSceneOptions o;
   o.links = 3;
   o.sigma = 0.7;
+  o.frames = 301;
   const testing::Scene scene = testing::make_chain(o);
   const Triangulation tri = triangulate(first_frame(scene.tracks));
   const FilterResult filter = filter_triangles(scene.tracks, tri, {});
@@ -190,7 +191,15 @@ TEST(Pyramid, GivenBaseDissimilaritiesBuildTheSamePyramid) {
         EXPECT_EQ(a.levels[k].edges[e].weight, b.levels[k].edges[e].weight) << "level " << k;
       }
       EXPECT_EQ(a.levels[k].parent, b.levels[k].parent) << "level " << k;
+      // The part-signal weight is the dissimilarity of the carried signals, also where it is
+      // taken from the base (two single triangles).
+      for (const PyramidEdge& e : a.levels[k].edges) {
+        if (criterion != MergeCriterion::kPartSignal) break;
+        ASSERT_EQ(e.weight, dissimilarity(a.levels[k].signal(e.u), a.levels[k].signal(e.v)))
+            << "level " << k;
+      }
     }
+    EXPECT_GT(a.levels.size(), 2u);
   }
   PyramidInput short_of_one = given;
   short_of_one.dissimilarity.pop_back();
