@@ -6,8 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
-#include <tuple>
+#include <utility>
 
 namespace armature {
 namespace {
@@ -96,19 +97,22 @@ std::vector<int> breadth_first_order(int num_vertices, const std::vector<Pyramid
 std::vector<PyramidEdge> contract_edges(const std::vector<PyramidEdge>& edges,
                                         const std::vector<int>& parent, const PyramidLevel& next,
                                         const MergeRule& rule, int threads) {
-  std::vector<PyramidEdge> out;
-  out.reserve(edges.size());
+  // (u, v) as one 64-bit key with the weight: sorted, the first of each run of parallel edges has
+  // the least weight.
+  std::vector<std::pair<uint64_t, double>> keyed;
+  keyed.reserve(edges.size());
   for (const PyramidEdge& e : edges) {
-    const int a = parent[e.u], b = parent[e.v];
-    if (a != b) out.push_back({std::min(a, b), std::max(a, b), e.weight});  // self-loops go
+    const auto a = static_cast<uint32_t>(parent[e.u]), b = static_cast<uint32_t>(parent[e.v]);
+    if (a != b) keyed.push_back({uint64_t{std::min(a, b)} << 32 | std::max(a, b), e.weight});  // self-loops go
   }
-  std::sort(out.begin(), out.end(), [](const PyramidEdge& x, const PyramidEdge& y) {
-    return std::tie(x.u, x.v, x.weight) < std::tie(y.u, y.v, y.weight);
-  });
-  // The first of each run of parallel edges has the least weight.
-  out.erase(std::unique(out.begin(), out.end(),
-                        [](const PyramidEdge& x, const PyramidEdge& y) { return x.u == y.u && x.v == y.v; }),
-            out.end());
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<PyramidEdge> out;
+  out.reserve(keyed.size());
+  for (size_t k = 0; k < keyed.size(); ++k) {
+    if (k > 0 && keyed[k].first == keyed[k - 1].first) continue;
+    out.push_back({static_cast<int>(keyed[k].first >> 32),
+                   static_cast<int>(keyed[k].first & 0xffffffffu), keyed[k].second});
+  }
   const std::vector<int> order = breadth_first_order(static_cast<int>(next.vertices.size()), out);
   const int n = static_cast<int>(out.size());
 #pragma omp parallel for num_threads(threads) schedule(static)
@@ -185,29 +189,34 @@ Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads) {
     throw Error("build_pyramid: " + std::to_string(input.dissimilarity.size()) +
                 " dissimilarities for " + std::to_string(input.adjacency.size()) + " adjacent pairs");
   }
-  // (u, v, index into the input) with u < v, sorted; a pair given twice is one edge.
-  std::vector<std::array<int, 3>> adjacency;
+  // (u, v) with u < v as one 64-bit key, with the index into the input; sorted, a pair given twice
+  // is one edge.
+  std::vector<std::pair<uint64_t, int>> keyed;
+  keyed.reserve(input.adjacency.size());
   for (size_t k = 0; k < input.adjacency.size(); ++k) {
-    auto uv = input.adjacency[k];
+    const auto& uv = input.adjacency[k];
     if (uv[0] == uv[1] || uv[0] < 0 || uv[1] < 0 || uv[0] >= n || uv[1] >= n) {
       throw Error("build_pyramid: adjacency (" + std::to_string(uv[0]) + ", " +
                   std::to_string(uv[1]) + ") does not join two base vertices of " +
                   std::to_string(n));
     }
-    if (uv[1] < uv[0]) std::swap(uv[0], uv[1]);
-    adjacency.push_back({uv[0], uv[1], static_cast<int>(k)});
+    const auto a = static_cast<uint32_t>(uv[0]), b = static_cast<uint32_t>(uv[1]);
+    keyed.push_back({uint64_t{std::min(a, b)} << 32 | std::max(a, b), static_cast<int>(k)});
   }
-  std::sort(adjacency.begin(), adjacency.end());
-  adjacency.erase(std::unique(adjacency.begin(), adjacency.end(),
-                              [](const auto& x, const auto& y) { return x[0] == y[0] && x[1] == y[1]; }),
-                  adjacency.end());
-  for (const auto& [u, v, k] : adjacency) base.edges.push_back({u, v, 0});
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<int> source;  // per base edge: its index into the input
+  for (size_t k = 0; k < keyed.size(); ++k) {
+    if (k > 0 && keyed[k].first == keyed[k - 1].first) continue;
+    base.edges.push_back({static_cast<int>(keyed[k].first >> 32),
+                          static_cast<int>(keyed[k].first & 0xffffffffu), 0});
+    source.push_back(keyed[k].second);
+  }
   const std::vector<int> order = breadth_first_order(n, base.edges);
   const int num_base_edges = static_cast<int>(base.edges.size());
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (int i = 0; i < num_base_edges; ++i) {
     PyramidEdge& e = base.edges[order[i]];
-    const double delta = given ? input.dissimilarity[adjacency[order[i]][2]]
+    const double delta = given ? input.dissimilarity[source[order[i]]]
                                : dissimilarity(base.signal(e.u), base.signal(e.v));
     e.weight = rule.weight(base, e.u, e.v, delta);
   }
