@@ -271,22 +271,38 @@ Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads) {
     std::vector<std::vector<int>> members(next.size());
     for (int v = 0; v < num_vertices; ++v) members[level.parent[v]].push_back(v);
     const int num_next = static_cast<int>(next.size());
-    const int frames = static_cast<int>(level.signals.rows());
-    up.signals.resize(frames, num_next);
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 4)
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 16)
     for (int k = 0; k < num_next; ++k) {
       PyramidVertex& p = next[k];
-      double* signal = up.signals.col(k).data();
       for (int v : members[k]) {
         const PyramidVertex& child = level.vertices[v];
         p.receptive_field.insert(p.receptive_field.end(), child.receptive_field.begin(),
                                  child.receptive_field.end());
         p.internal = std::max(p.internal, child.internal);
-        simd::weighted_add(v == members[k].front(), child.size(), level.signals.col(v).data(), frames,
-                     signal);
       }
       std::sort(p.receptive_field.begin(), p.receptive_field.end());
-      simd::divide(static_cast<double>(p.size()), frames, signal);
+    }
+    // The carried signals: each child's signal weighted into its parent's column, the children
+    // taken in vertex order — the order of `members`, so the sums do not depend on the threads —
+    // which reads the level's signals front to back. Each thread makes a range of parents; as
+    // parents are numbered by their lowest child, it reads mostly its own part of the signals.
+    const int frames = static_cast<int>(level.signals.rows());
+    up.signals.resize(frames, num_next);
+#pragma omp parallel num_threads(threads)
+    {
+      const int share = omp_get_thread_num(), shares = omp_get_num_threads();
+      const int begin = static_cast<int>(static_cast<int64_t>(num_next) * share / shares);
+      const int end = static_cast<int>(static_cast<int64_t>(num_next) * (share + 1) / shares);
+      const int first = begin < end ? members[begin].front() : num_vertices;
+      for (int v = first; v < num_vertices; ++v) {
+        const int k = level.parent[v];
+        if (k < begin || k >= end) continue;
+        simd::weighted_add(v == members[k].front(), level.vertices[v].size(),
+                           level.signals.col(v).data(), frames, up.signals.col(k).data());
+      }
+      for (int k = begin; k < end; ++k) {
+        simd::divide(static_cast<double>(next[k].size()), frames, up.signals.col(k).data());
+      }
     }
     for (int e : level.kernel_edges) {
       PyramidVertex& p = next[level.parent[level.edges[e].u]];
