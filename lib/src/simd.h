@@ -4,7 +4,10 @@
 // Every clone rounds exactly like the others: the library is built with -ffp-contract=off (no
 // fused multiply-add is introduced), the loops do the same IEEE operations lane by lane whatever
 // the vector width, and reductions keep kLanes explicit partial results combined in one fixed
-// order. The output therefore does not depend on the CPU it runs on, nor on the thread count.
+// order. The output therefore does not depend on the x86-64 CPU it runs on, nor on the thread
+// count (tests/isa_probe.cc builds the library for each instruction set and compares). Beside the
+// clones, std::sqrt is correctly rounded everywhere, and std::atan2 is reached only for 0/0 and
+// overflow, whose results are exact.
 #pragma once
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(ARMATURE_NO_CLONES)

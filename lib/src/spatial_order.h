@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <numeric>
 #include <vector>
@@ -33,7 +34,9 @@ inline std::vector<int> spatial_order(const std::vector<Eigen::Vector2d>& positi
   std::vector<uint64_t> code(n);
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector2d q = (positions[i] - lo).cwiseProduct(scale);
-    code[i] = spread(static_cast<uint64_t>(q.x())) | (spread(static_cast<uint64_t>(q.y())) << 1);
+    // A position that is not finite (which callers refuse elsewhere) goes to the corner.
+    auto cell = [](double c) { return std::isfinite(c) ? static_cast<uint64_t>(std::clamp(c, 0.0, 65535.0)) : 0; };
+    code[i] = spread(cell(q.x())) | (spread(cell(q.y())) << 1);
   }
   std::sort(order.begin(), order.end(), [&](int a, int b) { return code[a] < code[b] || (code[a] == code[b] && a < b); });
   return order;
