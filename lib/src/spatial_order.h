@@ -31,14 +31,17 @@ inline std::vector<int> spatial_order(const std::vector<Eigen::Vector2d>& positi
     v = (v | (v << 2)) & 0x33333333u;
     return (v | (v << 1)) & 0x55555555u;
   };
+  // A coordinate that is not finite (which callers refuse elsewhere) goes to cell 0.
+  auto cell = [](double c) {
+    return std::isfinite(c) ? static_cast<uint64_t>(std::clamp(c, 0.0, 65535.0)) : uint64_t{0};
+  };
   std::vector<uint64_t> code(n);
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector2d q = (positions[i] - lo).cwiseProduct(scale);
-    // A position that is not finite (which callers refuse elsewhere) goes to the corner.
-    auto cell = [](double c) { return std::isfinite(c) ? static_cast<uint64_t>(std::clamp(c, 0.0, 65535.0)) : 0; };
     code[i] = spread(cell(q.x())) | (spread(cell(q.y())) << 1);
   }
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return code[a] < code[b] || (code[a] == code[b] && a < b); });
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return code[a] < code[b] || (code[a] == code[b] && a < b); });
   return order;
 }
 
