@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numeric>
 #include <utility>
 
 namespace armature {
@@ -211,7 +212,13 @@ Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads) {
                           static_cast<int>(keyed[k].first & 0xffffffffu), 0});
     source.push_back(keyed[k].second);
   }
-  const std::vector<int> order = breadth_first_order(n, base.edges);
+  // Δ computed here reads signals, in breadth-first order for the cache; handed over, it does not.
+  std::vector<int> order(base.edges.size());
+  if (given) {
+    std::iota(order.begin(), order.end(), 0);
+  } else {
+    order = breadth_first_order(n, base.edges);
+  }
   const int num_base_edges = static_cast<int>(base.edges.size());
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (int i = 0; i < num_base_edges; ++i) {
@@ -280,7 +287,8 @@ Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads) {
                                  child.receptive_field.end());
         p.internal = std::max(p.internal, child.internal);
       }
-      std::sort(p.receptive_field.begin(), p.receptive_field.end());
+      // A vertex that did not merge keeps its field, which is sorted already.
+      if (members[k].size() > 1) std::sort(p.receptive_field.begin(), p.receptive_field.end());
     }
     // The carried signals: each child's signal weighted into its parent's column, the children
     // taken in vertex order — the order of `members`, so the sums do not depend on the threads —
