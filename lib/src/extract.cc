@@ -33,9 +33,7 @@ class StageClock {
 // which reads every coordinate) on a second thread when there is one. Bad input fails with the
 // check's message; the triangulation's own errors count only for input that passed.
 Triangulation checked_triangulation(const Trajectories& tracks, int threads) {
-  const bool laid_out = tracks.num_points() >= 3 && tracks.num_frames >= 2 &&
-                        tracks.p_image.size() == static_cast<size_t>(tracks.num_points()) * tracks.num_frames;
-  if (!laid_out) validate_trajectories(tracks, "trajectories");  // throws; frame 0 is not safe to read
+  validate_layout(tracks, "trajectories");  // before frame 0 is read
   std::exception_ptr check_error, triangulation_error;
   Triangulation tri;
 #pragma omp parallel sections num_threads(std::min(threads, 2))

@@ -16,7 +16,6 @@
 #define ARMATURE_CLONES
 #endif
 
-#include <cmath>
 #include <cstring>
 
 namespace armature::simd {
@@ -35,13 +34,11 @@ ARMATURE_SIMD_INLINE Vec load(const double* p) {
   std::memcpy(&v, p, sizeof v);
   return v;
 }
-ARMATURE_SIMD_INLINE void store(double* p, Vec v) { std::memcpy(p, &v, sizeof v); }
 ARMATURE_SIMD_INLINE Vec broadcast(double x) { return Vec{} + x; }
 ARMATURE_SIMD_INLINE Vec min(Vec a, Vec b) { return a < b ? a : b; }
 ARMATURE_SIMD_INLINE Vec max(Vec a, Vec b) { return a > b ? a : b; }
 // |a| by clearing the sign bit, as std::abs does (−0 becomes +0).
 ARMATURE_SIMD_INLINE Vec abs(Vec a) { return (Vec)((VecBits)a & 0x7fffffffffffffffLL); }
-ARMATURE_SIMD_INLINE double abs(double a) { return std::fabs(a); }
 #undef ARMATURE_SIMD_INLINE
 
 // y = w·x (first) or y += w·x, elementwise over n doubles (simd.cc).

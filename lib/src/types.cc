@@ -43,7 +43,7 @@ Trajectories Trajectories::from_frames(const std::vector<std::vector<Eigen::Vect
   return out;
 }
 
-void validate_trajectories(const Trajectories& tracks, const std::string& source) {
+void validate_layout(const Trajectories& tracks, const std::string& source) {
   const int n = tracks.num_points();
   if (n < 3) {
     throw Error(source + ": need at least 3 points to form a triangle, got " + std::to_string(n));
@@ -56,6 +56,11 @@ void validate_trajectories(const Trajectories& tracks, const std::string& source
     throw Error(source + ": holds " + std::to_string(tracks.p_image.size()) + " positions for " +
                 std::to_string(n) + " points × " + std::to_string(tracks.num_frames) + " frames");
   }
+}
+
+void validate_trajectories(const Trajectories& tracks, const std::string& source) {
+  validate_layout(tracks, source);
+  const int n = tracks.num_points();
   std::vector<int> ids = tracks.point_ids;
   std::sort(ids.begin(), ids.end());
   if (ids.front() < 0) {

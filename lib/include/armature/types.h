@@ -46,6 +46,9 @@ struct Trajectories {
 // frames, finite coordinates, unique ids, and no two points at the same position in frame 0.
 // `source` names the input in the message (a file name, or "trajectories").
 void validate_trajectories(const Trajectories& tracks, const std::string& source);
+// Its first part: at least 3 points, at least 2 frames, and N × F positions (what makes every
+// position, frame 0's among them, safe to read).
+void validate_layout(const Trajectories& tracks, const std::string& source);
 
 // Seconds spent in each stage of extract(); `triangulate` includes checking the input, which runs
 // beside it, `joints` is hypotheses and verification, which run fused pair by pair (find_joints
