@@ -11,7 +11,7 @@ function(armature_add_benchmark name)
   target_compile_options(${name} PRIVATE ${ARMATURE_WARNINGS})
 endfunction()
 
-armature_add_benchmark(stages_benchmark)
+armature_add_benchmark(stages_benchmark OpenMP::OpenMP_CXX)
 armature_add_benchmark(io_benchmark)
 target_compile_definitions(io_benchmark PRIVATE ARMATURE_CLI="$<TARGET_FILE:armature>")
 add_dependencies(io_benchmark armature)

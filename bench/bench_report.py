@@ -79,10 +79,11 @@ def main():
     md.append("| target | measured | met |")
     md.append("|---|---|---|")
     checks = []
-    s = get("BM_StreamInput", N=1000, F=1000, threads=1)
+    stream = {th: get("BM_StreamInput", N=1000, F=1000, threads=th) for th in (1, 2)}
     e2 = get("BM_Extract", N=1000, F=1000, threads=2)
-    if s and e2:
-        checks.append(("BM_Extract N=1000 F=1000, 2 threads ≤ 10 × BM_StreamInput", f"{e2 / s:.0f} × ({e2:.1f} ms vs {s:.2f} ms)", e2 / s <= 10))
+    if stream[2] and e2:
+        checks.append(("BM_Extract N=1000 F=1000, 2 threads ≤ 10 × BM_StreamInput (2 threads)",
+                       f"{e2 / stream[2]:.0f} × ({e2:.1f} ms vs {stream[2]:.3f} ms)", e2 / stream[2] <= 10))
     h1, h2 = get("BM_Hypotheses", P=64, F=1000, threads=1), get("BM_Hypotheses", P=64, F=1000, threads=2)
     if h1 and h2:
         checks.append(("BM_Hypotheses P=64 F=1000: 2 threads ≥ 1.7 × faster than 1", f"{h1 / h2:.2f} × ({h1:.1f} → {h2:.1f} ms)", h1 / h2 >= 1.7))
@@ -108,7 +109,7 @@ def main():
     # Where the time goes.
     md.append("## Where the time goes (BM_Extract, N = 1000 points, F = 1000 frames)")
     md.append("")
-    md.append("| threads | total ms | triangulate | filter | orientation | pyramid | parts | joints | × stream |")
+    md.append("| threads | total ms | triangulate | filter | orientation | pyramid | parts | joints | × stream, same threads |")
     md.append("|---|---|---|---|---|---|---|---|---|")
     for th in (1, 2):
         b = by.get(("BM_Extract", tuple(sorted({"N": 1000, "F": 1000, "threads": th}.items()))))
@@ -116,7 +117,7 @@ def main():
             continue
         total = get("BM_Extract", N=1000, F=1000, threads=th)
         cells = [f"{b.get('ms_' + k, float('nan')):.1f}" for k in ("triangulate", "filter", "orientation", "pyramid", "parts", "joints")]
-        md.append(f"| {th} | {total:.1f} | " + " | ".join(cells) + f" | {total / s:.0f} |")
+        md.append(f"| {th} | {total:.1f} | " + " | ".join(cells) + f" | {total / stream[th]:.0f} |")
     md.append("")
 
     # Per-stage tables.
@@ -144,7 +145,7 @@ def main():
                 t = ms.get((name, tuple(sorted(d.items()))))
                 cells.append(f"{t:.3g}" if t else "–")
             if name in ("BM_Filter", "BM_Orientation", "BM_Extract", "BM_Triangulate"):
-                st = get("BM_StreamInput", N=d["N"], F=d["F"], threads=1)
+                st = get("BM_StreamInput", N=d["N"], F=d["F"], threads=2)
                 t2 = get(name, **d, threads=2)
                 cells.append(f"{t2 / st:.1f}" if st and t2 else "–")
             md.append("| " + " | ".join(cells) + " |")

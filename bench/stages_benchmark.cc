@@ -13,6 +13,7 @@
 
 #include <benchmark/benchmark.h>
 #include <malloc.h>
+#include <omp.h>
 
 #include <map>
 #include <memory>
@@ -38,12 +39,31 @@ void points_frames_args(benchmark::internal::Benchmark* b) {
   b->ArgNames({"N", "F", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime();
 }
 
+// The floor: every coordinate read once, as fast as this machine reads. Each thread sums a
+// contiguous share of the matrix into kSums independent partial sums, so that the pass waits on
+// memory, not on a chain of additions (one running sum, as an earlier version had, is bound by
+// the adder's latency and took more than twice as long on one thread here).
 void BM_StreamInput(benchmark::State& state) {
   const Trajectories& tr = tracks(state.range(0), state.range(1));
+  const int threads = state.range(2);
+  const double* x = tr.p_image.data()->data();
+  const int64_t n = 2 * static_cast<int64_t>(tr.p_image.size());
+  constexpr int kSums = 16;
   for (auto _ : state) {
-    double sum = 0;
-    for (const Eigen::Vector2d& p : tr.p_image) sum += p.x() + p.y();
-    benchmark::DoNotOptimize(sum);
+    double total = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : total)
+    {
+      const int64_t begin = n * omp_get_thread_num() / omp_get_num_threads();
+      const int64_t end = n * (omp_get_thread_num() + 1) / omp_get_num_threads();
+      double sum[kSums] = {};
+      int64_t i = begin;
+      for (; i + kSums <= end; i += kSums) {
+        for (int k = 0; k < kSums; ++k) sum[k] += x[i + k];
+      }
+      for (; i < end; ++i) sum[0] += x[i];
+      for (double s : sum) total += s;
+    }
+    benchmark::DoNotOptimize(total);
   }
   state.SetItemsProcessed(state.iterations() * tr.p_image.size());
 }
