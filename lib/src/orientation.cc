@@ -90,6 +90,21 @@ ARMATURE_CLONES void mean_of_three(const double* t1, const double* t2, const dou
   for (int t = 0; t < n; ++t) out[t] = (t1[t] + t2[t] + t3[t]) / 3.0;
 }
 
+// column[k][t] = column[k][t − 1] + mean[k·stride + t] for 0 ≤ t < n and each of the G columns
+// (column[k][−1] is the previous frame's sum): G running sums held in registers side by side, so
+// that none waits on its own last addition more than once per G.
+template <int G>
+void accumulate(const double* mean, int stride, int n, double* const* column) {
+  double running[G];
+  for (int k = 0; k < G; ++k) running[k] = column[k][-1];
+  for (int t = 0; t < n; ++t) {
+    for (int k = 0; k < G; ++k) {
+      running[k] += mean[k * stride + t];
+      column[k][t] = running[k];
+    }
+  }
+}
+
 ARMATURE_CLONES double max_abs_difference(const double* a, const double* b, int n) {
   simd::Vec lanes = {};
   int t = 0;
@@ -177,7 +192,6 @@ Signals triangle_orientations(const Trajectories& tracks, const Triangulation& t
       if (p >= begin && p < end && q >= begin && q < end) own_pairs.push_back(k);
     }
     std::vector<double> theta(edges.size() * kTile), mean(kGroup * kTile);
-    double running[kGroup];
     for (int t0 = 1; t0 < frames; t0 += kTile) {
       const int t1 = std::min(frames, t0 + kTile);
       for (size_t j = 0; j < edges.size(); ++j) {
@@ -191,12 +205,12 @@ Signals triangle_orientations(const Trajectories& tracks, const Triangulation& t
           mean_of_three(&theta[c[0] * kTile], &theta[c[1] * kTile], &theta[c[2] * kTile], t1 - t0,
                         &mean[(i - g) * kTile]);
         }
-        for (int i = g; i < g_end; ++i) running[i - g] = out(t0 - 1, order[i]);
-        for (int t = t0; t < t1; ++t) {
-          for (int i = g; i < g_end; ++i) {
-            running[i - g] += mean[(i - g) * kTile + t - t0];
-            out(t, order[i]) = running[i - g];
-          }
+        double* column[kGroup];
+        for (int i = g; i < g_end; ++i) column[i - g] = &out(t0, order[i]);
+        if (g_end - g == kGroup) {
+          accumulate<kGroup>(mean.data(), kTile, t1 - t0, column);
+        } else {
+          for (int i = 0; i < g_end - g; ++i) accumulate<1>(&mean[i * kTile], kTile, t1 - t0, &column[i]);
         }
       }
       for (int k : own_pairs) {
