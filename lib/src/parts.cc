@@ -62,10 +62,10 @@ PartsResult extract_parts(const Trajectories& tracks, const Triangulation& tri,
     part.centroid.resize(tracks.num_frames);
     double* sum = part.centroid.data()->data();  // (x, y) per frame, as a track
     for (int i : part.frame_points) {
-      simd::weighted_add(i == part.frame_points.front(), 1.0, tracks.track(i)->data(),
-                         2 * tracks.num_frames, sum);
+      simd::mean_term(i == part.frame_points.front(), i == part.frame_points.back(), 1.0,
+                      tracks.track(i)->data(), static_cast<double>(part.frame_points.size()),
+                      2 * tracks.num_frames, sum);
     }
-    simd::divide(static_cast<double>(part.frame_points.size()), 2 * tracks.num_frames, sum);
   }
 
   out.part_of_point.assign(n, -1);

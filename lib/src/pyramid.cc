@@ -290,10 +290,11 @@ Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads) {
       // A vertex that did not merge keeps its field, which is sorted already.
       if (members[k].size() > 1) std::sort(p.receptive_field.begin(), p.receptive_field.end());
     }
-    // The carried signals: each child's signal weighted into its parent's column, the children
-    // taken in vertex order — the order of `members`, so the sums do not depend on the threads —
-    // which reads the level's signals front to back. Each thread makes a range of parents; as
-    // parents are numbered by their lowest child, it reads mostly its own part of the signals.
+    // The carried signals: each child's signal weighted into its parent's column (the last child
+    // divides it by the parent's size), the children taken in vertex order — the order of
+    // `members`, so the sums do not depend on the threads — which reads the level's signals front
+    // to back. Each thread makes a range of parents; as parents are numbered by their lowest
+    // child, it reads mostly its own part of the signals.
     const int frames = static_cast<int>(level.signals.rows());
     up.signals.resize(frames, num_next);
 #pragma omp parallel num_threads(threads)
@@ -305,11 +306,9 @@ Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads) {
       for (int v = first; v < num_vertices; ++v) {
         const int k = level.parent[v];
         if (k < begin || k >= end) continue;
-        simd::weighted_add(v == members[k].front(), level.vertices[v].size(),
-                           level.signals.col(v).data(), frames, up.signals.col(k).data());
-      }
-      for (int k = begin; k < end; ++k) {
-        simd::divide(static_cast<double>(next[k].size()), frames, up.signals.col(k).data());
+        simd::mean_term(v == members[k].front(), v == members[k].back(), level.vertices[v].size(),
+                        level.signals.col(v).data(), static_cast<double>(next[k].size()), frames,
+                        up.signals.col(k).data());
       }
     }
     for (int e : level.kernel_edges) {

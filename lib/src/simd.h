@@ -41,9 +41,9 @@ ARMATURE_SIMD_INLINE Vec max(Vec a, Vec b) { return a > b ? a : b; }
 ARMATURE_SIMD_INLINE Vec abs(Vec a) { return (Vec)((VecBits)a & 0x7fffffffffffffffLL); }
 #undef ARMATURE_SIMD_INLINE
 
-// y = w·x (first) or y += w·x, elementwise over n doubles (simd.cc).
-void weighted_add(bool first, double w, const double* x, int n, double* y);
-// y /= d, elementwise over n doubles.
-void divide(double d, int n, double* y);
+// One term of the weighted mean y = (w_1·x_1 + w_2·x_2 + … + w_m·x_m) / d, elementwise over n
+// doubles, the terms added from the left: the first term sets y, the last one also divides by d
+// (a single term is both). One pass over y per term (simd.cc).
+void mean_term(bool first, bool last, double w, const double* x, double d, int n, double* y);
 
 }  // namespace armature::simd
