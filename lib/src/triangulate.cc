@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <utility>
 #include <sstream>
 
@@ -72,14 +71,18 @@ Triangulation triangulate(const std::vector<Eigen::Vector2d>& p_frame0) {
     point_of_vertex.push_back(i);
   }
 
+  // A walk around the left face of a directed edge closes after three steps on a triangle, which
+  // is taken only from the lowest-numbered of the three edges. Some triangles are still met twice
+  // (a third of them, on 1000 random points), and the copies go after the sort.
   std::vector<int> leading_edges;
   subdiv.getLeadingEdgeList(leading_edges);
   std::vector<std::array<int, 3>> triangles;
+  triangles.reserve(2 * n);
   for (int leading : leading_edges) {
     for (int e1 : {leading, leading ^ 2}) {  // both directions of the quad-edge
       const int e2 = subdiv.getEdge(e1, cv::Subdiv2D::NEXT_AROUND_LEFT);
       const int e3 = subdiv.getEdge(e2, cv::Subdiv2D::NEXT_AROUND_LEFT);
-      if (subdiv.getEdge(e3, cv::Subdiv2D::NEXT_AROUND_LEFT) != e1) continue;
+      if (e1 > e2 || e1 > e3 || subdiv.getEdge(e3, cv::Subdiv2D::NEXT_AROUND_LEFT) != e1) continue;
       std::array<int, 3> v = {subdiv.edgeOrg(e1), subdiv.edgeOrg(e2), subdiv.edgeOrg(e3)};
       if (*std::min_element(v.begin(), v.end()) < kFirstRealVertex) continue;
       for (int& id : v) id = point_of_vertex[id - kFirstRealVertex];
@@ -90,10 +93,7 @@ Triangulation triangulate(const std::vector<Eigen::Vector2d>& p_frame0) {
       triangles.push_back(v);
     }
   }
-  std::sort(triangles.begin(), triangles.end(), [](const auto& x, const auto& y) {
-    return x[0] != y[0] ? x[0] < y[0] : x[1] != y[1] ? x[1] < y[1] : x[2] < y[2];
-  });
-  // Each triangle was met from each of its edges.
+  std::sort(triangles.begin(), triangles.end());
   triangles.erase(std::unique(triangles.begin(), triangles.end()), triangles.end());
   if (triangles.empty()) {
     throw Error("triangulate: the " + std::to_string(n) +
@@ -102,30 +102,43 @@ Triangulation triangulate(const std::vector<Eigen::Vector2d>& p_frame0) {
 
   Triangulation tri;
   tri.triangles = std::move(triangles);
-  // Every triangle side as (lower point, higher point) in one 64-bit key, with 3·triangle + side;
-  // sorted, equal keys are one edge, numbered in order.
-  std::vector<std::pair<uint64_t, int>> sides;
-  sides.reserve(3 * tri.triangles.size());
+  // The triangle sides as (lower point, higher point), in that order by a counting sort on the
+  // lower point and a sort of each point's few higher ones; equal pairs are one edge, numbered in
+  // order.
+  struct Side {
+    int high, triangle, k;
+  };
+  std::vector<int> start(n + 1, 0);
+  for (const auto& t : tri.triangles) {
+    for (int k = 0; k < 3; ++k) ++start[std::min(t[k], t[(k + 1) % 3]) + 1];
+  }
+  for (int i = 0; i < n; ++i) start[i + 1] += start[i];
+  std::vector<Side> sides(start[n]);
+  std::vector<int> fill(start.begin(), start.end() - 1);
   for (int r = 0; r < tri.num_triangles(); ++r) {
     const auto& t = tri.triangles[r];
     for (int k = 0; k < 3; ++k) {
-      const auto a = static_cast<uint32_t>(t[k]), b = static_cast<uint32_t>(t[(k + 1) % 3]);
-      sides.push_back({uint64_t{std::min(a, b)} << 32 | std::max(a, b), 3 * r + k});
+      const int a = t[k], b = t[(k + 1) % 3];
+      sides[fill[std::min(a, b)]++] = {std::max(a, b), r, k};
     }
   }
-  std::sort(sides.begin(), sides.end());
   tri.triangle_edges.resize(tri.triangles.size());
-  for (size_t i = 0; i < sides.size(); ++i) {
-    const int r = sides[i].second / 3, k = sides[i].second % 3;
-    if (i == 0 || sides[i].first != sides[i - 1].first) {
-      tri.edges.push_back({static_cast<int>(sides[i].first >> 32),
-                           static_cast<int>(sides[i].first & 0xffffffffu)});
-      tri.edge_triangles.push_back({r, -1});
-    } else {
-      // Delaunay triangles meet edge to edge: an edge has at most two triangles.
-      tri.edge_triangles.back()[1] = r;
+  for (int low = 0; low < n; ++low) {
+    const auto first = sides.begin() + start[low], last = sides.begin() + start[low + 1];
+    // By the higher point, then by 3·triangle + side, as a sort of (pair, 3·triangle + side) would.
+    std::sort(first, last, [](const Side& x, const Side& y) {
+      return x.high != y.high ? x.high < y.high : 3 * x.triangle + x.k < 3 * y.triangle + y.k;
+    });
+    for (auto it = first; it != last; ++it) {
+      if (it == first || it->high != (it - 1)->high) {
+        tri.edges.push_back({low, it->high});
+        tri.edge_triangles.push_back({it->triangle, -1});
+      } else {
+        // Delaunay triangles meet edge to edge: an edge has at most two triangles.
+        tri.edge_triangles.back()[1] = it->triangle;
+      }
+      tri.triangle_edges[it->triangle][it->k] = tri.num_edges() - 1;
     }
-    tri.triangle_edges[r][k] = tri.num_edges() - 1;
   }
   return tri;
 }
