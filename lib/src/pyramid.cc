@@ -2,6 +2,7 @@
 #include "armature/pyramid.h"
 
 #include "disjoint_sets.h"
+#include "parallel.h"
 #include "simd.h"
 
 #include <algorithm>
@@ -116,7 +117,8 @@ std::vector<PyramidEdge> contract_edges(const std::vector<PyramidEdge>& edges,
   }
   const std::vector<int> order = breadth_first_order(static_cast<int>(next.vertices.size()), out);
   const int n = static_cast<int>(out.size());
-#pragma omp parallel for num_threads(threads) schedule(static)
+  // A rule may read the two signals of each edge.
+#pragma omp parallel for num_threads(threads_for(int64_t{n} * next.signals.rows(), threads)) schedule(static)
   for (int i = 0; i < n; ++i) {
     PyramidEdge& e = out[order[i]];
     e.weight = rule.weight(next, e.u, e.v, e.weight);
@@ -220,7 +222,8 @@ Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads) {
     order = breadth_first_order(n, base.edges);
   }
   const int num_base_edges = static_cast<int>(base.edges.size());
-#pragma omp parallel for num_threads(threads) schedule(static)
+  const int64_t base_work = given ? num_base_edges : int64_t{num_base_edges} * base.signals.rows();
+#pragma omp parallel for num_threads(threads_for(base_work, threads)) schedule(static)
   for (int i = 0; i < num_base_edges; ++i) {
     PyramidEdge& e = base.edges[order[i]];
     const double delta = given ? input.dissimilarity[source[order[i]]]
@@ -273,22 +276,32 @@ Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads) {
     }
     for (int v = 0; v < num_vertices; ++v) level.parent[v] = level.parent[kernels.find(v)];
 
-    // Members of each kernel, in vertex order, so that every new vertex is summed the same way
-    // whatever the number of threads.
-    std::vector<std::vector<int>> members(next.size());
-    for (int v = 0; v < num_vertices; ++v) members[level.parent[v]].push_back(v);
+    // The members of each kernel, in vertex order, so that every new vertex is summed the same
+    // way whatever the number of threads: members[first[k] .. first[k + 1]) are k's children.
     const int num_next = static_cast<int>(next.size());
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 16)
+    std::vector<int> first(num_next + 1, 0), members(num_vertices), field_size(num_next, 0);
+    for (int v = 0; v < num_vertices; ++v) {
+      ++first[level.parent[v] + 1];
+      field_size[level.parent[v]] += level.vertices[v].size();
+    }
+    for (int k = 0; k < num_next; ++k) first[k + 1] += first[k];
+    {
+      std::vector<int> fill(first.begin(), first.end() - 1);
+      for (int v = 0; v < num_vertices; ++v) members[fill[level.parent[v]]++] = v;
+    }
+    // Each triangle is copied into its vertex's field once per level.
+#pragma omp parallel for num_threads(threads_for(n, threads)) schedule(dynamic, 16)
     for (int k = 0; k < num_next; ++k) {
       PyramidVertex& p = next[k];
-      for (int v : members[k]) {
-        const PyramidVertex& child = level.vertices[v];
+      p.receptive_field.reserve(field_size[k]);
+      for (int i = first[k]; i < first[k + 1]; ++i) {
+        const PyramidVertex& child = level.vertices[members[i]];
         p.receptive_field.insert(p.receptive_field.end(), child.receptive_field.begin(),
                                  child.receptive_field.end());
         p.internal = std::max(p.internal, child.internal);
       }
       // A vertex that did not merge keeps its field, which is sorted already.
-      if (members[k].size() > 1) std::sort(p.receptive_field.begin(), p.receptive_field.end());
+      if (first[k + 1] - first[k] > 1) std::sort(p.receptive_field.begin(), p.receptive_field.end());
     }
     // The carried signals: each child's signal weighted into its parent's column (the last child
     // divides it by the parent's size), the children taken in vertex order — the order of
@@ -297,18 +310,18 @@ Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads) {
     // child, it reads mostly its own part of the signals.
     const int frames = static_cast<int>(level.signals.rows());
     up.signals.resize(frames, num_next);
-#pragma omp parallel num_threads(threads)
+#pragma omp parallel num_threads(threads_for(int64_t{num_vertices} * frames, threads))
     {
       const int share = omp_get_thread_num(), shares = omp_get_num_threads();
       const int begin = static_cast<int>(static_cast<int64_t>(num_next) * share / shares);
       const int end = static_cast<int>(static_cast<int64_t>(num_next) * (share + 1) / shares);
-      const int first = begin < end ? members[begin].front() : num_vertices;
-      for (int v = first; v < num_vertices; ++v) {
+      const int lowest = begin < end ? members[first[begin]] : num_vertices;
+      for (int v = lowest; v < num_vertices; ++v) {
         const int k = level.parent[v];
         if (k < begin || k >= end) continue;
-        simd::mean_term(v == members[k].front(), v == members[k].back(), level.vertices[v].size(),
-                        level.signals.col(v).data(), static_cast<double>(next[k].size()), frames,
-                        up.signals.col(k).data());
+        simd::mean_term(v == members[first[k]], v == members[first[k + 1] - 1],
+                        level.vertices[v].size(), level.signals.col(v).data(),
+                        static_cast<double>(next[k].size()), frames, up.signals.col(k).data());
       }
     }
     for (int e : level.kernel_edges) {
