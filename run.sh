@@ -62,8 +62,10 @@ bench() {
   local out="$BUILD_DIR/bench-results"
   mkdir -p "$out"
   echo "== stages_benchmark (a few minutes)"
-  "$BUILD_DIR/bench/stages_benchmark" --benchmark_min_time=0.1 --benchmark_repetitions=3 \
-    --benchmark_report_aggregates_only=true \
+  # Repetitions interleaved at random: a spell of load on this shared machine then spreads over
+  # every benchmark instead of falling on one size, and the ratios compare like with like.
+  "$BUILD_DIR/bench/stages_benchmark" --benchmark_min_time=0.1 --benchmark_repetitions=5 \
+    --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true \
     --benchmark_out="$out/stages.json" --benchmark_out_format=json
   echo "== io_benchmark"
   "$BUILD_DIR/bench/io_benchmark" --benchmark_min_time=0.5 --benchmark_repetitions=3 \

@@ -68,9 +68,10 @@ def main():
     md = ["# Benchmarks", ""]
     md.append(f"Measured by `./run.sh bench` on {ctx['date']}: {nproc} cores ({cpu_model()}), "
               f"Google Benchmark {ctx.get('library_version', '')}, {ctx.get('library_build_type', '')} "
-              "benchmark library, armature built Release. Each figure is the median of 3 repetitions "
-              "within one run; absolute times drift on these shared machines (the other core is "
-              "sometimes busy), ratios less so. Raw numbers: `results/bench.json`.")
+              "benchmark library, armature built Release. Each figure is the median of the repetitions "
+              "within one run: 5 for the stages, interleaved at random through the run, 3 for I/O. "
+              "Absolute times drift on these shared machines (the other core is sometimes busy), "
+              "ratios less so. Raw numbers: `results/bench.json`.")
     md.append("")
 
     # Targets.
