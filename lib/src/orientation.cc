@@ -119,6 +119,13 @@ ARMATURE_CLONES double max_abs_difference(const double* a, const double* b, int 
 
 const double* coordinates(const Trajectories& tracks, int point) { return tracks.track(point)->data(); }
 
+// Asks for frames t0 ≤ t < t1 of a track (x, y interleaved) to be brought into cache. A tile's
+// edges read 1 KB here and there of tracks 16 KB apart, where the hardware prefetcher loses the
+// stream; asking a few edges ahead took 7–15 % off BM_Orientation at N = 1000, 19–24 % at 4000.
+inline void prefetch_frames(const double* track, int t0, int t1) {
+  for (const double* p = track + 2 * t0; p < track + 2 * t1; p += 8) __builtin_prefetch(p);
+}
+
 }  // namespace
 
 Eigen::VectorXd edge_orientation(const Trajectories& tracks, int a, int b) {
@@ -162,6 +169,7 @@ Signals triangle_orientations(const Trajectories& tracks, const Triangulation& t
   for (int i = 0; i < n; ++i) position[order[i]] = i;
   std::vector<char> pair_done(num_pairs, 0);
   constexpr int kTile = 64;
+  constexpr size_t kAhead = 4;  // edges between a prefetch and the turns that read it
   // Triangles go in groups whose running sums advance together, frame by frame: one sum alone
   // would wait on each addition before the next.
   constexpr int kGroup = 8;
@@ -195,6 +203,11 @@ Signals triangle_orientations(const Trajectories& tracks, const Triangulation& t
     for (int t0 = 1; t0 < frames; t0 += kTile) {
       const int t1 = std::min(frames, t0 + kTile);
       for (size_t j = 0; j < edges.size(); ++j) {
+        if (j + kAhead < edges.size()) {
+          const auto& next = tri.edges[edges[j + kAhead]];
+          prefetch_frames(coordinates(tracks, next[0]), t0 - 1, t1);
+          prefetch_frames(coordinates(tracks, next[1]), t0 - 1, t1);
+        }
         const auto& ab = tri.edges[edges[j]];
         turns(coordinates(tracks, ab[0]), coordinates(tracks, ab[1]), t0, t1, &theta[j * kTile]);
       }
