@@ -119,28 +119,36 @@ TEST(Orientation, TurnsAgreeWithAtan2) {
 // finished columns, bit for bit, at any thread count (pairs within one thread's share of the
 // triangles and across shares alike); the signals do not depend on the thread count either.
 TEST(Orientation, PairDissimilaritiesAreThoseOfTheFinishedSignals) {
-  testing::ChainSceneOptions o;
-  o.links = 3;
-  o.frames = 301;  // tiles of 64 frames and a partial one
-  o.sigma = 0.5;
-  const testing::Scene scene = testing::make_chain(o);
-  const Triangulation tri = triangulate(first_frame(scene.tracks));
-  std::vector<int> every(tri.num_triangles());
-  std::iota(every.begin(), every.end(), 0);
-  std::vector<std::array<int, 2>> pairs;
-  for (const auto& owners : tri.edge_triangles) {
-    if (owners[1] >= 0) pairs.push_back({owners[0], owners[1]});
-  }
-  ASSERT_GT(pairs.size(), 100u);
-  const Signals one = triangle_orientations(scene.tracks, tri, every, 1);
-  for (int threads : {1, 2, 3}) {
-    std::vector<double> delta;
-    const Signals signals = triangle_orientations(scene.tracks, tri, every, threads, &pairs, &delta);
-    ASSERT_EQ(delta.size(), pairs.size());
-    EXPECT_TRUE(signals == one) << threads << " threads";
-    for (size_t k = 0; k < pairs.size(); ++k) {
-      ASSERT_EQ(delta[k], dissimilarity(signals.col(pairs[k][0]), signals.col(pairs[k][1])))
-          << "pair " << k << ", " << threads << " threads";
+  // A sparse chain (one block of triangles) and a dense one: more than two blocks of 512, with
+  // pairs across blocks, whose Δ comes from the finished columns.
+  for (double spacing : {12.0, 4.0}) {
+    testing::ChainSceneOptions o;
+    o.links = 3;
+    o.spacing = spacing;
+    o.frames = 301;  // tiles of 64 frames and a partial one
+    o.sigma = 0.5;
+    const testing::Scene scene = testing::make_chain(o);
+    const Triangulation tri = triangulate(first_frame(scene.tracks));
+    if (spacing < 5) {
+      ASSERT_GT(tri.num_triangles(), 1100);
+    }
+    std::vector<int> every(tri.num_triangles());
+    std::iota(every.begin(), every.end(), 0);
+    std::vector<std::array<int, 2>> pairs;
+    for (const auto& owners : tri.edge_triangles) {
+      if (owners[1] >= 0) pairs.push_back({owners[0], owners[1]});
+    }
+    ASSERT_GT(pairs.size(), 100u);
+    const Signals one = triangle_orientations(scene.tracks, tri, every, 1);
+    for (int threads : {1, 2, 3}) {
+      std::vector<double> delta;
+      const Signals signals = triangle_orientations(scene.tracks, tri, every, threads, &pairs, &delta);
+      ASSERT_EQ(delta.size(), pairs.size());
+      EXPECT_TRUE(signals == one) << threads << " threads, spacing " << spacing;
+      for (size_t k = 0; k < pairs.size(); ++k) {
+        ASSERT_EQ(delta[k], dissimilarity(signals.col(pairs[k][0]), signals.col(pairs[k][1])))
+            << "pair " << k << ", " << threads << " threads, spacing " << spacing;
+      }
     }
   }
 }
