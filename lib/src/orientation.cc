@@ -156,8 +156,8 @@ Signals triangle_orientations(const Trajectories& tracks, const Triangulation& t
   if (n == 0) return out;
   out.row(0).setZero();
   // The work is split, never the arithmetic: each column is made the same way whoever makes it.
-  // The triangles go in Morton order of their centroids, in blocks of kBlock consecutive ones,
-  // and each thread takes a range of blocks. A block needs few edges, whose turns it computes
+  // The triangles go in Morton order of their centroids, in blocks of consecutive ones, and each
+  // thread takes a range of blocks. A block needs few edges, whose turns it computes
   // once (an edge on the border of two blocks is turned by both), and goes through the frames in
   // tiles: one tile of a block's tracks and turns (well under 1 MB) stays in L2 while its
   // triangles read it. Against one share of half the triangles per thread, whose tile did not fit
@@ -175,12 +175,13 @@ Signals triangle_orientations(const Trajectories& tracks, const Triangulation& t
   // Triangles go in groups whose running sums advance together, frame by frame: one sum alone
   // would wait on each addition before the next.
   constexpr int kGroup = 8;
-  constexpr int kBlock = 512;
-  const int blocks = (n + kBlock - 1) / kBlock;
+  constexpr int kBlock = 512;  // triangles, at most: and at least one block for each thread
+  const int blocks = std::max((n + kBlock - 1) / kBlock, std::min(threads, n));
+  const int block_size = (n + blocks - 1) / blocks;
   // The block of each pair whose triangles are in one block (its Δ grows tile by tile), else −1.
   std::vector<int> pair_block(num_pairs);
   for (int k = 0; k < num_pairs; ++k) {
-    const int p = position[(*pairs)[k][0]] / kBlock, q = position[(*pairs)[k][1]] / kBlock;
+    const int p = position[(*pairs)[k][0]] / block_size, q = position[(*pairs)[k][1]] / block_size;
     pair_block[k] = p == q ? p : -1;
   }
   std::vector<std::vector<int>> block_pairs(blocks);
@@ -194,7 +195,7 @@ Signals triangle_orientations(const Trajectories& tracks, const Triangulation& t
     std::vector<double> theta, mean(kGroup * kTile);
 #pragma omp for schedule(static)
     for (int block = 0; block < blocks; ++block) {
-      const int begin = block * kBlock, end = std::min(n, begin + kBlock);
+      const int begin = block * block_size, end = std::min(n, begin + block_size);
       // This block's edges, each with its tile of turns.
       edges.clear();
       corners.clear();
