@@ -157,10 +157,10 @@ Signals triangle_orientations(const Trajectories& tracks, const Triangulation& t
   out.row(0).setZero();
   // The work is split, never the arithmetic: each column is made the same way whoever makes it.
   // The triangles go in Morton order of their centroids, in blocks of consecutive ones, and each
-  // thread takes a range of blocks. A block needs few edges, whose turns it computes
-  // once (an edge on the border of two blocks is turned by both), and goes through the frames in
-  // tiles: one tile of a block's tracks and turns (well under 1 MB) stays in L2 while its
-  // triangles read it. Against one share of half the triangles per thread, whose tile did not fit
+  // thread takes a range of blocks. A block needs few edges, whose turns it computes once (an
+  // edge on the border of two blocks is turned by both), and goes through the frames in tiles:
+  // one tile of a block's tracks and turns (well under 1 MB) stays in L2 while its triangles
+  // read it. Against one share of half the triangles per thread, whose tile did not fit
   // at N = 4000, blocks made BM_Orientation 26–31 % faster there on one thread, 13–16 % on two.
   std::vector<Eigen::Vector2d> centroids(n);
   for (int k = 0; k < n; ++k) {
