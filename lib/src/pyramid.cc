@@ -52,6 +52,17 @@ class PartSignalRule : public MergeRule {
   double alpha_;
 };
 
+// An unordered pair of vertices as one 64-bit key, the lower one above: sorted keys order the
+// pairs by (lower, higher), and equal keys are the same pair.
+uint64_t pair_key(int a, int b) {
+  const auto x = static_cast<uint32_t>(a), y = static_cast<uint32_t>(b);
+  return uint64_t{std::min(x, y)} << 32 | std::max(x, y);
+}
+
+PyramidEdge edge_of(uint64_t key, double weight) {
+  return {static_cast<int>(key >> 32), static_cast<int>(key & 0xffffffffu), weight};
+}
+
 // The edges in breadth-first order of their vertices, to compute their weights in: consecutive
 // edges then read the signals of nearby vertices, which are still in cache, and each thread's
 // share of the order is a compact region. Only the order of work, never a result, follows it.
@@ -99,21 +110,19 @@ std::vector<int> breadth_first_order(int num_vertices, const std::vector<Pyramid
 std::vector<PyramidEdge> contract_edges(const std::vector<PyramidEdge>& edges,
                                         const std::vector<int>& parent, const PyramidLevel& next,
                                         const MergeRule& rule, int threads) {
-  // (u, v) as one 64-bit key with the weight: sorted, the first of each run of parallel edges has
-  // the least weight.
+  // (pair key, weight) sorted: the first of each run of parallel edges has the least weight.
   std::vector<std::pair<uint64_t, double>> keyed;
   keyed.reserve(edges.size());
   for (const PyramidEdge& e : edges) {
-    const auto a = static_cast<uint32_t>(parent[e.u]), b = static_cast<uint32_t>(parent[e.v]);
-    if (a != b) keyed.push_back({uint64_t{std::min(a, b)} << 32 | std::max(a, b), e.weight});  // self-loops go
+    const int a = parent[e.u], b = parent[e.v];
+    if (a != b) keyed.push_back({pair_key(a, b), e.weight});  // self-loops go
   }
   std::sort(keyed.begin(), keyed.end());
   std::vector<PyramidEdge> out;
   out.reserve(keyed.size());
   for (size_t k = 0; k < keyed.size(); ++k) {
     if (k > 0 && keyed[k].first == keyed[k - 1].first) continue;
-    out.push_back({static_cast<int>(keyed[k].first >> 32),
-                   static_cast<int>(keyed[k].first & 0xffffffffu), keyed[k].second});
+    out.push_back(edge_of(keyed[k].first, keyed[k].second));
   }
   const std::vector<int> order = breadth_first_order(static_cast<int>(next.vertices.size()), out);
   const int n = static_cast<int>(out.size());
@@ -192,8 +201,7 @@ Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads) {
     throw Error("build_pyramid: " + std::to_string(input.dissimilarity.size()) +
                 " dissimilarities for " + std::to_string(input.adjacency.size()) + " adjacent pairs");
   }
-  // (u, v) with u < v as one 64-bit key, with the index into the input; sorted, a pair given twice
-  // is one edge.
+  // (pair key, index into the input) sorted: a pair given twice is one edge.
   std::vector<std::pair<uint64_t, int>> keyed;
   keyed.reserve(input.adjacency.size());
   for (size_t k = 0; k < input.adjacency.size(); ++k) {
@@ -203,15 +211,13 @@ Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads) {
                   std::to_string(uv[1]) + ") does not join two base vertices of " +
                   std::to_string(n));
     }
-    const auto a = static_cast<uint32_t>(uv[0]), b = static_cast<uint32_t>(uv[1]);
-    keyed.push_back({uint64_t{std::min(a, b)} << 32 | std::max(a, b), static_cast<int>(k)});
+    keyed.push_back({pair_key(uv[0], uv[1]), static_cast<int>(k)});
   }
   std::sort(keyed.begin(), keyed.end());
   std::vector<int> source;  // per base edge: its index into the input
   for (size_t k = 0; k < keyed.size(); ++k) {
     if (k > 0 && keyed[k].first == keyed[k - 1].first) continue;
-    base.edges.push_back({static_cast<int>(keyed[k].first >> 32),
-                          static_cast<int>(keyed[k].first & 0xffffffffu), 0});
+    base.edges.push_back(edge_of(keyed[k].first, 0));
     source.push_back(keyed[k].second);
   }
   // Δ computed here reads signals, in breadth-first order for the cache; handed over, it does not.

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <utility>
 #include <sstream>
+#include <tuple>
 
 namespace armature {
 namespace {
@@ -125,9 +126,9 @@ Triangulation triangulate(const std::vector<Eigen::Vector2d>& p_frame0) {
   tri.triangle_edges.resize(tri.triangles.size());
   for (int low = 0; low < n; ++low) {
     const auto first = sides.begin() + start[low], last = sides.begin() + start[low + 1];
-    // By the higher point, then by 3·triangle + side, as a sort of (pair, 3·triangle + side) would.
+    // By the higher point, then by triangle and side.
     std::sort(first, last, [](const Side& x, const Side& y) {
-      return x.high != y.high ? x.high < y.high : 3 * x.triangle + x.k < 3 * y.triangle + y.k;
+      return std::tie(x.high, x.triangle, x.k) < std::tie(y.high, y.triangle, y.k);
     });
     for (auto it = first; it != last; ++it) {
       if (it == first || it->high != (it - 1)->high) {
