@@ -4,12 +4,9 @@
 #include "simd.h"
 #include "spatial_order.h"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdint>
 
 namespace armature {
 
@@ -250,8 +247,7 @@ Signals triangle_orientations(const Trajectories& tracks, const Triangulation& t
 #pragma omp for schedule(static)
     for (int k = 0; k < num_pairs; ++k) {
       if (pair_block[k] < 0) {
-        const auto& [c1, c2] = (*pairs)[k];
-        (*pair_dissimilarity)[k] = max_abs_difference(out.col(c1).data(), out.col(c2).data(), frames);
+        (*pair_dissimilarity)[k] = dissimilarity(out.col((*pairs)[k][0]), out.col((*pairs)[k][1]));
       }
     }
   }
