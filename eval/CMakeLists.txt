@@ -1,7 +1,9 @@
-# armature::eval — scoring, sweeps, the gate, Hopkins 155; and the `armature` command line tool.
+# armature::eval — the evaluation library: scoring, sweeps (plan, execution, CSV files), the gate,
+# datasets. The `armature` command line tool is in cli/.
 add_library(armature_eval
   src/score.cc
   src/sweep.cc
+  src/sweep_files.cc
   src/gate.cc
   src/hopkins.cc
 )
@@ -10,9 +12,4 @@ target_include_directories(armature_eval PUBLIC include)
 target_link_libraries(armature_eval PUBLIC armature::core armature::synth PRIVATE dlib::dlib PkgConfig::MATIO)
 target_compile_options(armature_eval PRIVATE ${ARMATURE_WARNINGS})
 
-add_executable(armature main.cc extract_command.cc synth_command.cc overlay_command.cc overlay.cc
-  score_command.cc sweep_command.cc gate_command.cc hopkins_command.cc)
-target_compile_definitions(armature PRIVATE ARMATURE_SWEEP_REPORT="${CMAKE_CURRENT_SOURCE_DIR}/sweep_report.py")
-target_link_libraries(armature PRIVATE armature::eval CLI11::CLI11 opencv_core opencv_imgproc
-  opencv_imgcodecs)
-target_compile_options(armature PRIVATE ${ARMATURE_WARNINGS})
+add_subdirectory(cli)

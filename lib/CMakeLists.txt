@@ -7,6 +7,7 @@ set(ARMATURE_CORE_SOURCES
   src/orientation.cc
   src/parts.cc
   src/pyramid.cc
+  src/settings.cc
   src/simd.cc
   src/tree.cc
   src/triangulate.cc

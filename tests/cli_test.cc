@@ -83,16 +83,16 @@ TEST_F(Cli, OptionsReachTheModel) {
   ASSERT_EQ(run("extract " + chain_csv() + " --eps-r 12.5 --eps-a 0.3 --eps-v 8 --windows 10 "
                 "--alpha 2 --criterion part-signal -o " + path("model.json")).status, 0);
   const auto o = nlohmann::json::parse(read_text_file(path("model.json")))["options"];
-  EXPECT_EQ(o["filter"]["max_length_variation"], 12.5);
-  EXPECT_EQ(o["hypotheses"]["min_rotation"], 0.3);
-  EXPECT_EQ(o["verify"]["max_inaccuracy"], 8.0);
-  EXPECT_EQ(o["hypotheses"]["num_windows"], 10);
-  EXPECT_EQ(o["pyramid"]["alpha"], 2.0);
-  EXPECT_EQ(o["pyramid"]["criterion"], "part-signal");
+  EXPECT_EQ(o["eps_r"], 12.5);
+  EXPECT_EQ(o["eps_a"], 0.3);
+  EXPECT_EQ(o["eps_v"], 8.0);
+  EXPECT_EQ(o["windows"], 10);
+  EXPECT_EQ(o["alpha"], 2.0);
+  EXPECT_EQ(o["criterion"], "part-signal");
 }
 
 TEST_F(Cli, AModelWithoutPartsSaysWhy) {
-  const CliRun r = run("extract " + chain_csv() + " --eps-r 0.001 --fixed-eps-r -o " + path("model.json"));
+  const CliRun r = run("extract " + chain_csv() + " --eps-r 0.001 --no-adaptive-eps-r -o " + path("model.json"));
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("0 part(s)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("note: no part found"), std::string::npos) << r.output;
@@ -108,17 +108,22 @@ TEST_F(Cli, HelpExplainsOptionsWithUnits) {
   }
 }
 
-TEST_F(Cli, PaperFlagExcludesMethodOptions) {
-  expect_failure("extract " + chain_csv() + " --paper --eps-r 10", "excludes");
-  ASSERT_EQ(run("extract " + chain_csv() + " --paper -o " + path("model.json")).status, 0);
+TEST_F(Cli, SettingsBesidePaperChangeThePapersMethod) {
+  // Whatever the order on the command line, --paper is the start and --eps-r changes it.
+  ASSERT_EQ(run("extract " + chain_csv() + " --eps-r 10 --paper -o " + path("model.json")).status, 0);
+  const auto o = nlohmann::json::parse(read_text_file(path("model.json")))["options"];
+  ExtractOptions expected = ExtractOptions::paper();
+  expected.filter.max_length_variation = 10;
+  EXPECT_EQ(o, nlohmann::json(settings_to_json(extract_settings(), expected)));
 }
 
 TEST_F(Cli, OutOfRangeOptionsAreRefused) {
   const std::string csv = chain_csv();
-  expect_failure("extract " + csv + " --eps-a 4", "hypotheses.min_rotation (ε_a) must be in (0, π)");
-  expect_failure("extract " + csv + " --eps-r -2", "filter.max_length_variation");
-  expect_failure("extract " + csv + " --windows 0", "hypotheses.num_windows");
-  expect_failure("extract " + csv + " --criterion median", "pyramid.criterion");
+  expect_failure("extract " + csv + " --eps-a 4", "eps_a: must be in (0, pi), got 4");
+  expect_failure("extract " + csv + " --eps-r -2", "eps_r: must be in (0, inf)");
+  expect_failure("extract " + csv + " --windows 0", "windows: must be in [1, 10000]");
+  expect_failure("extract " + csv + " --windows 4.5", "windows: expected an integer, got '4.5'");
+  expect_failure("extract " + csv + " --criterion median", "criterion: expected one of mst, part-signal");
   expect_failure("extract " + csv + " --eps-v abc", "--eps-v");
 }
 

@@ -160,8 +160,8 @@ TEST(Extract, RejectsInvalidOptionsNamingTheField) {
     extract(scene.tracks, bad);
     FAIL() << "expected an error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("filter.max_length_variation"), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("verify.max_inaccuracy"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("eps_r:"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("eps_v:"), std::string::npos);
   }
 }
 

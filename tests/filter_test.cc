@@ -120,7 +120,7 @@ TEST(Filter, ValidateNamesTheField) {
   FilterOptions o;
   EXPECT_TRUE(o.validate().empty());
   o.max_length_variation = 0;
-  EXPECT_NE(o.validate().find("filter.max_length_variation"), std::string::npos);
+  EXPECT_NE(o.validate().find("eps_r"), std::string::npos);
   o.max_length_variation = std::nan("");
   EXPECT_FALSE(o.validate().empty());
 }

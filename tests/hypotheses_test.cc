@@ -102,10 +102,10 @@ TEST(Hypotheses, ValidateNamesTheField) {
   HypothesesOptions o;
   EXPECT_TRUE(o.validate().empty());
   o.min_rotation = 3.5;
-  EXPECT_NE(o.validate().find("hypotheses.min_rotation"), std::string::npos);
+  EXPECT_NE(o.validate().find("eps_a"), std::string::npos);
   o = {};
   o.num_windows = 0;
-  EXPECT_NE(o.validate().find("hypotheses.num_windows"), std::string::npos);
+  EXPECT_NE(o.validate().find("windows"), std::string::npos);
 }
 
 }  // namespace

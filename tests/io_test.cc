@@ -118,9 +118,9 @@ TEST(ModelJson, HasEveryFieldOfTheFormat) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["frames"], o.frames);
-  EXPECT_EQ(j["options"]["filter"]["max_length_variation"], 15.0);
-  EXPECT_EQ(j["options"]["pyramid"]["criterion"], "part-signal");
-  EXPECT_EQ(j["options"]["parts"]["min_triangles"], 4);
+  EXPECT_EQ(j["options"]["eps_r"], 15.0);
+  EXPECT_EQ(j["options"]["criterion"], "part-signal");
+  EXPECT_EQ(j["options"]["min_triangles"], 4);
   ASSERT_EQ(j["parts"].size(), 2u);
   for (const char* key : {"id", "object", "points", "triangles"}) EXPECT_TRUE(j["parts"][0].contains(key));
   ASSERT_EQ(j["joints"].size(), 1u);

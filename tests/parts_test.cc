@@ -88,7 +88,7 @@ TEST(Parts, PartsBelowTheLeastSizeAreDropped) {
   EXPECT_EQ(parts.unassigned, (std::vector<int>{1}));
   EXPECT_EQ(parts.part_of_point, (std::vector<int>{0, -1, 0, 0, 0}));
   options.min_triangles = 0;
-  EXPECT_NE(options.validate().find("parts.min_triangles"), std::string::npos);
+  EXPECT_NE(options.validate().find("min_triangles: must be in [1, 1000]"), std::string::npos);
 }
 
 TEST(Parts, FrameHasCentroidOriginAndSignalAngle) {

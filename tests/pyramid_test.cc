@@ -227,11 +227,13 @@ TEST(Pyramid, OptionsValidateAndCriterionNamesRoundTrip) {
   PyramidOptions o;
   EXPECT_TRUE(o.validate().empty());
   o.alpha = -1;
-  EXPECT_NE(o.validate().find("pyramid.alpha"), std::string::npos);
+  EXPECT_NE(o.validate().find("alpha: must be in (0, inf), got -1"), std::string::npos);
   for (MergeCriterion c : {MergeCriterion::kMstContrast, MergeCriterion::kPartSignal}) {
-    EXPECT_EQ(parse_merge_criterion(to_string(c)), c);
+    PyramidOptions p;
+    apply_setting(pyramid_settings(), "criterion", Json(to_string(c)), "test", &p);
+    EXPECT_EQ(p.criterion, c);
   }
-  EXPECT_THROW(parse_merge_criterion("median"), Error);
+  EXPECT_THROW(apply_setting(pyramid_settings(), "criterion", Json("median"), "test", &o), Error);
 }
 
 }  // namespace

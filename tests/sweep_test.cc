@@ -63,10 +63,10 @@ TEST(SweepConfig, RejectsUnknownKeysAndBadValues) {
   expect_config_error(j, "parameter links must be");
   j = small_config();
   j["methods"]["default"]["eps_q"] = 1;
-  expect_config_error(j, "methods.default: unknown key \"eps_q\"");
+  expect_config_error(j, "methods.default: unknown setting \"eps_q\"");
   j = small_config();
   j["methods"]["default"]["eps_a"] = 7;
-  expect_config_error(j, "hypotheses.min_rotation");
+  expect_config_error(j, "eps_a");
   j = small_config();
   j["methods"]["with, comma"] = nlohmann::ordered_json::object();
   expect_config_error(j, "without commas");

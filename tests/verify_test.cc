@@ -115,7 +115,7 @@ TEST(Verify, ValidateNamesTheField) {
   VerifyOptions o;
   EXPECT_TRUE(o.validate().empty());
   o.max_inaccuracy = -3;
-  EXPECT_NE(o.validate().find("verify.max_inaccuracy"), std::string::npos);
+  EXPECT_NE(o.validate().find("eps_v: must be in (0, inf), got -3"), std::string::npos);
 }
 
 }  // namespace

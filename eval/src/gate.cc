@@ -14,8 +14,8 @@ const double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
 bool lower_is_better(const std::string& metric) {
-  return metric.find("misclassification") != std::string::npos || metric.find("unassigned") != std::string::npos ||
-         metric.find("error") != std::string::npos || metric.find("segmented") != std::string::npos;
+  const MetricSpec* spec = find_metric(metric);
+  return spec && spec->better == Better::kLower;
 }
 
 GateBaseline parse_gate_baseline(const nlohmann::ordered_json& j, const std::string& source) {
@@ -28,13 +28,13 @@ GateBaseline parse_gate_baseline(const nlohmann::ordered_json& j, const std::str
   if (!j.contains("config")) throw Error(source + ": missing field \"config\"");
   b.config_json = j["config"];
   b.config = parse_sweep_config(b.config_json, source + ": config");
-  std::vector<std::string> known;
-  for (const MetricField& f : flatten(Metrics{})) known.push_back(f.name);
   b.tolerances = json_field<std::map<std::string, double>>(j, "tolerances", source);
   if (b.tolerances.empty()) throw Error(source + ".tolerances: name at least one metric");
   for (const auto& [metric, tol] : b.tolerances) {
-    if (std::find(known.begin(), known.end(), metric) == known.end()) {
-      throw Error(source + ".tolerances: unknown metric \"" + metric + "\"");
+    const MetricSpec* spec = find_metric(metric);
+    if (!spec) throw Error(source + ".tolerances: unknown metric \"" + metric + "\"");
+    if (spec->better == Better::kNeither) {
+      throw Error(source + ".tolerances." + metric + ": a count with no better direction cannot regress");
     }
     if (!(tol >= 0)) throw Error(source + ".tolerances." + metric + ": must be ≥ 0");
   }
@@ -61,9 +61,10 @@ std::map<std::string, std::map<std::string, double>> aggregate(const SweepConfig
     for (const std::string& m : metrics) slot[m];  // present even when every value is NaN
     if (!r.error.empty()) continue;
     for (const MetricField& f : flatten(r.metrics)) {
-      if (std::find(metrics.begin(), metrics.end(), f.name) == metrics.end() || std::isnan(f.value)) continue;
-      slot[f.name].first += f.value;
-      ++slot[f.name].second;
+      const std::string& name = f.spec->name;
+      if (std::find(metrics.begin(), metrics.end(), name) == metrics.end() || std::isnan(f.value)) continue;
+      slot[name].first += f.value;
+      ++slot[name].second;
     }
   }
   std::map<std::string, std::map<std::string, double>> out;

@@ -197,42 +197,73 @@ Metrics score(const synth::Truth& truth, const Model& model, const ScoreOptions&
   return m;
 }
 
+const std::vector<MetricSpec>& metric_table() {
+  using M = const Metrics&;
+  static const std::vector<MetricSpec> table = {
+      {"grouping.points", "count", Better::kNeither, "points scored", false, [](M m) { return double(m.grouping.points); }},
+      {"grouping.misclassification", "fraction", Better::kLower, "misclassification", true,
+       [](M m) { return m.grouping.misclassification; }},
+      {"grouping.unassigned", "fraction", Better::kLower, "unassigned", false, [](M m) { return m.grouping.unassigned; }},
+      {"grouping.ari", "", Better::kHigher, "adjusted Rand index", false, [](M m) { return m.grouping.ari; }},
+      {"grouping.parts_found", "count", Better::kNeither, "parts found", false, [](M m) { return double(m.grouping.parts_found); }},
+      {"grouping.parts_true", "count", Better::kNeither, "true parts", false, [](M m) { return double(m.grouping.parts_true); }},
+      {"grouping.over_segmented", "count", Better::kLower, "over-segmented parts", false,
+       [](M m) { return double(m.grouping.over_segmented); }},
+      {"grouping.under_segmented", "count", Better::kLower, "under-segmented parts", false,
+       [](M m) { return double(m.grouping.under_segmented); }},
+      {"joints.true", "count", Better::kNeither, "true joints", false, [](M m) { return double(m.joints.true_joints); }},
+      {"joints.found", "count", Better::kNeither, "joints found", false, [](M m) { return double(m.joints.found_joints); }},
+      {"joints.matched", "count", Better::kHigher, "joints matched", false, [](M m) { return double(m.joints.matched); }},
+      {"joints.recall", "", Better::kHigher, "joint recall", true, [](M m) { return m.joints.recall; }},
+      {"joints.precision", "", Better::kHigher, "joint precision", true, [](M m) { return m.joints.precision; }},
+      {"joints.error_mean", "px", Better::kLower, "joint error", true, [](M m) { return m.joints.error_mean; }},
+      {"joints.error_median", "px", Better::kLower, "joint error (median)", false, [](M m) { return m.joints.error_median; }},
+      {"joints.error_max", "px", Better::kLower, "joint error (max)", false, [](M m) { return m.joints.error_max; }},
+      {"joints.relative_error_mean", "fraction", Better::kLower, "joint error / link length", false,
+       [](M m) { return m.joints.relative_error_mean; }},
+      {"tree.true_edges", "count", Better::kNeither, "true tree edges", false, [](M m) { return double(m.tree.true_edges); }},
+      {"tree.found_edges", "count", Better::kNeither, "tree edges found", false, [](M m) { return double(m.tree.found_edges); }},
+      {"tree.matched", "count", Better::kHigher, "tree edges matched", false, [](M m) { return double(m.tree.matched); }},
+      {"tree.precision", "", Better::kHigher, "tree precision", false, [](M m) { return m.tree.precision; }},
+      {"tree.recall", "", Better::kHigher, "tree recall", true, [](M m) { return m.tree.recall; }},
+  };
+  return table;
+}
+
+const MetricSpec* find_metric(const std::string& name) {
+  for (const MetricSpec& s : metric_table()) {
+    if (s.name == name) return &s;
+  }
+  return nullptr;
+}
+
+nlohmann::ordered_json metric_table_to_json() {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const MetricSpec& s : metric_table()) {
+    out.push_back({{"name", s.name},
+                   {"unit", s.unit},
+                   {"better", s.better == Better::kLower ? "lower" : s.better == Better::kHigher ? "higher" : "neither"},
+                   {"label", s.label},
+                   {"summary", s.summary}});
+  }
+  return out;
+}
+
 std::vector<MetricField> flatten(const Metrics& m) {
-  const GroupingMetrics& g = m.grouping;
-  const JointMetrics& j = m.joints;
-  const TreeMetrics& t = m.tree;
-  return {{"grouping.points", static_cast<double>(g.points), true},
-          {"grouping.misclassification", g.misclassification, false},
-          {"grouping.unassigned", g.unassigned, false},
-          {"grouping.ari", g.ari, false},
-          {"grouping.parts_found", static_cast<double>(g.parts_found), true},
-          {"grouping.parts_true", static_cast<double>(g.parts_true), true},
-          {"grouping.over_segmented", static_cast<double>(g.over_segmented), true},
-          {"grouping.under_segmented", static_cast<double>(g.under_segmented), true},
-          {"joints.true", static_cast<double>(j.true_joints), true},
-          {"joints.found", static_cast<double>(j.found_joints), true},
-          {"joints.matched", static_cast<double>(j.matched), true},
-          {"joints.recall", j.recall, false},
-          {"joints.precision", j.precision, false},
-          {"joints.error_mean", j.error_mean, false},
-          {"joints.error_median", j.error_median, false},
-          {"joints.error_max", j.error_max, false},
-          {"joints.relative_error_mean", j.relative_error_mean, false},
-          {"tree.true_edges", static_cast<double>(t.true_edges), true},
-          {"tree.found_edges", static_cast<double>(t.found_edges), true},
-          {"tree.matched", static_cast<double>(t.matched), true},
-          {"tree.precision", t.precision, false},
-          {"tree.recall", t.recall, false}};
+  std::vector<MetricField> out;
+  for (const MetricSpec& s : metric_table()) out.push_back({&s, s.get(m)});
+  return out;
 }
 
 nlohmann::ordered_json metrics_to_json(const Metrics& m) {
   nlohmann::ordered_json j;
   for (const MetricField& f : flatten(m)) {
-    const size_t dot = f.name.find('.');
-    auto& slot = j[f.name.substr(0, dot)][f.name.substr(dot + 1)];
+    const std::string& name = f.spec->name;
+    const size_t dot = name.find('.');
+    auto& slot = j[name.substr(0, dot)][name.substr(dot + 1)];
     if (std::isnan(f.value)) {
       slot = nullptr;  // undefined: no joint matched, nothing to divide by
-    } else if (f.count) {
+    } else if (f.spec->count()) {
       slot = static_cast<long>(f.value);
     } else {
       slot = f.value;

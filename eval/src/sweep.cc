@@ -42,6 +42,18 @@ std::string number(double v) {
   return std::string(buf, end);
 }
 
+// The settings a method may give: those that change results (threads are the sweep's).
+const SettingsTable<ExtractOptions>& method_settings() {
+  static const SettingsTable<ExtractOptions> table = [] {
+    SettingsTable<ExtractOptions> t;
+    for (const Setting<ExtractOptions>& s : extract_settings()) {
+      if (s.changes_result) t.push_back(s);
+    }
+    return t;
+  }();
+  return table;
+}
+
 }  // namespace
 
 std::string SceneEntry::label() const {
@@ -56,21 +68,17 @@ std::string SceneEntry::label() const {
 }
 
 void apply_method_settings(const Json& settings, const std::string& where, ExtractOptions* o) {
-  check_keys(settings, {"paper", "eps_r", "adaptive_eps_r", "eps_a", "eps_v", "windows", "criterion", "alpha",
-                        "min_triangles"},
-             where);
+  if (!settings.is_object()) throw Error(where + ": expected an object of settings");
+  // "paper" first, whatever its place: the other keys change the paper's method.
   if (settings.contains("paper") && json_field<bool>(settings, "paper", where)) *o = ExtractOptions::paper();
-  if (settings.contains("eps_r")) o->filter.max_length_variation = json_field<double>(settings, "eps_r", where);
-  if (settings.contains("adaptive_eps_r")) o->filter.adaptive = json_field<bool>(settings, "adaptive_eps_r", where);
-  if (settings.contains("eps_a")) o->hypotheses.min_rotation = json_field<double>(settings, "eps_a", where);
-  if (settings.contains("eps_v")) o->verify.max_inaccuracy = json_field<double>(settings, "eps_v", where);
-  if (settings.contains("windows")) o->hypotheses.num_windows = json_field<int>(settings, "windows", where);
-  if (settings.contains("criterion")) {
-    o->pyramid.criterion = parse_merge_criterion(json_field<std::string>(settings, "criterion", where));
+  for (const auto& [key, value] : settings.items()) {
+    if (key != "paper") apply_setting(method_settings(), key, value, where, o);
   }
-  if (settings.contains("alpha")) o->pyramid.alpha = json_field<double>(settings, "alpha", where);
-  if (settings.contains("min_triangles")) o->parts.min_triangles = json_field<int>(settings, "min_triangles", where);
-  if (const std::string error = o->validate(); !error.empty()) throw Error(where + ": " + error);
+}
+
+void apply_method_setting_text(const std::string& key, const std::string& text, const std::string& where,
+                               ExtractOptions* o) {
+  apply_setting_text(method_settings(), key, text, where, o);
 }
 
 SweepConfig parse_sweep_config(const Json& j, const std::string& source) {
@@ -218,9 +226,10 @@ void execute_runs(const SweepConfig& c, const std::vector<Run>& runs, int jobs,
 std::string row_key(int run, const std::string& method) { return std::to_string(run) + "," + method; }
 
 std::string csv_header() {
-  std::string h = "run,method,scene,frames,seed,sigma,elastic,outliers,sliding,eps_r,adaptive_eps_r,eps_a,eps_v,windows,"
-                  "criterion,alpha,min_triangles,error";
-  for (const MetricField& f : flatten(Metrics{})) h += "," + f.name;
+  std::string h = "run,method,scene,frames,seed,sigma,elastic,outliers,sliding";
+  for (const std::string& key : result_keys(extract_settings())) h += "," + key;
+  h += ",error";
+  for (const MetricSpec& m : metric_table()) h += "," + m.name;
   h += ",seconds.synth,seconds.extract,seconds.orientation,seconds.pyramid,seconds.joints";
   return h;
 }
@@ -242,11 +251,11 @@ std::string csv_row(const SweepConfig& c, const RunResult& r) {
   for (char& ch : error) {
     if (ch == ',' || ch == '\n' || ch == '"') ch = ';';
   }
-  s << csv_run_prefix(c, r.run, r.method) << "," << number(o.filter.max_length_variation) << ","
-    << (o.filter.adaptive ? 1 : 0)
-    << "," << number(o.hypotheses.min_rotation) << "," << number(o.verify.max_inaccuracy) << ","
-    << o.hypotheses.num_windows << "," << to_string(o.pyramid.criterion) << "," << number(o.pyramid.alpha)
-    << "," << o.parts.min_triangles << "," << error;
+  s << csv_run_prefix(c, r.run, r.method);
+  for (const Setting<ExtractOptions>& setting : extract_settings()) {
+    if (setting.changes_result) s << "," << setting_text(setting, o);
+  }
+  s << "," << error;
   for (const MetricField& f : flatten(r.metrics)) {
     s << ",";
     if (r.error.empty() && !std::isnan(f.value)) s << number(f.value);

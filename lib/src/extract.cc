@@ -71,22 +71,30 @@ ExtractOptions ExtractOptions::paper() {
   return o;
 }
 
-std::string ExtractOptions::validate() const {
-  std::string out;
-  if (num_threads < 0 || num_threads > 256) {
-    out = "num_threads must be in [0, 256] (0: every core), got " + std::to_string(num_threads);
-  }
-  for (const std::string& e :
-       {filter.validate(), pyramid.validate(), parts.validate(), hypotheses.validate(),
-        verify.validate()}) {
-    if (!e.empty()) out += (out.empty() ? "" : "\n") + e;
-  }
-  return out;
+const SettingsTable<ExtractOptions>& extract_settings() {
+  static const SettingsTable<ExtractOptions> table = [] {
+    SettingsTable<ExtractOptions> t;
+    auto add = [&t](const SettingsTable<ExtractOptions>& part) { t.insert(t.end(), part.begin(), part.end()); };
+    add(nested_settings(filter_settings(), &ExtractOptions::filter));
+    add(nested_settings(pyramid_settings(), &ExtractOptions::pyramid));
+    add(nested_settings(parts_settings(), &ExtractOptions::parts));
+    add(nested_settings(hypotheses_settings(), &ExtractOptions::hypotheses));
+    add(nested_settings(verify_settings(), &ExtractOptions::verify));
+    Setting<ExtractOptions> threads = member_setting(
+        "threads", &ExtractOptions::num_threads, "", {0, 256},
+        "Worker threads (0: every core); the model does not depend on it");
+    threads.changes_result = false;
+    t.push_back(std::move(threads));
+    return t;
+  }();
+  return table;
 }
+
+std::string ExtractOptions::validate() const { return validate_settings(extract_settings(), *this); }
 
 Model extract(const Trajectories& tracks, const ExtractOptions& options) {
   if (const std::string error = options.validate(); !error.empty()) throw Error(error);
-  const int threads = options.num_threads > 0 ? options.num_threads : omp_get_num_procs();
+  const int threads = thread_count(options.num_threads);
   StageClock clock;
   Model model;
   model.frames = tracks.num_frames;

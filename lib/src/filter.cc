@@ -9,13 +9,19 @@
 
 namespace armature {
 
-std::string FilterOptions::validate() const {
-  if (!(max_length_variation > 0) || !std::isfinite(max_length_variation)) {
-    return "filter.max_length_variation (ε_r) must be a finite number of pixels > 0, got " +
-           std::to_string(max_length_variation);
-  }
-  return {};
+const SettingsTable<FilterOptions>& filter_settings() {
+  static const SettingsTable<FilterOptions> table = {
+      member_setting("eps_r", &FilterOptions::max_length_variation, "px", {0, INFINITY, true, true},
+                     "eps_r: a triangle is relevant iff each of its edges' length varies by less "
+                     "over the sequence"),
+      member_setting("adaptive_eps_r", &FilterOptions::adaptive, "", {},
+                     "Raise eps_r when the tracks' length noise needs it (false: eps_r as given, "
+                     "as the paper does)"),
+  };
+  return table;
 }
+
+std::string FilterOptions::validate() const { return validate_settings(filter_settings(), *this); }
 
 namespace {
 

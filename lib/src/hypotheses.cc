@@ -8,15 +8,19 @@
 
 namespace armature {
 
+const SettingsTable<HypothesesOptions>& hypotheses_settings() {
+  static const SettingsTable<HypothesesOptions> table = {
+      member_setting("eps_a", &HypothesesOptions::min_rotation, "rad", {0, M_PI, true, true},
+                     "eps_a: least relative rotation of two parts between t1 and t2 for a joint "
+                     "hypothesis"),
+      member_setting("windows", &HypothesesOptions::num_windows, "", {1, 10000},
+                     "W: equal time windows; their W+1 boundaries are the instants t1 < t2"),
+  };
+  return table;
+}
+
 std::string HypothesesOptions::validate() const {
-  if (!(min_rotation > 0 && min_rotation < M_PI)) {
-    return "hypotheses.min_rotation (ε_a) must be in (0, π) radians, got " +
-           std::to_string(min_rotation);
-  }
-  if (num_windows < 1 || num_windows > 10000) {
-    return "hypotheses.num_windows (W) must be in [1, 10000], got " + std::to_string(num_windows);
-  }
-  return {};
+  return validate_settings(hypotheses_settings(), *this);
 }
 
 std::vector<int> window_boundaries(int num_frames, int num_windows) {

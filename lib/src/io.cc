@@ -326,25 +326,12 @@ nlohmann::ordered_json xy(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
 
 }  // namespace
 
-nlohmann::ordered_json options_to_json(const ExtractOptions& o) {
-  nlohmann::ordered_json j;
-  j["filter"]["max_length_variation"] = o.filter.max_length_variation;
-  j["filter"]["adaptive"] = o.filter.adaptive;
-  j["pyramid"]["criterion"] = to_string(o.pyramid.criterion);
-  j["pyramid"]["alpha"] = o.pyramid.alpha;
-  j["parts"]["min_triangles"] = o.parts.min_triangles;
-  j["hypotheses"]["min_rotation"] = o.hypotheses.min_rotation;
-  j["hypotheses"]["num_windows"] = o.hypotheses.num_windows;
-  j["verify"]["max_inaccuracy"] = o.verify.max_inaccuracy;
-  return j;
-}
-
 nlohmann::ordered_json model_to_json(const Model& model, bool with_timings) {
   nlohmann::ordered_json j;
   j["frames"] = model.frames;
   j["points"] = model.num_points;
   j["objects"] = model.num_objects;
-  j["options"] = options_to_json(model.options);
+  j["options"] = settings_to_json(extract_settings(), model.options);
   j["filter"] = {{"length_noise", model.length_noise}, {"threshold", model.relevance_threshold}};
   j["parts"] = nlohmann::ordered_json::array();
   for (const ModelPart& p : model.parts) {
@@ -417,22 +404,6 @@ std::vector<Eigen::Vector2d> json_track(const nlohmann::ordered_json& j, const c
 
 namespace {
 
-ExtractOptions options_from_json(const nlohmann::ordered_json& j, const std::string& where) {
-  ExtractOptions o;
-  const auto& filter = j.at("filter");
-  o.filter.max_length_variation = json_field<double>(filter, "max_length_variation", where + ".filter");
-  o.filter.adaptive = json_field<bool>(filter, "adaptive", where + ".filter");
-  const auto& pyramid = j.at("pyramid");
-  o.pyramid.criterion = parse_merge_criterion(json_field<std::string>(pyramid, "criterion", where + ".pyramid"));
-  o.pyramid.alpha = json_field<double>(pyramid, "alpha", where + ".pyramid");
-  o.parts.min_triangles = json_field<int>(j.at("parts"), "min_triangles", where + ".parts");
-  const auto& hyp = j.at("hypotheses");
-  o.hypotheses.min_rotation = json_field<double>(hyp, "min_rotation", where + ".hypotheses");
-  o.hypotheses.num_windows = json_field<int>(hyp, "num_windows", where + ".hypotheses");
-  o.verify.max_inaccuracy = json_field<double>(j.at("verify"), "max_inaccuracy", where + ".verify");
-  return o;
-}
-
 Eigen::Vector2d json_xy(const nlohmann::ordered_json& j, const char* key, const std::string& where) {
   const auto xy = json_field<std::array<double, 2>>(j, key, where);
   return {xy[0], xy[1]};
@@ -447,12 +418,8 @@ Model parse_model_json(const std::string& text, const std::string& source) {
   m.num_points = json_field<int>(j, "points", source);
   m.num_objects = json_field<int>(j, "objects", source);
   if (m.frames < 1) throw Error(source + ".frames: must be ≥ 1, got " + std::to_string(m.frames));
-  for (const char* key : {"filter", "pyramid", "parts", "hypotheses", "verify"}) {
-    if (!j.contains("options") || !j["options"].contains(key)) {
-      throw Error(source + ": missing field \"options." + key + "\"");
-    }
-  }
-  m.options = options_from_json(j["options"], source + ": options");
+  if (!j.contains("options")) throw Error(source + ": missing field \"options\"");
+  settings_from_json(extract_settings(), j["options"], source + ": options", true, &m.options);
   if (j.contains("filter")) {
     m.length_noise = json_field<double>(j["filter"], "length_noise", source + ".filter");
     m.relevance_threshold = json_field<double>(j["filter"], "threshold", source + ".filter");

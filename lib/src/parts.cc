@@ -16,12 +16,15 @@ Eigen::Vector2d Part::to_part(int t, const Eigen::Vector2d& p_world) const {
   return Eigen::Rotation2Dd(-orientation[t]) * (p_world - centroid[t]);
 }
 
-std::string PartsOptions::validate() const {
-  if (min_triangles < 1 || min_triangles > 1000) {
-    return "parts.min_triangles must be in [1, 1000], got " + std::to_string(min_triangles);
-  }
-  return {};
+const SettingsTable<PartsOptions>& parts_settings() {
+  static const SettingsTable<PartsOptions> table = {
+      member_setting("min_triangles", &PartsOptions::min_triangles, "triangles", {1, 1000},
+                     "Least triangles of a part; smaller groups are dropped (paper: 1)"),
+  };
+  return table;
 }
+
+std::string PartsOptions::validate() const { return validate_settings(parts_settings(), *this); }
 
 PartsResult extract_parts(const Trajectories& tracks, const Triangulation& tri,
                           const FilterResult& filter, const Pyramid& pyramid,

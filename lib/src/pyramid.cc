@@ -141,19 +141,21 @@ std::string to_string(MergeCriterion criterion) {
   return criterion == MergeCriterion::kMstContrast ? "mst" : "part-signal";
 }
 
-MergeCriterion parse_merge_criterion(const std::string& name) {
-  if (name == "mst") return MergeCriterion::kMstContrast;
-  if (name == "part-signal") return MergeCriterion::kPartSignal;
-  throw Error("pyramid.criterion must be \"mst\" or \"part-signal\", got \"" + name + "\"");
+const SettingsTable<PyramidOptions>& pyramid_settings() {
+  static const SettingsTable<PyramidOptions> table = {
+      choice_setting("criterion", &PyramidOptions::criterion,
+                     {to_string(MergeCriterion::kMstContrast), to_string(MergeCriterion::kPartSignal)},
+                     "Pyramid merge criterion: mst (an edge weighs as the least triangle "
+                     "dissimilarity between two parts) or part-signal (max_t |O_P1 - O_P2| of "
+                     "the part signals)"),
+      member_setting("alpha", &PyramidOptions::alpha, "rad x triangles", {0, INFINITY, true, true},
+                     "alpha: contrast term of the merge test w <= min(Int(C) + alpha/|C|) over "
+                     "both parts"),
+  };
+  return table;
 }
 
-std::string PyramidOptions::validate() const {
-  if (!(alpha > 0) || !std::isfinite(alpha)) {
-    return "pyramid.alpha (α) must be a finite number > 0 (radians × triangles), got " +
-           std::to_string(alpha);
-  }
-  return {};
-}
+std::string PyramidOptions::validate() const { return validate_settings(pyramid_settings(), *this); }
 
 std::unique_ptr<MergeRule> make_merge_rule(const PyramidOptions& options) {
   if (options.criterion == MergeCriterion::kPartSignal) {

@@ -9,13 +9,16 @@
 
 namespace armature {
 
-std::string VerifyOptions::validate() const {
-  if (!(max_inaccuracy > 0) || !std::isfinite(max_inaccuracy)) {
-    return "verify.max_inaccuracy (ε_v) must be a finite number of pixels > 0, got " +
-           std::to_string(max_inaccuracy);
-  }
-  return {};
+const SettingsTable<VerifyOptions>& verify_settings() {
+  static const SettingsTable<VerifyOptions> table = {
+      member_setting("eps_v", &VerifyOptions::max_inaccuracy, "px", {0, INFINITY, true, true},
+                     "eps_v: a joint is valid iff its two part-frame positions stay closer than "
+                     "this in every frame"),
+  };
+  return table;
 }
+
+std::string VerifyOptions::validate() const { return validate_settings(verify_settings(), *this); }
 
 double inaccuracy(const Part& a, const Part& b, const Hypothesis& h, double give_up_at) {
   double mu = 0;

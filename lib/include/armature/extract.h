@@ -8,6 +8,7 @@
 #include "armature/hypotheses.h"
 #include "armature/parts.h"
 #include "armature/pyramid.h"
+#include "armature/settings.h"
 #include "armature/types.h"
 #include "armature/verify.h"
 
@@ -36,9 +37,14 @@ struct ExtractOptions {
   // fewer than 4 triangles; results/sweep_noise.md compares the two.
   static ExtractOptions paper();
 
-  // Empty when valid, else every violated constraint, one per line, each naming its field.
+  // Empty when valid, else every violated constraint, one per line, each naming its setting.
   std::string validate() const;
 };
+
+// Every setting of the extraction, in the order of the stages, then `threads` (which does not
+// change the model): eps_r, adaptive_eps_r, criterion, alpha, min_triangles, eps_a, windows,
+// eps_v, threads.
+const SettingsTable<ExtractOptions>& extract_settings();
 
 // The model, with point ids as in the input (not indices).
 struct ModelPart {

@@ -16,6 +16,7 @@
 // and σ_d = s√2; the median over edges discounts the edges that span a joint).
 #pragma once
 
+#include "armature/settings.h"
 #include "armature/triangulate.h"
 #include "armature/types.h"
 
@@ -31,9 +32,12 @@ struct FilterOptions {
   // Raise the threshold above ε_r when the tracks are noisier than it allows (see above).
   bool adaptive = true;
 
-  // Empty when valid, else what is wrong, naming the field.
+  // Empty when valid, else what is wrong, naming the setting.
   std::string validate() const;
 };
+
+// eps_r, adaptive_eps_r.
+const SettingsTable<FilterOptions>& filter_settings();
 
 struct FilterResult {
   std::vector<double> length_variation;  // Δ(e) per edge of the triangulation, pixels

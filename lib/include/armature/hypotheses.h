@@ -16,6 +16,7 @@
 #pragma once
 
 #include "armature/parts.h"
+#include "armature/settings.h"
 
 #include <Eigen/Core>
 
@@ -35,6 +36,9 @@ struct HypothesesOptions {
 
   std::string validate() const;
 };
+
+// eps_a, windows.
+const SettingsTable<HypothesesOptions>& hypotheses_settings();
 
 struct Hypothesis {
   int part_a = 0, part_b = 0;  // part ids, part_a < part_b

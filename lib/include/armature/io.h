@@ -30,8 +30,6 @@ Trajectories read_trajectories_csv(const std::string& path, int threads = 0);
 std::string trajectories_to_csv(const Trajectories& tracks);
 void write_trajectories_csv(const Trajectories& tracks, const std::string& path);
 
-nlohmann::ordered_json options_to_json(const ExtractOptions& options);
-
 // `frames`, `points`, `objects`, `options`, `parts[{id, object, points, triangles}]`,
 // `joints[{parts:[a,b], inaccuracy, local:{a:[x,y], b:[x,y]}, track:[[x,y]...]}]`, `tree[[parent,
 // child]]`, `unassigned[...]` and, unless with_timings is false, `timings` in seconds (the only

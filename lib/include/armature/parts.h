@@ -19,6 +19,7 @@
 
 #include "armature/filter.h"
 #include "armature/pyramid.h"
+#include "armature/settings.h"
 #include "armature/triangulate.h"
 #include "armature/types.h"
 
@@ -36,6 +37,9 @@ struct PartsOptions {
 
   std::string validate() const;
 };
+
+// min_triangles.
+const SettingsTable<PartsOptions>& parts_settings();
 
 struct Part {
   int object = -1;                 // the filter's object of its triangles

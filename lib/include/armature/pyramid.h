@@ -29,6 +29,7 @@
 
 #include "armature/filter.h"
 #include "armature/orientation.h"
+#include "armature/settings.h"
 #include "armature/triangulate.h"
 
 #include <array>
@@ -40,9 +41,8 @@ namespace armature {
 
 enum class MergeCriterion { kMstContrast, kPartSignal };
 
-// "mst" or "part-signal"; parse_merge_criterion throws Error on another name.
+// "mst" or "part-signal", the criterion's name in settings.
 std::string to_string(MergeCriterion criterion);
-MergeCriterion parse_merge_criterion(const std::string& name);
 
 struct PyramidOptions {
   // The default compares part signals: in results/sweep_noise.md it beats kMstContrast (the
@@ -56,6 +56,9 @@ struct PyramidOptions {
 
   std::string validate() const;
 };
+
+// criterion, alpha.
+const SettingsTable<PyramidOptions>& pyramid_settings();
 
 struct PyramidVertex {
   std::vector<int> receptive_field;  // triangle ids of the base level, ascending

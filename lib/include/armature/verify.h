@@ -10,6 +10,7 @@
 
 #include "armature/hypotheses.h"
 #include "armature/parts.h"
+#include "armature/settings.h"
 
 #include <Eigen/Core>
 
@@ -26,6 +27,9 @@ struct VerifyOptions {
 
   std::string validate() const;
 };
+
+// eps_v.
+const SettingsTable<VerifyOptions>& verify_settings();
 
 struct Joint {
   int part_a = 0, part_b = 0;  // part ids, part_a < part_b

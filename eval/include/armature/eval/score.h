@@ -67,12 +67,31 @@ struct Metrics {
 Metrics score(const synth::Truth& truth, const Model& model, const ScoreOptions& options = {});
 
 nlohmann::ordered_json metrics_to_json(const Metrics& m);
-// Flat "group.metric" names and values, in a fixed order (the sweep's CSV columns); NaN where a
+
+// Every metric described once: the sweep's CSV columns, the gate's directions and the report's
+// tables and plots (which read metric_table_to_json() from the file the sweep writes) all come
+// from this table.
+enum class Better { kLower, kHigher, kNeither };  // kNeither: a count, no better or worse
+struct MetricSpec {
+  std::string name;   // "group.metric", e.g. "joints.error_mean"
+  std::string unit;   // "fraction", "px", "count", "" (a ratio or index)
+  Better better;
+  std::string label;  // for tables and plots, e.g. "joint error"
+  bool summary;       // in the sweep report's tables and plots
+  double (*get)(const Metrics&);
+  bool count() const { return unit == "count"; }
+};
+const std::vector<MetricSpec>& metric_table();
+// The spec of `name`, or nullptr.
+const MetricSpec* find_metric(const std::string& name);
+// [{name, unit, better: "lower"|"higher"|"neither", label, summary}, ...] in table order.
+nlohmann::ordered_json metric_table_to_json();
+
+// Flat "group.metric" names and values, in table order (the sweep's CSV columns); NaN where a
 // metric is undefined (no joint matched, no joint found).
 struct MetricField {
-  std::string name;
+  const MetricSpec* spec;
   double value;
-  bool count;  // an integer count rather than a rate or a length
 };
 std::vector<MetricField> flatten(const Metrics& m);
 std::string brief_report(const Metrics& m);

@@ -7,8 +7,10 @@
 //    "methods": {"paper": {"paper": true}, "robust": {"criterion": "part-signal", "alpha": 2}}}
 // Each grid is the product of its axes (sigma, elastic, outliers, sliding; an axis left out is
 // [0]); the noise points are the union of the grids' points, in order, without repeats. Method
-// settings: paper (true: start from ExtractOptions::paper()), eps_r, eps_a, eps_v, windows,
-// criterion, alpha, min_triangles. Unknown keys are errors.
+// settings: paper (true: start from ExtractOptions::paper(), whatever its place), then any key of
+// extract_settings() that changes results (the flags of `armature extract` without dashes:
+// eps_r, adaptive_eps_r, criterion, alpha, min_triangles, eps_a, windows, eps_v). Unknown keys
+// are errors.
 //
 // A run is one (scene, noise point, seed): its data are synthesised once and extracted with
 // every method. Run indices follow the order scenes × noise points × seeds.
@@ -60,6 +62,9 @@ SweepConfig read_sweep_config(const std::string& path);
 // bad value, naming `where`.
 void apply_method_settings(const nlohmann::ordered_json& settings, const std::string& where,
                            ExtractOptions* options);
+// One method setting from text (as on the command line: --set eps_r=10).
+void apply_method_setting_text(const std::string& key, const std::string& text, const std::string& where,
+                               ExtractOptions* options);
 
 struct Run {
   int index = 0;

@@ -1,11 +1,14 @@
 #!/usr/bin/python3
 """Summary (Markdown) and plots (PNG) of an armature sweep CSV.
 
-usage: sweep_report.py SWEEP.csv OUTDIR NAME
-Writes OUTDIR/NAME.md and OUTDIR/NAME-<axis>.png for every noise axis that varies. Uses only
-the standard library and Debian's python3-matplotlib.
+usage: sweep_report.py SWEEP.csv COLUMNS.json OUTDIR NAME
+Writes OUTDIR/NAME.md and OUTDIR/NAME-<axis>.png for every noise axis that varies. The metrics
+summarised, their labels, units and directions are the ones `armature sweep` describes in
+COLUMNS.json (from the tool's metric table), not a list of this script's. Uses only the standard
+library and Debian's python3-matplotlib.
 """
 import csv
+import json
 import math
 import statistics
 import sys
@@ -17,13 +20,19 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 AXES = ["sigma", "elastic", "outliers", "sliding"]
-METRICS = [  # column, label, format, better
-    ("grouping.misclassification", "misclassification", "{:.1%}", "lower"),
-    ("joints.recall", "joint recall", "{:.2f}", "higher"),
-    ("joints.precision", "joint precision", "{:.2f}", "higher"),
-    ("joints.error_mean", "joint error (px)", "{:.2f}", "lower"),
-    ("tree.recall", "tree recall", "{:.2f}", "higher"),
-]
+
+
+def summary_metrics(columns_path):
+    """(column, label, format, better) of each metric the tool marks for the summary."""
+    with open(columns_path) as f:
+        columns = json.load(f)
+    out = []
+    for m in columns["metrics"]:
+        if not m["summary"]:
+            continue
+        label = m["label"] + (f" ({m['unit']})" if m["unit"] not in ("", "fraction", "count") else "")
+        out.append((m["name"], label, "{:.1%}" if m["unit"] == "fraction" else "{:.2f}", m["better"]))
+    return out
 
 
 def value(row, key):
@@ -45,7 +54,8 @@ def fmt(fmt_, m, sd):
 
 
 def main():
-    path, outdir, name = sys.argv[1:4]
+    path, columns_path, outdir, name = sys.argv[1:5]
+    metrics = summary_metrics(columns_path)
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))
     if not rows:
@@ -73,11 +83,11 @@ def main():
     md.append("")
     md.append("## Overall (mean over every run)")
     md.append("")
-    md.append("| method | " + " | ".join(m[1] for m in METRICS) + " |")
-    md.append("|---|" + "---|" * len(METRICS))
+    md.append("| method | " + " | ".join(m[1] for m in metrics) + " |")
+    md.append("|---|" + "---|" * len(metrics))
     for meth in methods:
         cells = []
-        for key, _, f_, _ in METRICS:
+        for key, _, f_, _ in metrics:
             m, sd, _ = mean_sd([value(r, key) for r in rows if r["method"] == meth])
             cells.append(fmt(f_, m, sd))
         md.append(f"| {meth} | " + " | ".join(cells) + " |")
@@ -85,14 +95,14 @@ def main():
     for scene in scenes:
         md.append(f"## {scene}")
         md.append("")
-        md.append("| " + " | ".join(AXES) + " | method | " + " | ".join(m[1] for m in METRICS) + " |")
-        md.append("|" + "---|" * (len(AXES) + 1 + len(METRICS)))
+        md.append("| " + " | ".join(AXES) + " | method | " + " | ".join(m[1] for m in metrics) + " |")
+        md.append("|" + "---|" * (len(AXES) + 1 + len(metrics)))
         for p in points:
             for meth in methods:
                 g = groups.get((scene, p, meth))
                 if not g:
                     continue
-                cells = [fmt(f_, *mean_sd([value(r, key) for r in g])[:2]) for key, _, f_, _ in METRICS]
+                cells = [fmt(f_, *mean_sd([value(r, key) for r in g])[:2]) for key, _, f_, _ in metrics]
                 md.append("| " + " | ".join(f"{v:g}" for v in p) + f" | {meth} | " + " | ".join(cells) + " |")
         md.append("")
 
@@ -107,10 +117,10 @@ def main():
         if len(line_points) < 2:
             continue
         fixed = ", ".join(f"{AXES[k]} = {others[k]:g}" for k in range(len(AXES)) if k != ai)
-        fig, axes_ = plt.subplots(len(scenes), len(METRICS), figsize=(3.2 * len(METRICS), 2.6 * len(scenes)),
+        fig, axes_ = plt.subplots(len(scenes), len(metrics), figsize=(3.2 * len(metrics), 2.6 * len(scenes)),
                                   squeeze=False)
         for si, scene in enumerate(scenes):
-            for mi, (key, label, _, better) in enumerate(METRICS):
+            for mi, (key, label, _, better) in enumerate(metrics):
                 ax = axes_[si][mi]
                 for meth in methods:
                     xs, ms, lo, hi = [], [], [], []

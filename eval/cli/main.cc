@@ -5,20 +5,6 @@
 
 #include <iostream>
 
-#include <algorithm>
-#include <thread>
-
-namespace armature::cli {
-
-void add_jobs_option(CLI::App* cmd, int* jobs) {
-  *jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  cmd->add_option("-j,--jobs", *jobs, "Worker threads (default: every core)")
-      ->check(CLI::Range(1, 256))
-      ->capture_default_str();
-}
-
-}  // namespace armature::cli
-
 int main(int argc, char** argv) {
   CLI::App app{
       "armature — rigid parts, joints and kinematic trees from 2D feature-point trajectories\n"

@@ -6,9 +6,6 @@
 
 namespace armature::cli {
 
-// `-j,--jobs N`: worker threads for runs of a sweep, [1, 256]; *jobs starts as every core.
-void add_jobs_option(CLI::App* cmd, int* jobs);
-
 void add_extract_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
 void add_overlay_command(CLI::App& app);

@@ -1,5 +1,6 @@
 // `armature gate BASELINE.json`: run the baseline's quick sweep and fail on a regression.
 #include "commands.h"
+#include "settings_flags.h"
 
 #include "armature/eval/gate.h"
 #include "armature/io.h"
@@ -18,7 +19,7 @@ struct GateArgs {
   std::string baseline;
   std::vector<std::string> settings;
   bool update = false;
-  int jobs = 1;
+  int threads = 0;
 };
 
 std::string cell(double v) {
@@ -35,17 +36,13 @@ void run_gate(const GateArgs& args) {
   for (const std::string& item : args.settings) {
     const size_t eq = item.find('=');
     if (eq == std::string::npos) throw Error("--set expects KEY=VALUE, got '" + item + "'");
-    nlohmann::ordered_json setting;
-    try {
-      setting[item.substr(0, eq)] = nlohmann::ordered_json::parse(item.substr(eq + 1));
-    } catch (const nlohmann::json::parse_error&) {
-      setting[item.substr(0, eq)] = item.substr(eq + 1);  // a bare word, e.g. a criterion name
+    for (eval::MethodSpec& m : baseline.config.methods) {
+      eval::apply_method_setting_text(item.substr(0, eq), item.substr(eq + 1), "--set " + item, &m.options);
     }
-    for (eval::MethodSpec& m : baseline.config.methods) eval::apply_method_settings(setting, "--set " + item, &m.options);
   }
   const auto start = std::chrono::steady_clock::now();
   std::vector<eval::RunResult> results;
-  eval::execute_runs(baseline.config, eval::plan_runs(baseline.config), args.jobs,
+  eval::execute_runs(baseline.config, eval::plan_runs(baseline.config), thread_count(args.threads),
                      [&](const std::vector<eval::RunResult>& r) { results.insert(results.end(), r.begin(), r.end()); });
   // Sum in plan order, so that the means do not depend on which thread finished first.
   std::sort(results.begin(), results.end(), [](const eval::RunResult& a, const eval::RunResult& b) {
@@ -90,9 +87,11 @@ void add_gate_command(CLI::App& app) {
       "gate", "Run the baseline's fixed quick sweep and compare each aggregated metric with the "
               "baseline within its tolerance; exit 1 on a regression");
   cmd->add_option("baseline", args->baseline, "Baseline JSON (config, tolerances, metrics)")->required();
-  cmd->add_option("--set", args->settings, "KEY=VALUE method setting applied to every method (repeatable)");
+  cmd->add_option("--set", args->settings,
+                  "KEY=VALUE: a setting of `armature extract` (its flag without dashes, e.g. eps_r=10) "
+                  "applied to every method (repeatable)");
   cmd->add_flag("--update", args->update, "Write the measured metrics as the new baseline");
-  add_jobs_option(cmd, &args->jobs);
+  add_threads_flag(cmd, &args->threads, "the runs");
   cmd->callback([args] { run_gate(*args); });
 }
 

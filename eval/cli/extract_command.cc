@@ -1,0 +1,80 @@
+// `armature extract TRACKS.csv -o MODEL.json`: the paper's pipeline on one trajectory file.
+#include "commands.h"
+#include "settings_flags.h"
+
+#include "armature/extract.h"
+#include "armature/io.h"
+
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+namespace armature::cli {
+namespace {
+
+struct ExtractArgs {
+  std::string tracks, model;
+  bool no_timings = false;
+  ExtractOptions options;
+};
+
+void run_extract(const ExtractArgs& args) {
+  const ExtractOptions& options = args.options;
+  const Trajectories tracks = read_trajectories_csv(args.tracks);
+  const Model model = extract(tracks, options);
+  write_model_json(model, args.model, !args.no_timings);
+
+  std::cout << args.tracks << ": " << model.num_points << " points, " << model.frames
+            << " frames -> " << model.num_objects << " object(s), " << model.parts.size()
+            << " part(s), " << model.joints.size() << " joint(s), "
+            << model.unassigned.size() << " unassigned point(s)\n";
+  for (const ModelJoint& j : model.joints) {
+    std::cout << "  joint " << j.parts[0] << "-" << j.parts[1] << ": mu = " << std::setprecision(3)
+              << j.inaccuracy << " px, at frame 0 (" << std::fixed << std::setprecision(1)
+              << j.track[0].x() << ", " << j.track[0].y() << ")\n"
+              << std::defaultfloat;
+  }
+  std::cout << "  tree:";
+  for (const auto& [parent, child] : model.tree) std::cout << " " << parent << "->" << child;
+  std::cout << (model.tree.empty() ? " (no joints)" : "") << "\n";
+  std::cout << "wrote " << args.model << "\n";
+  if (model.parts.empty()) {
+    std::cerr << "armature: note: no part found: either every triangle has an edge whose length "
+                 "varies by "
+              << model.relevance_threshold
+              << " px or more (the threshold used; noisy tracks need a larger --eps-r), or every "
+                 "group of relevant "
+                 "triangles is smaller than --min-triangles = "
+              << options.parts.min_triangles << "\n";
+  }
+}
+
+}  // namespace
+
+void add_extract_command(CLI::App& app) {
+  auto args = std::make_shared<ExtractArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "extract",
+      "Find rigid parts, joints and the kinematic tree in a trajectories CSV and write the model "
+      "JSON. Thresholds default to the paper's (Table 1, synthetic sequence); grouping defaults "
+      "to the part-signal criterion, which measured better (--paper for the paper's).");
+  cmd->add_option("tracks", args->tracks, "Trajectories CSV: header frame,point,x,y; pixels")
+      ->required();
+  cmd->add_option("-o,--output", args->model, "Model JSON to write (nothing is written on error)")
+      ->required();
+  // Before the settings, so that they refine the paper's method (flags apply in this order).
+  std::string paper;
+  const Json paper_settings = settings_to_json(extract_settings(), ExtractOptions::paper());
+  for (const auto& [key, value] : paper_settings.items()) {
+    paper += (paper.empty() ? "" : ", ") + key + " " + default_text(value);
+  }
+  cmd->add_flag_function(
+      "--paper", [o = &args->options](std::int64_t) { *o = ExtractOptions::paper(); },
+      "Start from exactly the paper's method (" + paper + "); settings given beside it change it");
+  add_setting_flags(cmd, extract_settings(), &args->options);
+  cmd->add_flag("--no-timings", args->no_timings,
+                "Leave the per-stage timings out of the model, so reruns are byte-identical");
+  cmd->callback([args] { run_extract(*args); });
+}
+
+}  // namespace armature::cli

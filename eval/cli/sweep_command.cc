@@ -1,0 +1,117 @@
+// `armature sweep CONFIG.json [-o DIR]`: run (or resume) an accuracy sweep, write its CSV,
+// Markdown summary and plots; `--shard K/N` runs every N-th run; `--merge` joins shard CSVs.
+#include "commands.h"
+#include "settings_flags.h"
+
+#include "armature/eval/sweep_files.h"
+#include "armature/io.h"
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+extern char** environ;
+
+namespace armature::cli {
+namespace {
+
+struct SweepArgs {
+  std::string config, dir = "results", shard;
+  std::vector<std::string> merge;
+  int threads = 0;
+  bool no_report = false;
+};
+
+class Progress {
+ public:
+  explicit Progress(size_t total) : total_(total), tty_(isatty(STDERR_FILENO)) {}
+  void step(size_t done) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double eta = done ? elapsed / done * (total_ - done) : 0;
+    const int width = 30, filled = total_ ? static_cast<int>(width * done / total_) : width;
+    if (!tty_ && done != total_ && done * 20 / total_ == (done - 1) * 20 / total_) return;
+    std::fprintf(stderr, "%s[%s%s] %zu/%zu runs, %s elapsed, ETA %s%s", tty_ ? "\r" : "",
+                 std::string(filled, '#').c_str(), std::string(width - filled, ' ').c_str(), done, total_,
+                 clock(elapsed).c_str(), clock(eta).c_str(), tty_ && done != total_ ? "" : "\n");
+  }
+
+ private:
+  static std::string clock(double s) {
+    char buf[32];
+    const long t = static_cast<long>(s + 0.5);
+    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+    return buf;
+  }
+  size_t total_;
+  bool tty_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+// The report script, run with an argument vector (no shell: names and paths are never parsed).
+void write_report(const std::string& csv, const std::string& dir, const std::string& name) {
+  std::vector<std::string> args = {"/usr/bin/python3", ARMATURE_SWEEP_REPORT, csv,
+                                   eval::columns_path(csv), dir, name};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::cout.flush();
+  pid_t pid = 0;
+  if (const int e = posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ); e != 0) {
+    throw Error("sweep: cannot start the report script " + args[1] + ": " + std::strerror(e));
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    throw Error("sweep: the report script " + args[1] + " failed on " + csv);
+  }
+}
+
+void run_sweep(const SweepArgs& args) {
+  const eval::SweepConfig config = eval::read_sweep_config(args.config);
+  if (!args.merge.empty()) {
+    const std::string csv = eval::merge_sweep_csvs(config, args.dir, args.merge);
+    std::cout << "merged " << args.merge.size() << " CSV(s) into " << csv << "\n";
+    if (!args.no_report) write_report(csv, args.dir, config.name);
+    return;
+  }
+  const eval::Shard shard = args.shard.empty() ? eval::Shard{} : eval::parse_shard(args.shard);
+  std::unique_ptr<Progress> progress;
+  const eval::ShardOutcome outcome = eval::run_sweep_shard(
+      config, args.dir, shard, args.threads,
+      [&](const eval::ShardOutcome& o) {
+        std::cerr << config.name << ": " << o.runs << " runs x " << config.methods.size() << " methods";
+        if (o.resumed) std::cerr << ", resuming: " << o.resumed << " done";
+        std::cerr << ", " << thread_count(args.threads) << " thread(s)\n";
+        progress = std::make_unique<Progress>(o.runs - o.resumed);
+      },
+      [&](size_t done, size_t) { progress->step(done); });
+  std::cout << "wrote " << outcome.csv << "\n";
+  if (shard.count == 1 && !args.no_report) write_report(outcome.csv, args.dir, config.name);
+}
+
+}  // namespace
+
+void add_sweep_command(CLI::App& app) {
+  auto args = std::make_shared<SweepArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "sweep", "Run an accuracy sweep (scenes x noise grid x seeds x methods) on all cores, "
+               "resuming an interrupted one; writes DIR/NAME.csv, DIR/NAME.md and DIR/NAME-*.png");
+  cmd->add_option("config", args->config, "Sweep config JSON (see eval/include/armature/eval/sweep.h)")->required();
+  cmd->add_option("-o,--output", args->dir, "Directory for the CSV, summary and plots")->capture_default_str();
+  add_threads_flag(cmd, &args->threads, "the runs (each extraction runs on one)");
+  cmd->add_option("--shard", args->shard, "K/N: run only every N-th run, starting with the K-th (1-based)");
+  cmd->add_option("--merge", args->merge, "Join these shard CSVs into DIR/NAME.csv and report");
+  cmd->add_flag("--no-report", args->no_report, "Write only the CSV");
+  cmd->callback([args] { run_sweep(*args); });
+}
+
+}  // namespace armature::cli
