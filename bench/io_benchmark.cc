@@ -1,6 +1,6 @@
 // armature's CSV reader on a 1 000 000-row file, and the peak memory of `armature extract` on
 // N = 1000 points × F = 1000 frames.
-#include "armature/io.h"
+#include "armature/trajectories_io.h"
 #include "bench_data.h"
 
 #include <benchmark/benchmark.h>

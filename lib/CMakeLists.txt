@@ -3,13 +3,16 @@ set(ARMATURE_CORE_SOURCES
   src/extract.cc
   src/filter.cc
   src/hypotheses.cc
-  src/io.cc
+  src/hopkins_mat.cc
+  src/json.cc
+  src/model_json.cc
   src/orientation.cc
   src/parts.cc
   src/pyramid.cc
   src/settings.cc
   src/simd.cc
   src/tree.cc
+  src/trajectories_io.cc
   src/triangulate.cc
   src/types.cc
   src/verify.cc
@@ -25,7 +28,7 @@ function(armature_core_library name)
                              PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/src)
   target_link_libraries(${name}
     PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-    PRIVATE opencv_core opencv_imgproc OpenMP::OpenMP_CXX)
+    PRIVATE opencv_core opencv_imgproc OpenMP::OpenMP_CXX PkgConfig::MATIO)
   # No fused multiply-add: the SIMD clones (src/simd.h) must round alike on every CPU. No errno
   # from math functions and no floating-point traps (nothing reads either), so that std::sqrt and
   # the selects of branch-free code vectorise on AVX2 as on AVX-512; values do not change. The

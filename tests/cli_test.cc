@@ -1,5 +1,7 @@
 // The `armature` command: exit codes, messages, and no output on bad input.
-#include "armature/io.h"
+#include "armature/extract.h"
+#include "armature/json.h"
+#include "armature/trajectories_io.h"
 
 #include "cli_run.h"
 #include "hinged_scene.h"

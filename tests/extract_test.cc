@@ -1,7 +1,7 @@
 // End-to-end: scenes with analytic truth through the whole pipeline.
 #include "armature/extract.h"
 
-#include "armature/io.h"
+#include "armature/model_json.h"
 #include "hinged_scene.h"
 
 #include <gtest/gtest.h>

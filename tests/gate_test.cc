@@ -1,7 +1,7 @@
 // The regression gate passes on its own baseline and fails on degraded options.
 #include "armature/eval/gate.h"
 
-#include "armature/io.h"
+#include "armature/json.h"
 #include "cli_run.h"
 
 #include <gtest/gtest.h>

@@ -2,7 +2,8 @@
 // analytic scene byte for byte, and extracted to the chain they show. Set
 // ARMATURE_UPDATE_GOLDEN=1 to rewrite the file after a deliberate change of the scene.
 #include "armature/extract.h"
-#include "armature/io.h"
+#include "armature/json.h"
+#include "armature/trajectories_io.h"
 
 #include "hinged_scene.h"
 

@@ -1,8 +1,9 @@
-// Reading Hopkins 155 MAT files (../shared/data/hopkins155 beside the repository).
+// Reading Hopkins 155 MAT files (the articulated subset, shipped in tests/data/hopkins155).
 #include "armature/eval/hopkins.h"
 
 #include "armature/eval/score.h"
-#include "armature/io.h"
+#include "armature/json.h"
+#include "armature/trajectories_io.h"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +12,7 @@
 namespace armature::eval {
 namespace {
 
-const std::string kDir = std::string(ARMATURE_SOURCE_DIR) + "/../shared/data/hopkins155";
+const std::string kDir = std::string(ARMATURE_SOURCE_DIR) + "/tests/data/hopkins155";
 
 TEST(Hopkins, ReadsTheArticulatedSubset) {
   const std::vector<HopkinsSequence> all = read_hopkins_dir(kDir);
@@ -52,6 +53,43 @@ TEST(Hopkins, LabelAgreementWithTheMotionGroups) {
   // The groups themselves score 0; everything unassigned scores 1.
   EXPECT_EQ(compare_labels(seq.labels, seq.labels).misclassification, 0.0);
   EXPECT_EQ(compare_labels(seq.labels, std::vector<int>(seq.labels.size(), -1)).misclassification, 1.0);
+}
+
+TEST(Hopkins, EveryTrackReaderTakesAMatFile) {
+  const std::string arm = kDir + "/arm/arm_truth.mat";
+  const HopkinsMat mat = read_hopkins_mat(arm);
+  const Trajectories tracks = read_trajectories(arm);
+  EXPECT_EQ(tracks.point_ids, mat.tracks.point_ids);
+  EXPECT_EQ(tracks.p_image, mat.tracks.p_image);
+  // Through the CSV and back, the same positions bit for bit.
+  const std::string csv = (std::filesystem::temp_directory_path() / "armature_arm.csv").string();
+  write_trajectories_csv(tracks, csv);
+  EXPECT_EQ(read_trajectories(csv).p_image, tracks.p_image);
+  std::filesystem::remove(csv);
+  try {
+    read_trajectories(kDir + "/arm/description.txt");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("description.txt: unknown kind of trajectory file '.txt'"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Hopkins, AMatFileIsATruthToScoreAgainst) {
+  const std::string arm = kDir + "/arm/arm_truth.mat";
+  const synth::Truth truth = read_truth(arm);
+  const HopkinsMat mat = read_hopkins_mat(arm);
+  ASSERT_EQ(truth.points.size(), mat.labels.size());
+  EXPECT_EQ(static_cast<int>(truth.parts.size()), mat.groups);
+  EXPECT_TRUE(truth.joints.empty());
+  const Model model = extract(mat.tracks, ExtractOptions{});
+  std::vector<int> found(mat.labels.size(), -1);
+  for (const ModelPart& p : model.parts) {
+    for (int id : p.points) found[id] = p.id;
+  }
+  const Metrics m = score(truth, model);
+  EXPECT_DOUBLE_EQ(m.grouping.misclassification, compare_labels(mat.labels, found).misclassification);
+  EXPECT_EQ(m.joints.true_joints, 0);
 }
 
 }  // namespace

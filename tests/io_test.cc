@@ -1,5 +1,7 @@
 // Trajectories CSV and model JSON.
-#include "armature/io.h"
+#include "armature/json.h"
+#include "armature/model_json.h"
+#include "armature/trajectories_io.h"
 
 #include "hinged_scene.h"
 

@@ -3,7 +3,8 @@
 // triangle signal and filter statistic. Built once against each build of the library (SIMD clones
 // picked at load time, baseline x86-64 only, AVX2 only); tests/CMakeLists.txt compares the outputs.
 #include "armature/extract.h"
-#include "armature/io.h"
+#include "armature/model_json.h"
+#include "armature/trajectories_io.h"
 #include "armature/orientation.h"
 #include "hinged_scene.h"
 

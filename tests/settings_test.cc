@@ -2,7 +2,7 @@
 // back, is a sweep key and a CSV column, is in --help, and is refused out of its range.
 #include "armature/eval/sweep.h"
 #include "armature/extract.h"
-#include "armature/io.h"
+#include "armature/model_json.h"
 #include "settings_flags.h"
 
 #include <gtest/gtest.h>

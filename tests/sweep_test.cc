@@ -1,7 +1,7 @@
 // Sweep configs, plans, thread-independence, resume, shards and merge.
 #include "armature/eval/sweep.h"
 
-#include "armature/io.h"
+#include "armature/json.h"
 #include "cli_run.h"
 
 #include <gtest/gtest.h>

@@ -4,7 +4,8 @@
 
 #include "armature/extract.h"
 #include "armature/hypotheses.h"
-#include "armature/io.h"
+#include "armature/json.h"
+#include "armature/trajectories_io.h"
 
 #include <gtest/gtest.h>
 

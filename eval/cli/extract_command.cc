@@ -3,7 +3,8 @@
 #include "settings_flags.h"
 
 #include "armature/extract.h"
-#include "armature/io.h"
+#include "armature/model_json.h"
+#include "armature/trajectories_io.h"
 
 #include <iomanip>
 #include <iostream>
@@ -20,7 +21,7 @@ struct ExtractArgs {
 
 void run_extract(const ExtractArgs& args) {
   const ExtractOptions& options = args.options;
-  const Trajectories tracks = read_trajectories_csv(args.tracks);
+  const Trajectories tracks = read_trajectories(args.tracks, options.num_threads);
   const Model model = extract(tracks, options);
   write_model_json(model, args.model, !args.no_timings);
 
@@ -58,7 +59,7 @@ void add_extract_command(CLI::App& app) {
       "Find rigid parts, joints and the kinematic tree in a trajectories CSV and write the model "
       "JSON. Thresholds default to the paper's (Table 1, synthetic sequence); grouping defaults "
       "to the part-signal criterion, which measured better (--paper for the paper's).");
-  cmd->add_option("tracks", args->tracks, "Trajectories CSV: header frame,point,x,y; pixels")
+  cmd->add_option("tracks", args->tracks, "Trajectories: a CSV (header frame,point,x,y; pixels) or a Hopkins 155 .mat")
       ->required();
   cmd->add_option("-o,--output", args->model, "Model JSON to write (nothing is written on error)")
       ->required();

@@ -3,7 +3,7 @@
 #include "settings_flags.h"
 
 #include "armature/eval/gate.h"
-#include "armature/io.h"
+#include "armature/json.h"
 
 #include <algorithm>
 #include <chrono>

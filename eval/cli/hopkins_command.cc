@@ -5,7 +5,7 @@
 #include "armature/eval/hopkins.h"
 #include "armature/eval/score.h"
 #include "armature/extract.h"
-#include "armature/io.h"
+#include "armature/json.h"
 
 #include <cstdio>
 #include <iostream>

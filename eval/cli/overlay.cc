@@ -1,7 +1,7 @@
 // Overlay rendering with OpenCV.
 #include "overlay.h"
 
-#include "armature/io.h"
+#include "armature/json.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>

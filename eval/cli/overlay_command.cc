@@ -1,8 +1,9 @@
 // `armature overlay TRACKS.csv [--model M] [--truth T] -o PICTURE.png`
 #include "commands.h"
 
-#include "armature/io.h"
-#include "armature/synth/truth.h"
+#include "armature/model_json.h"
+#include "armature/trajectories_io.h"
+#include "armature/eval/hopkins.h"
 #include "overlay.h"
 
 #include <iostream>
@@ -18,7 +19,7 @@ struct OverlayArgs {
 };
 
 void run_overlay(const OverlayArgs& args) {
-  const Trajectories tracks = read_trajectories_csv(args.tracks);
+  const Trajectories tracks = read_trajectories(args.tracks);
   std::optional<Model> model;
   if (!args.model.empty()) {
     model = read_model_json(args.model);
@@ -31,7 +32,7 @@ void run_overlay(const OverlayArgs& args) {
   in.tracks = &tracks;
   in.model = model ? &*model : nullptr;
   if (!args.truth.empty()) {
-    const synth::Truth truth = synth::read_truth_json(args.truth);
+    const synth::Truth truth = eval::read_truth(args.truth);
     if (truth.frames != tracks.num_frames) {
       throw Error(args.truth + ": " + std::to_string(truth.frames) + " frames, but " + args.tracks +
                   " has " + std::to_string(tracks.num_frames));

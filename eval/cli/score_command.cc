@@ -1,8 +1,9 @@
 // `armature score TRUTH.json MODEL.json`: grouping, joint and tree metrics.
 #include "commands.h"
 
+#include "armature/eval/hopkins.h"
 #include "armature/eval/score.h"
-#include "armature/io.h"
+#include "armature/model_json.h"
 
 #include <iostream>
 #include <memory>
@@ -16,7 +17,7 @@ struct ScoreArgs {
 };
 
 void run_score(const ScoreArgs& args) {
-  const synth::Truth truth = synth::read_truth_json(args.truth);
+  const synth::Truth truth = eval::read_truth(args.truth);
   const Model model = read_model_json(args.model);
   eval::ScoreOptions options;
   options.background = !args.no_background;
@@ -43,7 +44,8 @@ void add_score_command(CLI::App& app) {
       "score", "Score a model against the truth of a synthesised sequence: grouping "
                "(misclassification after the best one-to-one matching, unassigned, ARI), joints "
                "(recall, precision, localisation error in px and in link lengths), tree edges");
-  cmd->add_option("truth", args->truth, "Truth JSON from armature synth")->required();
+  cmd->add_option("truth", args->truth, "Truth JSON from armature synth, or a Hopkins 155 .mat (its motion groups)")
+      ->required();
   cmd->add_option("model", args->model, "Model JSON from armature extract")->required();
   cmd->add_flag("--text", args->text, "A readable summary instead of JSON");
   cmd->add_flag("--no-background", args->no_background, "Leave the background's points out of grouping scores");

@@ -4,7 +4,7 @@
 #include "settings_flags.h"
 
 #include "armature/eval/sweep_files.h"
-#include "armature/io.h"
+
 
 #include <spawn.h>
 #include <sys/wait.h>

@@ -1,7 +1,7 @@
 // Baseline parsing, aggregation and comparison for the regression gate.
 #include "armature/eval/gate.h"
 
-#include "armature/io.h"
+#include "armature/json.h"
 
 #include <cmath>
 #include <limits>

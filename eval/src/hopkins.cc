@@ -1,66 +1,32 @@
-// Reading Hopkins 155 MAT files with matio.
+// The Hopkins 155 folder: its sequences, each read by read_hopkins_mat().
 #include "armature/eval/hopkins.h"
 
-#include <matio.h>
-
 #include <algorithm>
-#include <cmath>
 #include <filesystem>
-#include <memory>
 
 namespace armature::eval {
-namespace {
 
-struct MatCloser {
-  void operator()(mat_t* m) const { Mat_Close(m); }
-};
-struct VarFreer {
-  void operator()(matvar_t* v) const { Mat_VarFree(v); }
-};
-using VarPtr = std::unique_ptr<matvar_t, VarFreer>;
-
-VarPtr read_double(mat_t* mat, const char* name, const std::string& path) {
-  VarPtr v(Mat_VarRead(mat, name));
-  if (!v) throw Error(path + ": no variable '" + name + "'");
-  if (v->class_type != MAT_C_DOUBLE || v->isComplex || !v->data) {
-    throw Error(path + ": variable '" + name + "' must be a real double array");
+synth::Truth hopkins_truth(const HopkinsMat& mat, const std::string& name) {
+  synth::Truth t;
+  t.scene = name;
+  t.frames = mat.tracks.num_frames;
+  for (int g = 0; g < mat.groups; ++g) {
+    synth::TruthPart part;
+    part.id = part.object = g;
+    part.name = "group " + std::to_string(g + 1);
+    t.parts.push_back(part);
   }
-  return v;
+  for (int i = 0; i < mat.tracks.num_points(); ++i) {
+    t.points.push_back({mat.tracks.point_ids[i], synth::PointKind::kLink, mat.labels[i], mat.labels[i]});
+  }
+  return t;
 }
 
-}  // namespace
-
-HopkinsSequence read_hopkins_mat(const std::string& path, const std::string& name) {
-  std::unique_ptr<mat_t, MatCloser> mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
-  if (!mat) throw Error(path + ": cannot open as a MATLAB file");
-  const VarPtr y = read_double(mat.get(), "y", path);
-  if (y->rank != 3 || y->dims[0] != 3) throw Error(path + ": 'y' must be 3 × points × frames");
-  const size_t points = y->dims[1], frames = y->dims[2];
-  const VarPtr s = read_double(mat.get(), "s", path);
-  if (static_cast<size_t>(s->nbytes / sizeof(double)) != points) {
-    throw Error(path + ": 's' must hold one label per point (" + std::to_string(points) + ")");
+synth::Truth read_truth(const std::string& path) {
+  if (std::filesystem::path(path).extension() == ".mat") {
+    return hopkins_truth(read_hopkins_mat(path), std::filesystem::path(path).stem().string());
   }
-  HopkinsSequence seq;
-  seq.name = name;
-  const double* yd = static_cast<const double*>(y->data);
-  std::vector<std::vector<Eigen::Vector2d>> p(frames, std::vector<Eigen::Vector2d>(points));
-  for (size_t f = 0; f < frames; ++f) {
-    for (size_t i = 0; i < points; ++i) {
-      const double* h = yd + 3 * (i + points * f);  // column-major
-      p[f][i] = Eigen::Vector2d(h[0], h[1]) / h[2];
-    }
-  }
-  seq.tracks = Trajectories::from_frames(p);
-  const double* sd = static_cast<const double*>(s->data);
-  for (size_t i = 0; i < points; ++i) {
-    if (!(sd[i] >= 1) || sd[i] != std::floor(sd[i])) {
-      throw Error(path + ": 's' label of point " + std::to_string(i) + " must be an integer ≥ 1");
-    }
-    seq.labels.push_back(static_cast<int>(sd[i]) - 1);
-  }
-  seq.groups = *std::max_element(seq.labels.begin(), seq.labels.end()) + 1;
-  validate_trajectories(seq.tracks, path);
-  return seq;
+  return synth::read_truth_json(path);
 }
 
 std::vector<HopkinsSequence> read_hopkins_dir(const std::string& dir) {
@@ -75,7 +41,8 @@ std::vector<HopkinsSequence> read_hopkins_dir(const std::string& dir) {
   if (names.empty()) throw Error(dir + ": no <name>/<name>_truth.mat sequences");
   std::vector<HopkinsSequence> out;
   for (const std::string& name : names) {
-    out.push_back(read_hopkins_mat((fs::path(dir) / name / (name + "_truth.mat")).string(), name));
+    HopkinsMat mat = read_hopkins_mat((fs::path(dir) / name / (name + "_truth.mat")).string());
+    out.push_back({name, std::move(mat.tracks), std::move(mat.labels), mat.groups});
   }
   return out;
 }

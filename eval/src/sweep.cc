@@ -1,7 +1,7 @@
 // Sweep configs, the run plan, parallel execution and CSV rows.
 #include "armature/eval/sweep.h"
 
-#include "armature/io.h"
+#include "armature/json.h"
 #include "armature/synth/generate.h"
 
 #include <atomic>

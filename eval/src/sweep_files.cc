@@ -1,7 +1,7 @@
 // Resuming, sharding and merging sweep CSVs.
 #include "armature/eval/sweep_files.h"
 
-#include "armature/io.h"
+#include "armature/json.h"
 
 #include <cstdio>
 #include <filesystem>

@@ -1,7 +1,8 @@
 // generate(): scene → Box2D → features → trajectories and truth.
 #include "armature/synth/generate.h"
 
-#include "armature/io.h"
+#include "armature/json.h"
+#include "armature/trajectories_io.h"
 
 #include <filesystem>
 #include <system_error>

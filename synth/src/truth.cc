@@ -1,7 +1,7 @@
 // Truth JSON writing and reading.
 #include "armature/synth/truth.h"
 
-#include "armature/io.h"
+#include "armature/json.h"
 #include "armature/synth/simulate.h"
 
 namespace armature::synth {

@@ -7,9 +7,8 @@
 // number (real or integer), a boolean (a flag) or a string (one of a list of choices).
 #pragma once
 
+#include "armature/json.h"
 #include "armature/types.h"
-
-#include <nlohmann/json.hpp>
 
 #include <functional>
 #include <type_traits>
@@ -17,8 +16,6 @@
 #include <vector>
 
 namespace armature {
-
-using Json = nlohmann::ordered_json;
 
 enum class SettingType { kReal, kInteger, kFlag, kChoice };
 

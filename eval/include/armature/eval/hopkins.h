@@ -1,12 +1,10 @@
-// Hopkins 155 (Tron & Vidal, CVPR 2007): real trajectories with a motion-group label per point,
-// read from the MATLAB files as shipped (Debian libmatio-dev).
-//
-// Each sequence DIR/<name>/<name>_truth.mat holds y (3 × P × F homogeneous pixel coordinates;
-// divided by the third row here) and s (P group labels, 1-based). The labels are motion groups,
-// not joints: Hopkins has no joint ground truth.
+// The Hopkins 155 benchmark (Tron & Vidal, CVPR 2007) as a folder: DIR/<name>/<name>_truth.mat
+// per sequence, each read by read_hopkins_mat() (armature/trajectories_io.h). The labels are
+// motion groups, not joints: Hopkins has no joint ground truth.
 #pragma once
 
-#include "armature/types.h"
+#include "armature/synth/truth.h"
+#include "armature/trajectories_io.h"
 
 #include <string>
 #include <vector>
@@ -20,8 +18,11 @@ struct HopkinsSequence {
   int groups = 0;
 };
 
-// Throws Error naming the file and the variable on a missing or malformed variable.
-HopkinsSequence read_hopkins_mat(const std::string& path, const std::string& name);
+// A Hopkins sequence's labels as a truth to score against: each motion group is a part and an
+// object of its own, every point a link point of its group; no joints (Hopkins has none).
+synth::Truth hopkins_truth(const HopkinsMat& mat, const std::string& name);
+// The truth of a file: a .mat is read as Hopkins 155, anything else as the truth JSON of synth.
+synth::Truth read_truth(const std::string& path);
 
 // The sequences below `dir` (sub-directories holding <name>_truth.mat), by name.
 std::vector<HopkinsSequence> read_hopkins_dir(const std::string& dir);

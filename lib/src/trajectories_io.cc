@@ -1,5 +1,7 @@
-// Trajectories CSV and model JSON.
-#include "armature/io.h"
+// Trajectory files: the CSV of DESIGN.md, and the front that picks a reader by the file's kind.
+#include "armature/trajectories_io.h"
+
+#include "armature/json.h"
 
 #include <fcntl.h>
 #include <omp.h>
@@ -11,12 +13,8 @@
 #include <charconv>
 #include <cstdint>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <fstream>
-#include <sstream>
-#include <system_error>
 
 namespace armature {
 namespace {
@@ -224,26 +222,6 @@ Trajectories parse_trajectories_csv(std::string_view text, const std::string& so
   return tracks;
 }
 
-namespace {
-
-// The whole file in a buffer that is not zeroed first.
-std::pair<std::unique_ptr<char[]>, size_t> read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw Error(path + ": cannot open for reading");
-  const std::streamsize size = in.tellg();
-  if (size < 0) throw Error(path + ": cannot tell its size");
-  std::unique_ptr<char[]> buffer(new char[static_cast<size_t>(size) + 1]);
-  in.seekg(0);
-  if (!in.read(buffer.get(), size)) throw Error(path + ": read error");
-  return {std::move(buffer), static_cast<size_t>(size)};
-}
-
-}  // namespace
-
-std::string read_text_file(const std::string& path) {
-  const auto [buffer, size] = read_file(path);
-  return std::string(buffer.get(), size);
-}
 
 Trajectories read_trajectories_csv(const std::string& path, int threads) {
   // Mapped rather than read: the text is scanned once, and copying it would cost as much.
@@ -252,8 +230,7 @@ Trajectories read_trajectories_csv(const std::string& path, int threads) {
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     ::close(fd);
-    const auto [buffer, size] = read_file(path);  // not a regular file: read it as a stream
-    return parse_trajectories_csv(std::string_view(buffer.get(), size), path, threads);
+    return parse_trajectories_csv(read_text_file(path), path, threads);  // not a regular file: a stream
   }
   const size_t size = static_cast<size_t>(st.st_size);
   if (size == 0) {
@@ -299,168 +276,12 @@ void write_trajectories_csv(const Trajectories& tracks, const std::string& path)
   write_text_file_atomic(path, trajectories_to_csv(tracks));
 }
 
-void write_text_file_atomic(const std::string& path, const std::string& text) {
-  const std::string temp = path + ".partial";
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(path + ": cannot open for writing");
-    out << text;
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(temp.c_str());
-      throw Error(path + ": write error");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(temp, path, ec);
-  if (ec) {
-    std::remove(temp.c_str());
-    throw Error(path + ": cannot write: " + ec.message());
-  }
+Trajectories read_trajectories(const std::string& path, int threads) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".mat") return read_hopkins_mat(path).tracks;
+  if (ext == ".csv" || ext.empty()) return read_trajectories_csv(path, threads);
+  throw Error(path + ": unknown kind of trajectory file '" + ext +
+              "' (expected .csv: frame,point,x,y rows, or .mat: a Hopkins 155 sequence)");
 }
-
-namespace {
-
-nlohmann::ordered_json xy(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
-
-}  // namespace
-
-nlohmann::ordered_json model_to_json(const Model& model, bool with_timings) {
-  nlohmann::ordered_json j;
-  j["frames"] = model.frames;
-  j["points"] = model.num_points;
-  j["objects"] = model.num_objects;
-  j["options"] = settings_to_json(extract_settings(), model.options);
-  j["filter"] = {{"length_noise", model.length_noise}, {"threshold", model.relevance_threshold}};
-  j["parts"] = nlohmann::ordered_json::array();
-  for (const ModelPart& p : model.parts) {
-    j["parts"].push_back(
-        {{"id", p.id}, {"object", p.object}, {"points", p.points}, {"triangles", p.triangles}});
-  }
-  j["joints"] = nlohmann::ordered_json::array();
-  for (const ModelJoint& joint : model.joints) {
-    j["joints"].push_back({{"parts", joint.parts},
-                           {"inaccuracy", joint.inaccuracy},
-                           {"local", {{"a", xy(joint.local_a)}, {"b", xy(joint.local_b)}}},
-                           {"track", track_to_json(joint.track)}});
-  }
-  j["tree"] = nlohmann::ordered_json::array();
-  for (const auto& edge : model.tree) j["tree"].push_back(edge);
-  j["unassigned"] = nlohmann::ordered_json::array();
-  for (int id : model.unassigned) j["unassigned"].push_back(id);
-  if (with_timings) {
-    const StageTimings& s = model.timings;
-    j["timings"] = {{"triangulate", s.triangulate}, {"filter", s.filter},
-                    {"orientation", s.orientation}, {"pyramid", s.pyramid},
-                    {"parts", s.parts},             {"joints", s.joints},
-                    {"tree", s.tree},
-                    {"total", s.total}};
-  }
-  return j;
-}
-
-void write_model_json(const Model& model, const std::string& path, bool with_timings) {
-  write_text_file_atomic(path, model_to_json(model, with_timings).dump(1) + "\n");
-}
-
-nlohmann::ordered_json parse_json(const std::string& text, const std::string& source) {
-  nlohmann::ordered_json j;
-  try {
-    j = nlohmann::ordered_json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw Error(source + ": not valid JSON (" + e.what() + ")");
-  }
-  if (!j.is_object()) throw Error(source + ": expected a JSON object");
-  return j;
-}
-
-const nlohmann::ordered_json& json_array(const nlohmann::ordered_json& j, const char* key,
-                                         const std::string& where) {
-  if (!j.contains(key) || !j.at(key).is_array()) {
-    throw Error(where + ": \"" + key + "\" must be an array");
-  }
-  return j.at(key);
-}
-
-nlohmann::ordered_json track_to_json(const std::vector<Eigen::Vector2d>& track) {
-  nlohmann::ordered_json out = nlohmann::ordered_json::array();
-  for (const auto& p : track) out.push_back({p.x(), p.y()});
-  return out;
-}
-
-std::vector<Eigen::Vector2d> json_track(const nlohmann::ordered_json& j, const char* key, int frames,
-                                        const std::string& where) {
-  const auto xys = json_field<std::vector<std::array<double, 2>>>(j, key, where);
-  if (static_cast<int>(xys.size()) != frames) {
-    throw Error(where + "." + key + ": expected " + std::to_string(frames) +
-                " positions (one per frame), got " + std::to_string(xys.size()));
-  }
-  std::vector<Eigen::Vector2d> out;
-  out.reserve(xys.size());
-  for (const auto& xy : xys) out.emplace_back(xy[0], xy[1]);
-  return out;
-}
-
-namespace {
-
-Eigen::Vector2d json_xy(const nlohmann::ordered_json& j, const char* key, const std::string& where) {
-  const auto xy = json_field<std::array<double, 2>>(j, key, where);
-  return {xy[0], xy[1]};
-}
-
-}  // namespace
-
-Model parse_model_json(const std::string& text, const std::string& source) {
-  const nlohmann::ordered_json j = parse_json(text, source);
-  Model m;
-  m.frames = json_field<int>(j, "frames", source);
-  m.num_points = json_field<int>(j, "points", source);
-  m.num_objects = json_field<int>(j, "objects", source);
-  if (m.frames < 1) throw Error(source + ".frames: must be ≥ 1, got " + std::to_string(m.frames));
-  if (!j.contains("options")) throw Error(source + ": missing field \"options\"");
-  settings_from_json(extract_settings(), j["options"], source + ": options", true, &m.options);
-  if (j.contains("filter")) {
-    m.length_noise = json_field<double>(j["filter"], "length_noise", source + ".filter");
-    m.relevance_threshold = json_field<double>(j["filter"], "threshold", source + ".filter");
-  }
-  const auto& parts = json_array(j, "parts", source);
-  for (size_t i = 0; i < parts.size(); ++i) {
-    const std::string where = source + ": parts[" + std::to_string(i) + "]";
-    ModelPart p;
-    p.id = json_field<int>(parts[i], "id", where);
-    if (p.id != static_cast<int>(i)) throw Error(where + ".id: expected " + std::to_string(i));
-    p.object = json_field<int>(parts[i], "object", where);
-    p.points = json_field<std::vector<int>>(parts[i], "points", where);
-    p.triangles = json_field<std::vector<std::array<int, 3>>>(parts[i], "triangles", where);
-    m.parts.push_back(std::move(p));
-  }
-  const int num_parts = static_cast<int>(m.parts.size());
-  const auto& joints = json_array(j, "joints", source);
-  for (size_t i = 0; i < joints.size(); ++i) {
-    const std::string where = source + ": joints[" + std::to_string(i) + "]";
-    ModelJoint joint;
-    joint.parts = json_field<std::array<int, 2>>(joints[i], "parts", where);
-    for (int p : joint.parts) {
-      if (p < 0 || p >= num_parts) throw Error(where + ".parts: no part " + std::to_string(p));
-    }
-    joint.inaccuracy = json_field<double>(joints[i], "inaccuracy", where);
-    if (!joints[i].contains("local")) throw Error(where + ": missing field \"local\"");
-    joint.local_a = json_xy(joints[i]["local"], "a", where + ".local");
-    joint.local_b = json_xy(joints[i]["local"], "b", where + ".local");
-    joint.track = json_track(joints[i], "track", m.frames, where);
-    m.joints.push_back(std::move(joint));
-  }
-  m.tree = json_field<std::vector<std::array<int, 2>>>(j, "tree", source);
-  for (const auto& edge : m.tree) {
-    for (int p : edge) {
-      if (p < 0 || p >= num_parts) throw Error(source + ": tree names part " + std::to_string(p));
-    }
-  }
-  m.unassigned = json_field<std::vector<int>>(j, "unassigned", source);
-  return m;
-}
-
-Model read_model_json(const std::string& path) { return parse_model_json(read_text_file(path), path); }
 
 }  // namespace armature

@@ -1,0 +1,44 @@
+// Trajectory files (DESIGN.md "Files"), behind one front: read_trajectories(path) picks the
+// reader by the file's extension.
+//
+// Trajectories CSV (.csv): a header `frame,point,x,y`, then one row per observation; frame and
+// point are integer ids ≥ 0, x and y pixels; rows in any order. Every point needs a row in every
+// frame 0..F−1 (incomplete tracks are not supported yet). Blank lines and CRLF line ends are
+// accepted.
+//
+// Hopkins 155 (.mat; Tron & Vidal, CVPR 2007), the MATLAB files as shipped, read with matio:
+// y (3 × P × F homogeneous pixel coordinates, divided by the third row here) and s (P motion-group
+// labels, 1-based). Point ids are 0..P−1.
+//
+// Every reader throws Error naming the file, the line or variable, and what was expected.
+#pragma once
+
+#include "armature/types.h"
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace armature {
+
+// The trajectories of a .csv or .mat file; `threads` (0: every core) parse a large CSV, the
+// result and the error reported do not depend on it.
+Trajectories read_trajectories(const std::string& path, int threads = 0);
+
+// `source` names the text in messages (usually the file's path). Large texts are parsed by
+// `threads` threads (0: every core); the result, and the error reported (the first in the
+// file), do not depend on it.
+Trajectories parse_trajectories_csv(std::string_view text, const std::string& source, int threads = 0);
+Trajectories read_trajectories_csv(const std::string& path, int threads = 0);
+std::string trajectories_to_csv(const Trajectories& tracks);
+void write_trajectories_csv(const Trajectories& tracks, const std::string& path);
+
+struct HopkinsMat {
+  Trajectories tracks;
+  std::vector<int> labels;  // per point, 0-based motion group
+  int groups = 0;
+};
+// Throws Error naming the file and the variable on a missing or malformed variable.
+HopkinsMat read_hopkins_mat(const std::string& path);
+
+}  // namespace armature

@@ -1,0 +1,112 @@
+// The model JSON: what extract() found, written and read back.
+#include "armature/model_json.h"
+
+#include "armature/json.h"
+
+namespace armature {
+namespace {
+
+nlohmann::ordered_json xy(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
+
+}  // namespace
+
+nlohmann::ordered_json model_to_json(const Model& model, bool with_timings) {
+  nlohmann::ordered_json j;
+  j["frames"] = model.frames;
+  j["points"] = model.num_points;
+  j["objects"] = model.num_objects;
+  j["options"] = settings_to_json(extract_settings(), model.options);
+  j["filter"] = {{"length_noise", model.length_noise}, {"threshold", model.relevance_threshold}};
+  j["parts"] = nlohmann::ordered_json::array();
+  for (const ModelPart& p : model.parts) {
+    j["parts"].push_back(
+        {{"id", p.id}, {"object", p.object}, {"points", p.points}, {"triangles", p.triangles}});
+  }
+  j["joints"] = nlohmann::ordered_json::array();
+  for (const ModelJoint& joint : model.joints) {
+    j["joints"].push_back({{"parts", joint.parts},
+                           {"inaccuracy", joint.inaccuracy},
+                           {"local", {{"a", xy(joint.local_a)}, {"b", xy(joint.local_b)}}},
+                           {"track", track_to_json(joint.track)}});
+  }
+  j["tree"] = nlohmann::ordered_json::array();
+  for (const auto& edge : model.tree) j["tree"].push_back(edge);
+  j["unassigned"] = nlohmann::ordered_json::array();
+  for (int id : model.unassigned) j["unassigned"].push_back(id);
+  if (with_timings) {
+    const StageTimings& s = model.timings;
+    j["timings"] = {{"triangulate", s.triangulate}, {"filter", s.filter},
+                    {"orientation", s.orientation}, {"pyramid", s.pyramid},
+                    {"parts", s.parts},             {"joints", s.joints},
+                    {"tree", s.tree},
+                    {"total", s.total}};
+  }
+  return j;
+}
+
+void write_model_json(const Model& model, const std::string& path, bool with_timings) {
+  write_text_file_atomic(path, model_to_json(model, with_timings).dump(1) + "\n");
+}
+
+namespace {
+
+Eigen::Vector2d json_xy(const nlohmann::ordered_json& j, const char* key, const std::string& where) {
+  const auto xy = json_field<std::array<double, 2>>(j, key, where);
+  return {xy[0], xy[1]};
+}
+
+}  // namespace
+
+Model parse_model_json(const std::string& text, const std::string& source) {
+  const nlohmann::ordered_json j = parse_json(text, source);
+  Model m;
+  m.frames = json_field<int>(j, "frames", source);
+  m.num_points = json_field<int>(j, "points", source);
+  m.num_objects = json_field<int>(j, "objects", source);
+  if (m.frames < 1) throw Error(source + ".frames: must be ≥ 1, got " + std::to_string(m.frames));
+  if (!j.contains("options")) throw Error(source + ": missing field \"options\"");
+  settings_from_json(extract_settings(), j["options"], source + ": options", true, &m.options);
+  if (j.contains("filter")) {
+    m.length_noise = json_field<double>(j["filter"], "length_noise", source + ".filter");
+    m.relevance_threshold = json_field<double>(j["filter"], "threshold", source + ".filter");
+  }
+  const auto& parts = json_array(j, "parts", source);
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const std::string where = source + ": parts[" + std::to_string(i) + "]";
+    ModelPart p;
+    p.id = json_field<int>(parts[i], "id", where);
+    if (p.id != static_cast<int>(i)) throw Error(where + ".id: expected " + std::to_string(i));
+    p.object = json_field<int>(parts[i], "object", where);
+    p.points = json_field<std::vector<int>>(parts[i], "points", where);
+    p.triangles = json_field<std::vector<std::array<int, 3>>>(parts[i], "triangles", where);
+    m.parts.push_back(std::move(p));
+  }
+  const int num_parts = static_cast<int>(m.parts.size());
+  const auto& joints = json_array(j, "joints", source);
+  for (size_t i = 0; i < joints.size(); ++i) {
+    const std::string where = source + ": joints[" + std::to_string(i) + "]";
+    ModelJoint joint;
+    joint.parts = json_field<std::array<int, 2>>(joints[i], "parts", where);
+    for (int p : joint.parts) {
+      if (p < 0 || p >= num_parts) throw Error(where + ".parts: no part " + std::to_string(p));
+    }
+    joint.inaccuracy = json_field<double>(joints[i], "inaccuracy", where);
+    if (!joints[i].contains("local")) throw Error(where + ": missing field \"local\"");
+    joint.local_a = json_xy(joints[i]["local"], "a", where + ".local");
+    joint.local_b = json_xy(joints[i]["local"], "b", where + ".local");
+    joint.track = json_track(joints[i], "track", m.frames, where);
+    m.joints.push_back(std::move(joint));
+  }
+  m.tree = json_field<std::vector<std::array<int, 2>>>(j, "tree", source);
+  for (const auto& edge : m.tree) {
+    for (int p : edge) {
+      if (p < 0 || p >= num_parts) throw Error(source + ": tree names part " + std::to_string(p));
+    }
+  }
+  m.unassigned = json_field<std::vector<int>>(j, "unassigned", source);
+  return m;
+}
+
+Model read_model_json(const std::string& path) { return parse_model_json(read_text_file(path), path); }
+
+}  // namespace armature
