@@ -90,7 +90,7 @@ void BM_Orientation(benchmark::State& state) {
   std::vector<int> every(tri.num_triangles());
   std::iota(every.begin(), every.end(), 0);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(triangle_orientations(tr, tri, every, state.range(2)));
+    benchmark::DoNotOptimize(triangle_orientations(tr, tri, every, {}, state.range(2)));
   }
   state.SetItemsProcessed(state.iterations() * tri.num_triangles() * tr.num_frames);
 }
@@ -128,7 +128,9 @@ void BM_Pyramid(benchmark::State& state) {
   const Trajectories& tr = tracks(triangles / 2 + 2, frames);
   const Triangulation tri = triangulate(first_frame(tr));
   const FilterResult filter = filter_triangles(tr, tri, {}, 2);
-  const PyramidInput in = dual_graph(tr, tri, filter, 2);
+  DualGraph graph = dual_graph(tri, filter);
+  TriangleSignals signals = triangle_orientations(tr, tri, graph.triangle_ids, graph.adjacency, 2);
+  const PyramidInput in = pyramid_input(std::move(graph), std::move(signals));
   PyramidOptions options;
   for (auto _ : state) {
     // extract() moves its input into the pyramid; the copy made for each iteration is not timed.

@@ -10,7 +10,10 @@ set(ARMATURE_CORE_SOURCES
   src/parts.cc
   src/pyramid.cc
   src/settings.cc
-  src/simd.cc
+  src/kernels/joint_selection.cc
+  src/kernels/simd.cc
+  src/kernels/triangle_signals.cc
+  src/kernels/turns.cc
   src/tree.cc
   src/trajectories_io.cc
   src/triangulate.cc

@@ -2,7 +2,7 @@
 include(GoogleTest)
 
 # Helpers shared by the tests: scenes with analytic ground truth.
-add_library(armature_test_support STATIC support/hinged_scene.cc support/cli_run.cc)
+add_library(armature_test_support STATIC support/hinged_scene.cc support/cli_run.cc support/reference.cc)
 target_include_directories(armature_test_support PUBLIC support)
 target_compile_definitions(armature_test_support PRIVATE ARMATURE_CLI="$<TARGET_FILE:armature>")
 target_link_libraries(armature_test_support PUBLIC armature::core)

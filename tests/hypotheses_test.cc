@@ -1,7 +1,10 @@
 // Stage 6: window boundaries and Eq. 2.
 #include "armature/hypotheses.h"
 
+#include "reference.h"
+
 #include <Eigen/Geometry>
+
 #include <gtest/gtest.h>
 
 namespace armature {
@@ -64,7 +67,7 @@ TEST(Hypotheses, EveryPairOfPartsAndInstantsInOrder) {
   for (int t = 0; t < 101; ++t) c.orientation[t] = -h.b.orientation[t];
   const std::vector<Part> parts = {h.a, h.b, c};
   HypothesesOptions options;
-  const auto hyps = generate_hypotheses(parts, 101, options);
+  const auto hyps = reference::generate_hypotheses(parts, 101, options);
   ASSERT_FALSE(hyps.empty());
   size_t expected = 0;
   const auto instants = window_boundaries(101, 20);

@@ -31,7 +31,7 @@ void probe(const armature::Trajectories& tracks, const std::string& name, const 
   const FilterResult filter = filter_triangles(tracks, tri, {}, 2);
   std::vector<int> every(tri.num_triangles());
   std::iota(every.begin(), every.end(), 0);
-  const Signals signals = triangle_orientations(tracks, tri, every, 2);
+  const Signals signals = triangle_orientations(tracks, tri, every, {}, 2).signals;
   std::printf("%s signals %016llx filter %016llx noise %.17g\n", name.c_str(),
               static_cast<unsigned long long>(hash(signals.data(), signals.size())),
               static_cast<unsigned long long>(

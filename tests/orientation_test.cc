@@ -61,7 +61,7 @@ TEST(Orientation, RigidTriangleSignalIsItsRotation) {
     for (const auto& q : shape) p[t].push_back(Eigen::Vector2d(100 + t, 80) + r * q);
   }
   const Trajectories tracks = Trajectories::from_frames(p);
-  const Signals triangles = triangle_orientations(tracks, one_triangle(), {0});
+  const Signals triangles = triangle_orientations(tracks, one_triangle(), {0}).signals;
   for (int t = 0; t < 50; ++t) {
     EXPECT_NEAR(triangles(t, 0), 0.1 * t - 0.002 * t * t, 1e-12) << "frame " << t;
   }
@@ -72,7 +72,7 @@ TEST(Orientation, TriangleSignalIsTheMeanOfItsEdges) {
   std::vector<std::vector<Eigen::Vector2d>> p(20);
   for (int t = 0; t < 20; ++t) p[t] = {{0, 0}, {30 + t, 2.0 * t}, {-3.0 * t, 25}};
   const Trajectories tracks = Trajectories::from_frames(p);
-  const Signals triangles = triangle_orientations(tracks, one_triangle(), {0});
+  const Signals triangles = triangle_orientations(tracks, one_triangle(), {0}).signals;
   const Eigen::VectorXd mean = (edge_orientation(tracks, 0, 1) + edge_orientation(tracks, 0, 2) +
                                 edge_orientation(tracks, 1, 2)) / 3;
   // The triangle sums its edges' turns before accumulating them: the same sum in another order.
@@ -139,10 +139,11 @@ TEST(Orientation, PairDissimilaritiesAreThoseOfTheFinishedSignals) {
       if (owners[1] >= 0) pairs.push_back({owners[0], owners[1]});
     }
     ASSERT_GT(pairs.size(), 100u);
-    const Signals one = triangle_orientations(scene.tracks, tri, every, 1);
+    const Signals one = triangle_orientations(scene.tracks, tri, every, {}, 1).signals;
     for (int threads : {1, 2, 3}) {
-      std::vector<double> delta;
-      const Signals signals = triangle_orientations(scene.tracks, tri, every, threads, &pairs, &delta);
+      const TriangleSignals result = triangle_orientations(scene.tracks, tri, every, pairs, threads);
+      const Signals& signals = result.signals;
+      const std::vector<double>& delta = result.dissimilarity;
       ASSERT_EQ(delta.size(), pairs.size());
       EXPECT_TRUE(signals == one) << threads << " threads, spacing " << spacing;
       for (size_t k = 0; k < pairs.size(); ++k) {

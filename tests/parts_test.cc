@@ -2,6 +2,7 @@
 #include "armature/parts.h"
 
 #include "hinged_scene.h"
+#include "reference.h"
 
 #include <gtest/gtest.h>
 
@@ -114,7 +115,7 @@ TEST(Parts, ChainPartsHoldOneLinkEach) {
   const testing::Scene scene = testing::make_chain(o);
   const Triangulation tri = triangulate(first_frame(scene.tracks));
   const FilterResult filter = filter_triangles(scene.tracks, tri, {});
-  const Pyramid pyramid = build_pyramid(dual_graph(scene.tracks, tri, filter), PyramidOptions{});
+  const Pyramid pyramid = build_pyramid(reference::base_of(scene.tracks, tri, filter), PyramidOptions{});
   const PartsResult parts = extract_parts(scene.tracks, tri, filter, pyramid, PartsOptions{});
   ASSERT_EQ(parts.parts.size(), 3u);
   for (const Part& part : parts.parts) {

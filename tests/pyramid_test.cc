@@ -2,6 +2,7 @@
 #include "armature/pyramid.h"
 
 #include "hinged_scene.h"
+#include "reference.h"
 
 #include <gtest/gtest.h>
 
@@ -21,6 +22,7 @@ PyramidInput strip(int n, const std::function<double(int)>& value, int frames = 
     for (int t = 0; t < frames; ++t) in.signals(t, v) = value(v) * t / (frames - 1.0);
     if (v > 0) in.adjacency.push_back({v - 1, v});
   }
+  in.dissimilarity = reference::base_dissimilarities(in.signals, in.adjacency);
   return in;
 }
 
@@ -151,7 +153,7 @@ TEST(Pyramid, BaseLevelIsTheDualGraphOfRelevantTriangles) {
   const testing::Scene scene = testing::make_chain(o);
   const Triangulation tri = triangulate(first_frame(scene.tracks));
   const FilterResult filter = filter_triangles(scene.tracks, tri, {});
-  const PyramidInput in = dual_graph(scene.tracks, tri, filter);
+  const PyramidInput in = reference::base_of(scene.tracks, tri, filter);
   const int relevant = std::count(filter.relevant.begin(), filter.relevant.end(), true);
   ASSERT_EQ(static_cast<int>(in.triangle_ids.size()), relevant);
   for (const auto& [u, v] : in.adjacency) {
@@ -166,8 +168,8 @@ TEST(Pyramid, BaseLevelIsTheDualGraphOfRelevantTriangles) {
   expect_consistent(pyramid, in, *make_merge_rule(PyramidOptions{}));
 }
 
-// G_0's Δ handed over by dual_graph (computed with the signals) builds the same pyramid as Δ the
-// pyramid computes itself, with either criterion.
+// G_0's Δ as stage 3 hands it over (computed with the signals) builds the same pyramid as Δ
+// taken from the finished signals, with either criterion.
 TEST(Pyramid, GivenBaseDissimilaritiesBuildTheSamePyramid) {
   testing::ChainSceneOptions o;
   o.links = 3;
@@ -176,10 +178,10 @@ TEST(Pyramid, GivenBaseDissimilaritiesBuildTheSamePyramid) {
   const testing::Scene scene = testing::make_chain(o);
   const Triangulation tri = triangulate(first_frame(scene.tracks));
   const FilterResult filter = filter_triangles(scene.tracks, tri, {});
-  const PyramidInput given = dual_graph(scene.tracks, tri, filter, 2);
+  const PyramidInput given = reference::base_of(scene.tracks, tri, filter, 2);
   ASSERT_EQ(given.dissimilarity.size(), given.adjacency.size());
   PyramidInput computed = given;
-  computed.dissimilarity.clear();
+  computed.dissimilarity = reference::base_dissimilarities(computed.signals, computed.adjacency);
   for (MergeCriterion criterion : {MergeCriterion::kPartSignal, MergeCriterion::kMstContrast}) {
     PyramidOptions options;
     options.criterion = criterion;

@@ -65,7 +65,9 @@ TEST(Settings, EveryExtractSettingRoundTripsFlagOptionsJsonOptions) {
     EXPECT_TRUE(from_flag.validate().empty()) << from_flag.validate();
     // Every other setting kept its default.
     for (const Setting<ExtractOptions>& t : extract_settings()) {
-      if (t.key != s.key) EXPECT_EQ(t.get(from_flag), t.get(defaults)) << t.key;
+      if (t.key != s.key) {
+        EXPECT_EQ(t.get(from_flag), t.get(defaults)) << t.key;
+      }
     }
     if (!s.changes_result) {
       EXPECT_FALSE(settings_to_json(extract_settings(), from_flag).contains(s.key));
@@ -99,7 +101,9 @@ TEST(Settings, EverySettingIsInTheHelpWithItsUnitAndRange) {
   const std::string help = app.help();
   for (const Setting<ExtractOptions>& s : extract_settings()) {
     EXPECT_NE(help.find(s.flag()), std::string::npos) << s.key;
-    if (!s.unit.empty()) EXPECT_NE(help.find(s.unit), std::string::npos) << s.key;
+    if (!s.unit.empty()) {
+      EXPECT_NE(help.find(s.unit), std::string::npos) << s.key;
+    }
     if (s.type == SettingType::kReal || s.type == SettingType::kInteger) {
       EXPECT_NE(help.find(s.range.text()), std::string::npos) << s.key;
     }

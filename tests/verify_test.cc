@@ -1,7 +1,10 @@
 // Stage 7: inaccuracy μ and the selection of joints.
 #include "armature/verify.h"
 
+#include "reference.h"
+
 #include <Eigen/Geometry>
+
 #include <gtest/gtest.h>
 
 namespace armature {
@@ -60,7 +63,7 @@ TEST(Verify, KeepsTheValidHypothesisOfLeastInaccuracyPerPair) {
   const std::vector<Hypothesis> hyps = {hypothesis(h, {3, 0}, 0, 10), hypothesis(h, {0, 1}, 5, 20),
                                         hypothesis(h, {0, 2}, 5, 30), hypothesis(h, {0, -1}, 9, 40)};
   VerifyOptions options;
-  const std::vector<Joint> joints = verify_hypotheses(parts, hyps, options);
+  const std::vector<Joint> joints = reference::verify_hypotheses(parts, hyps, options);
   ASSERT_EQ(joints.size(), 1u);
   EXPECT_NEAR(joints[0].inaccuracy, 1.0, 1e-9);
   // Of two equal μ the earlier hypothesis is kept.
@@ -76,9 +79,9 @@ TEST(Verify, NoJointWhenNoHypothesisBeatsEpsV) {
   const Hinged h = make_hinged(60);
   VerifyOptions options;
   options.max_inaccuracy = 0.9;
-  EXPECT_TRUE(verify_hypotheses({h.a, h.b}, {hypothesis(h, {0, 1})}, options).empty());
+  EXPECT_TRUE(reference::verify_hypotheses({h.a, h.b}, {hypothesis(h, {0, 1})}, options).empty());
   options.max_inaccuracy = 1.1;
-  EXPECT_EQ(verify_hypotheses({h.a, h.b}, {hypothesis(h, {0, 1})}, options).size(), 1u);
+  EXPECT_EQ(reference::verify_hypotheses({h.a, h.b}, {hypothesis(h, {0, 1})}, options).size(), 1u);
 }
 
 // The fused stage finds exactly the joints of generate_hypotheses + verify_hypotheses.
@@ -95,7 +98,7 @@ TEST(Verify, FindJointsEqualsGenerateThenVerify) {
     const HypothesesOptions hyp;
     for (int threads : {1, 2}) {
       const auto fused = find_joints(parts, 80, hyp, v, threads);
-      const auto plain = verify_hypotheses(parts, generate_hypotheses(parts, 80, hyp), v);
+      const auto plain = reference::verify_hypotheses(parts, reference::generate_hypotheses(parts, 80, hyp), v);
       ASSERT_EQ(fused.size(), plain.size());
       ASSERT_FALSE(fused.empty());
       for (size_t k = 0; k < fused.size(); ++k) {

@@ -108,11 +108,14 @@ Model extract(const Trajectories& tracks, const ExtractOptions& options) {
   model.length_noise = filter.length_noise;
   model.relevance_threshold = filter.threshold;
   model.timings.filter = clock.lap();
-  // The signals are the pipeline's largest data (frames × relevant triangles): made for G_0 only,
-  // they move into the pyramid.
-  PyramidInput base = dual_graph(tracks, tri, filter, threads);
+  // Stage 3 for G_0's vertices only, and Δ of its edges while the signals are in cache. The
+  // signals are the pipeline's largest data (frames × relevant triangles): they move into the
+  // pyramid.
+  DualGraph graph = dual_graph(tri, filter);
+  TriangleSignals signals = triangle_orientations(tracks, tri, graph.triangle_ids, graph.adjacency, threads);
   model.timings.orientation = clock.lap();
-  const Pyramid pyramid = build_pyramid(std::move(base), options.pyramid, threads);
+  const Pyramid pyramid =
+      build_pyramid(pyramid_input(std::move(graph), std::move(signals)), options.pyramid, threads);
   model.timings.pyramid = clock.lap();
   const PartsResult parts = extract_parts(tracks, tri, filter, pyramid, options.parts, threads);
   model.timings.parts = clock.lap();

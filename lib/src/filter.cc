@@ -1,8 +1,8 @@
 // Stage 2 — edge length variation Δ(e), relevant/separating triangles, objects.
 #include "armature/filter.h"
 
-#include "simd.h"
-#include "spatial_order.h"
+#include "kernels/simd.h"
+#include "kernels/spatial_order.h"
 
 #include <algorithm>
 #include <cmath>
@@ -31,8 +31,8 @@ struct LengthStatistics {
   double steps = 0;       // Σ_t |‖e_t‖ − ‖e_{t−1}‖|, when asked for
 };
 
-// The statistics of the segment between tracks a and b (x, y interleaved); the sum in kLanes
-// partial sums added in a fixed order. `buffer` holds `frames` doubles.
+// The statistics of the segment between tracks a and b (x, y interleaved), each reduced in the
+// fixed order of simd::reduce. `buffer` holds `frames` doubles.
 ARMATURE_CLONES LengthStatistics length_statistics(const double* a, const double* b, int frames,
                                                    bool steps, double* buffer) {
   double* q = buffer;
@@ -40,31 +40,16 @@ ARMATURE_CLONES LengthStatistics length_statistics(const double* a, const double
     const double dx = b[2 * t] - a[2 * t], dy = b[2 * t + 1] - a[2 * t + 1];
     q[t] = dx * dx + dy * dy;
   }
-  constexpr int L = simd::kLanes;
-  simd::Vec lo = simd::broadcast(q[0]), hi = lo;
-  int t = 0;
-  for (; t + L <= frames; t += L) {
-    const simd::Vec x = simd::load(q + t);
-    lo = simd::min(lo, x);
-    hi = simd::max(hi, x);
-  }
+  auto squared = [q](auto type, int t) { return simd::load<decltype(type)>(q + t); };
   LengthStatistics out;
-  out.lo = lo[0];
-  out.hi = hi[0];
-  for (int k = 0; k < L; ++k) {
-    out.lo = std::min(out.lo, lo[k]);
-    out.hi = std::max(out.hi, hi[k]);
-  }
-  for (; t < frames; ++t) {
-    out.lo = std::min(out.lo, q[t]);
-    out.hi = std::max(out.hi, q[t]);
-  }
+  out.lo = simd::reduce(0, frames, q[0], squared, simd::Min{});
+  out.hi = simd::reduce(0, frames, q[0], squared, simd::Max{});
   if (!steps) return out;
-  for (t = 0; t < frames; ++t) q[t] = std::sqrt(q[t]);
-  simd::Vec sum = {};
-  for (t = 1; t + L <= frames; t += L) sum += simd::abs(simd::load(q + t) - simd::load(q + t - 1));
-  for (int k = 0; k < L; ++k) out.steps += sum[k];
-  for (; t < frames; ++t) out.steps += std::abs(q[t] - q[t - 1]);
+  for (int t = 0; t < frames; ++t) q[t] = std::sqrt(q[t]);
+  out.steps = simd::reduce(1, frames, 0.0, [q](auto type, int t) {
+    using T = decltype(type);
+    return simd::abs(simd::load<T>(q + t) - simd::load<T>(q + t - 1));
+  }, simd::Sum{});
   return out;
 }
 

@@ -70,19 +70,4 @@ std::vector<Hypothesis> pair_hypotheses(const std::vector<Part>& parts, int a, i
   return out;
 }
 
-std::vector<Hypothesis> generate_hypotheses(const std::vector<Part>& parts, int num_frames,
-                                            const HypothesesOptions& options, int threads) {
-  const std::vector<int> instants = window_boundaries(num_frames, options.num_windows);
-  const std::vector<std::pair<int, int>> pairs = part_pairs(static_cast<int>(parts.size()));
-  std::vector<std::vector<Hypothesis>> per_pair(pairs.size());
-  const int num_pairs = static_cast<int>(pairs.size());
-#pragma omp parallel for num_threads(threads) schedule(dynamic)
-  for (int k = 0; k < num_pairs; ++k) {
-    per_pair[k] = pair_hypotheses(parts, pairs[k].first, pairs[k].second, instants, options.min_rotation);
-  }
-  std::vector<Hypothesis> out;
-  for (auto& h : per_pair) out.insert(out.end(), h.begin(), h.end());
-  return out;
-}
-
 }  // namespace armature

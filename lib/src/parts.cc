@@ -1,7 +1,7 @@
 // Stage 5 — parts from the pyramid's top level: point labels, centroids, frames.
 #include "armature/parts.h"
 
-#include "simd.h"
+#include "kernels/simd.h"
 
 #include <algorithm>
 #include <cassert>

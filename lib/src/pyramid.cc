@@ -3,7 +3,7 @@
 
 #include "disjoint_sets.h"
 #include "parallel.h"
-#include "simd.h"
+#include "kernels/simd.h"
 
 #include <algorithm>
 #include <cmath>
@@ -164,32 +164,36 @@ std::unique_ptr<MergeRule> make_merge_rule(const PyramidOptions& options) {
   return std::make_unique<MstContrastRule>(options.alpha);
 }
 
-PyramidInput dual_graph(const Trajectories& tracks, const Triangulation& tri,
-                        const FilterResult& filter, int threads) {
-  PyramidInput in;
+DualGraph dual_graph(const Triangulation& tri, const FilterResult& filter) {
+  DualGraph g;
   std::vector<int> vertex_of(tri.num_triangles(), -1);
   for (int r = 0; r < tri.num_triangles(); ++r) {
     if (!filter.relevant[r]) continue;
-    vertex_of[r] = static_cast<int>(in.triangle_ids.size());
-    in.triangle_ids.push_back(r);
+    vertex_of[r] = static_cast<int>(g.triangle_ids.size());
+    g.triangle_ids.push_back(r);
   }
   for (const auto& owners : tri.edge_triangles) {
     if (owners[1] < 0) continue;
     const int a = vertex_of[owners[0]], b = vertex_of[owners[1]];
-    if (a >= 0 && b >= 0) in.adjacency.push_back({std::min(a, b), std::max(a, b)});
+    if (a >= 0 && b >= 0) g.adjacency.push_back({std::min(a, b), std::max(a, b)});
   }
-  in.signals = triangle_orientations(tracks, tri, in.triangle_ids, threads, &in.adjacency,
-                                     &in.dissimilarity);
-  return in;
+  return g;
+}
+
+PyramidInput pyramid_input(DualGraph graph, TriangleSignals signals) {
+  return {std::move(graph.triangle_ids), std::move(signals.signals), std::move(graph.adjacency),
+          std::move(signals.dissimilarity)};
 }
 
 Pyramid build_pyramid(PyramidInput input, const PyramidOptions& options, int threads) {
   return build_pyramid(std::move(input), *make_merge_rule(options), threads);
 }
 
-Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads) {
+namespace {
+
+// G_0: a vertex per triangle, an edge per distinct adjacent pair weighted by the rule from its Δ.
+PyramidLevel base_level(PyramidInput input, const MergeRule& rule, int threads) {
   const int n = static_cast<int>(input.triangle_ids.size());
-  Pyramid pyramid;
   PyramidLevel base;
   base.vertices.resize(n);
   for (int v = 0; v < n; ++v) base.vertices[v].receptive_field = {input.triangle_ids[v]};
@@ -198,8 +202,7 @@ Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads) {
                 std::to_string(n) + " base vertices");
   }
   base.signals = std::move(input.signals);
-  const bool given = !input.dissimilarity.empty();
-  if (given && input.dissimilarity.size() != input.adjacency.size()) {
+  if (input.dissimilarity.size() != input.adjacency.size()) {
     throw Error("build_pyramid: " + std::to_string(input.dissimilarity.size()) +
                 " dissimilarities for " + std::to_string(input.adjacency.size()) + " adjacent pairs");
   }
@@ -222,122 +225,135 @@ Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads) {
     base.edges.push_back(edge_of(keyed[k].first, 0));
     source.push_back(keyed[k].second);
   }
-  // Δ computed here reads signals, in breadth-first order for the cache; handed over, it does not.
-  std::vector<int> order(base.edges.size());
-  if (given) {
-    std::iota(order.begin(), order.end(), 0);
-  } else {
-    order = breadth_first_order(n, base.edges);
+  const int num_edges = static_cast<int>(base.edges.size());
+#pragma omp parallel for num_threads(threads_for(num_edges, threads)) schedule(static)
+  for (int i = 0; i < num_edges; ++i) {
+    PyramidEdge& e = base.edges[i];
+    e.weight = rule.weight(base, e.u, e.v, input.dissimilarity[source[i]]);
   }
-  const int num_base_edges = static_cast<int>(base.edges.size());
-  const int64_t base_work = given ? num_base_edges : int64_t{num_base_edges} * base.signals.rows();
-#pragma omp parallel for num_threads(threads_for(base_work, threads)) schedule(static)
-  for (int i = 0; i < num_base_edges; ++i) {
-    PyramidEdge& e = base.edges[order[i]];
-    const double delta = given ? input.dissimilarity[source[order[i]]]
-                               : dissimilarity(base.signal(e.u), base.signal(e.v));
-    e.weight = rule.weight(base, e.u, e.v, delta);
-  }
-  pyramid.levels.push_back(std::move(base));
+  return base;
+}
 
+// Steps 1 and 2: the picked edges that the rule contracts, into level.kernel_edges.
+void select_kernel_edges(PyramidLevel& level, const MergeRule& rule) {
+  const int num_vertices = static_cast<int>(level.vertices.size());
+  const int num_edges = static_cast<int>(level.edges.size());
+  // Every vertex picks its lightest incident edge; (weight, index) orders them totally, so the
+  // picked edges form a forest.
+  std::vector<int> lightest(num_vertices, -1);
+  auto lighter = [&](int e, int f) {
+    return f < 0 || level.edges[e].weight < level.edges[f].weight ||
+           (level.edges[e].weight == level.edges[f].weight && e < f);
+  };
+  for (int e = 0; e < num_edges; ++e) {
+    for (int v : {level.edges[e].u, level.edges[e].v}) {
+      if (lighter(e, lightest[v])) lightest[v] = e;
+    }
+  }
+  std::vector<bool> contracted(num_edges, false);
+  for (int e : lightest) {
+    if (e < 0 || contracted[e]) continue;
+    const PyramidEdge& edge = level.edges[e];
+    contracted[e] = rule.contract(level, edge.u, edge.v, edge.weight);
+  }
+  for (int e = 0; e < num_edges; ++e) {
+    if (contracted[e]) level.kernel_edges.push_back(e);
+  }
+}
+
+// The members of each kernel, in vertex order, so that every new vertex is summed the same way
+// whatever the number of threads: members[first[k] .. first[k + 1]) are k's children.
+struct Kernels {
+  std::vector<int> first, members, field_size;
+};
+
+Kernels group_by_parent(const PyramidLevel& level, int num_next) {
+  const int num_vertices = static_cast<int>(level.vertices.size());
+  Kernels k{std::vector<int>(num_next + 1, 0), std::vector<int>(num_vertices), std::vector<int>(num_next, 0)};
+  for (int v = 0; v < num_vertices; ++v) {
+    ++k.first[level.parent[v] + 1];
+    k.field_size[level.parent[v]] += level.vertices[v].size();
+  }
+  for (int p = 0; p < num_next; ++p) k.first[p + 1] += k.first[p];
+  std::vector<int> fill(k.first.begin(), k.first.end() - 1);
+  for (int v = 0; v < num_vertices; ++v) k.members[fill[level.parent[v]]++] = v;
+  return k;
+}
+
+// Step 3: the contraction kernels of level's kernel edges, their survivors (the lowest vertex of
+// each), and the next level's vertices with their receptive fields, Int and carried signals.
+PyramidLevel contract_level(PyramidLevel& level, int num_triangles, int threads) {
+  const int num_vertices = static_cast<int>(level.vertices.size());
+  DisjointSets kernels(num_vertices);
+  for (int e : level.kernel_edges) kernels.unite(level.edges[e].u, level.edges[e].v);
+  level.parent.assign(num_vertices, -1);
+  level.survivor.assign(num_vertices, false);
+  PyramidLevel up;
+  std::vector<PyramidVertex>& next = up.vertices;
+  for (int v = 0; v < num_vertices; ++v) {
+    if (kernels.find(v) != v) continue;
+    level.survivor[v] = true;
+    level.parent[v] = static_cast<int>(next.size());
+    next.emplace_back();
+  }
+  for (int v = 0; v < num_vertices; ++v) level.parent[v] = level.parent[kernels.find(v)];
+
+  const int num_next = static_cast<int>(next.size());
+  const Kernels k = group_by_parent(level, num_next);
+  // Each triangle is copied into its vertex's field once per level.
+#pragma omp parallel for num_threads(threads_for(num_triangles, threads)) schedule(dynamic, 16)
+  for (int p = 0; p < num_next; ++p) {
+    PyramidVertex& vertex = next[p];
+    vertex.receptive_field.reserve(k.field_size[p]);
+    for (int i = k.first[p]; i < k.first[p + 1]; ++i) {
+      const PyramidVertex& child = level.vertices[k.members[i]];
+      vertex.receptive_field.insert(vertex.receptive_field.end(), child.receptive_field.begin(),
+                                    child.receptive_field.end());
+      vertex.internal = std::max(vertex.internal, child.internal);
+    }
+    // A vertex that did not merge keeps its field, which is sorted already.
+    if (k.first[p + 1] - k.first[p] > 1) std::sort(vertex.receptive_field.begin(), vertex.receptive_field.end());
+  }
+  // The carried signals: each child's signal weighted into its parent's column (the last child
+  // divides it by the parent's size), the children taken in vertex order — the order of
+  // `members`, so the sums do not depend on the threads — which reads the level's signals front
+  // to back. Each thread makes a range of parents; as parents are numbered by their lowest
+  // child, it reads mostly its own part of the signals.
+  const int frames = static_cast<int>(level.signals.rows());
+  up.signals.resize(frames, num_next);
+#pragma omp parallel num_threads(threads_for(int64_t{num_vertices} * frames, threads))
+  {
+    const int share = omp_get_thread_num(), shares = omp_get_num_threads();
+    const int begin = static_cast<int>(static_cast<int64_t>(num_next) * share / shares);
+    const int end = static_cast<int>(static_cast<int64_t>(num_next) * (share + 1) / shares);
+    const int lowest = begin < end ? k.members[k.first[begin]] : num_vertices;
+    for (int v = lowest; v < num_vertices; ++v) {
+      const int p = level.parent[v];
+      if (p < begin || p >= end) continue;
+      simd::mean_term(v == k.members[k.first[p]], v == k.members[k.first[p + 1] - 1],
+                      level.vertices[v].size(), level.signals.col(v).data(),
+                      static_cast<double>(next[p].size()), frames, up.signals.col(p).data());
+    }
+  }
+  for (int e : level.kernel_edges) {
+    PyramidVertex& p = next[level.parent[level.edges[e].u]];
+    p.internal = std::max(p.internal, level.edges[e].weight);
+  }
+  return up;
+}
+
+}  // namespace
+
+Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads) {
+  const int num_triangles = static_cast<int>(input.triangle_ids.size());
+  Pyramid pyramid;
+  pyramid.levels.push_back(base_level(std::move(input), rule, threads));
   for (;;) {
     PyramidLevel& level = pyramid.levels.back();
-    const int num_vertices = static_cast<int>(level.vertices.size());
-    const int num_edges = static_cast<int>(level.edges.size());
-
-    // 1. Every vertex picks its lightest incident edge; (weight, index) orders them totally, so
-    //    the picked edges form a forest.
-    std::vector<int> lightest(num_vertices, -1);
-    auto lighter = [&](int e, int f) {
-      return f < 0 || level.edges[e].weight < level.edges[f].weight ||
-             (level.edges[e].weight == level.edges[f].weight && e < f);
-    };
-    for (int e = 0; e < num_edges; ++e) {
-      for (int v : {level.edges[e].u, level.edges[e].v}) {
-        if (lighter(e, lightest[v])) lightest[v] = e;
-      }
-    }
-    // 2. The picked edges that pass the rule's test are contracted.
-    std::vector<bool> contracted(num_edges, false);
-    for (int e : lightest) {
-      if (e < 0 || contracted[e]) continue;
-      const PyramidEdge& edge = level.edges[e];
-      contracted[e] = rule.contract(level, edge.u, edge.v, edge.weight);
-    }
-    for (int e = 0; e < num_edges; ++e) {
-      if (contracted[e]) level.kernel_edges.push_back(e);
-    }
+    select_kernel_edges(level, rule);
     if (level.kernel_edges.empty()) break;
-
-    // 3. Contraction kernels; the lowest vertex of each survives.
-    DisjointSets kernels(num_vertices);
-    for (int e : level.kernel_edges) kernels.unite(level.edges[e].u, level.edges[e].v);
-    level.parent.assign(num_vertices, -1);
-    level.survivor.assign(num_vertices, false);
-    PyramidLevel up;
-    std::vector<PyramidVertex>& next = up.vertices;
-    for (int v = 0; v < num_vertices; ++v) {
-      if (kernels.find(v) != v) continue;
-      level.survivor[v] = true;
-      level.parent[v] = static_cast<int>(next.size());
-      next.emplace_back();
-    }
-    for (int v = 0; v < num_vertices; ++v) level.parent[v] = level.parent[kernels.find(v)];
-
-    // The members of each kernel, in vertex order, so that every new vertex is summed the same
-    // way whatever the number of threads: members[first[k] .. first[k + 1]) are k's children.
-    const int num_next = static_cast<int>(next.size());
-    std::vector<int> first(num_next + 1, 0), members(num_vertices), field_size(num_next, 0);
-    for (int v = 0; v < num_vertices; ++v) {
-      ++first[level.parent[v] + 1];
-      field_size[level.parent[v]] += level.vertices[v].size();
-    }
-    for (int k = 0; k < num_next; ++k) first[k + 1] += first[k];
-    {
-      std::vector<int> fill(first.begin(), first.end() - 1);
-      for (int v = 0; v < num_vertices; ++v) members[fill[level.parent[v]]++] = v;
-    }
-    // Each triangle is copied into its vertex's field once per level.
-#pragma omp parallel for num_threads(threads_for(n, threads)) schedule(dynamic, 16)
-    for (int k = 0; k < num_next; ++k) {
-      PyramidVertex& p = next[k];
-      p.receptive_field.reserve(field_size[k]);
-      for (int i = first[k]; i < first[k + 1]; ++i) {
-        const PyramidVertex& child = level.vertices[members[i]];
-        p.receptive_field.insert(p.receptive_field.end(), child.receptive_field.begin(),
-                                 child.receptive_field.end());
-        p.internal = std::max(p.internal, child.internal);
-      }
-      // A vertex that did not merge keeps its field, which is sorted already.
-      if (first[k + 1] - first[k] > 1) std::sort(p.receptive_field.begin(), p.receptive_field.end());
-    }
-    // The carried signals: each child's signal weighted into its parent's column (the last child
-    // divides it by the parent's size), the children taken in vertex order — the order of
-    // `members`, so the sums do not depend on the threads — which reads the level's signals front
-    // to back. Each thread makes a range of parents; as parents are numbered by their lowest
-    // child, it reads mostly its own part of the signals.
-    const int frames = static_cast<int>(level.signals.rows());
-    up.signals.resize(frames, num_next);
-#pragma omp parallel num_threads(threads_for(int64_t{num_vertices} * frames, threads))
-    {
-      const int share = omp_get_thread_num(), shares = omp_get_num_threads();
-      const int begin = static_cast<int>(static_cast<int64_t>(num_next) * share / shares);
-      const int end = static_cast<int>(static_cast<int64_t>(num_next) * (share + 1) / shares);
-      const int lowest = begin < end ? members[first[begin]] : num_vertices;
-      for (int v = lowest; v < num_vertices; ++v) {
-        const int k = level.parent[v];
-        if (k < begin || k >= end) continue;
-        simd::mean_term(v == members[first[k]], v == members[first[k + 1] - 1],
-                        level.vertices[v].size(), level.signals.col(v).data(),
-                        static_cast<double>(next[k].size()), frames, up.signals.col(k).data());
-      }
-    }
-    for (int e : level.kernel_edges) {
-      PyramidVertex& p = next[level.parent[level.edges[e].u]];
-      p.internal = std::max(p.internal, level.edges[e].weight);
-    }
-
-    // 4. Parallel edges become one, self-loops go.
+    PyramidLevel up = contract_level(level, num_triangles, threads);
+    // Step 4: parallel edges become one, self-loops go.
     up.edges = contract_edges(level.edges, level.parent, up, rule, threads);
     pyramid.levels.push_back(std::move(up));  // invalidates `level`
   }

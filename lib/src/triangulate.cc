@@ -1,7 +1,7 @@
 // Stage 1 — Delaunay triangulation of frame 0 with cv::Subdiv2D.
 #include "armature/triangulate.h"
 
-#include "spatial_order.h"
+#include "kernels/spatial_order.h"
 
 #include <opencv2/imgproc.hpp>
 

@@ -1,7 +1,7 @@
 // Construction and validation of trajectories.
 #include "armature/types.h"
 
-#include "simd.h"
+#include "kernels/simd.h"
 
 #include <algorithm>
 #include <numeric>
@@ -12,16 +12,11 @@ namespace {
 
 // Whether v[0..n) are all finite: x − x is 0 for a finite x and NaN for ±∞ and NaN.
 ARMATURE_CLONES bool all_finite(const double* v, size_t n) {
-  simd::Vec lanes = {};
-  size_t i = 0;
-  for (; i + simd::kLanes <= n; i += simd::kLanes) {
-    const simd::Vec x = simd::load(v + i);
-    lanes += x - x;
-  }
-  double sum = 0;
-  for (int k = 0; k < simd::kLanes; ++k) sum += lanes[k];
-  for (; i < n; ++i) sum += v[i] - v[i];
-  return sum == 0;
+  // x − x is 0 for a finite x and NaN for ±inf and NaN, which the sum keeps.
+  return simd::reduce(size_t{0}, n, 0.0, [v](auto type, size_t i) {
+    const auto x = simd::load<decltype(type)>(v + i);
+    return x - x;
+  }, simd::Sum{}) == 0;
 }
 
 }  // namespace

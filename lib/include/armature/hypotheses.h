@@ -63,9 +63,4 @@ std::vector<std::pair<int, int>> part_pairs(int num_parts);
 std::vector<Hypothesis> pair_hypotheses(const std::vector<Part>& parts, int a, int b,
                                         const std::vector<int>& instants, double min_rotation);
 
-// Every hypothesis for every pair of parts (part_a < part_b), ordered by (part_a, part_b, t1, t2);
-// pairs are shared among `threads` threads, the result does not depend on it.
-std::vector<Hypothesis> generate_hypotheses(const std::vector<Part>& parts, int num_frames,
-                                            const HypothesesOptions& options, int threads = 1);
-
 }  // namespace armature

@@ -29,14 +29,19 @@ using Signals = Eigen::MatrixXd;
 // O_e(t) of the directed segment from point a to point b.
 Eigen::VectorXd edge_orientation(const Trajectories& tracks, int a, int b);
 
-// O_r(t) of the triangles tri.triangles[triangles[k]], k = 0..K−1 (F × K), shared among
-// `threads` threads; the result does not depend on their number. With `pairs` (of columns
-// 0..K−1), also Δ of each pair into *pair_dissimilarity, taken tile by tile of frames while the
-// signals are still in cache (the same values as dissimilarity() of the finished columns).
-Signals triangle_orientations(const Trajectories& tracks, const Triangulation& tri,
-                              const std::vector<int>& triangles, int threads = 1,
-                              const std::vector<std::array<int, 2>>* pairs = nullptr,
-                              std::vector<double>* pair_dissimilarity = nullptr);
+struct TriangleSignals {
+  Signals signals;                    // F × K: O_r of each triangle, radians
+  std::vector<double> dissimilarity;  // Δ of each of the pairs asked for, in their order, radians
+};
+
+// O_r(t) of the triangles tri.triangles[triangles[k]], k = 0..K−1, and Δ of each of `pairs` (of
+// columns 0..K−1): the same values as dissimilarity() of the finished columns, taken while the
+// signals are still in cache. Shared among `threads` threads; the result does not depend on
+// their number. Throws Error on a pair that is not of two columns.
+TriangleSignals triangle_orientations(const Trajectories& tracks, const Triangulation& tri,
+                                      const std::vector<int>& triangles,
+                                      const std::vector<std::array<int, 2>>& pairs = {},
+                                      int threads = 1);
 
 // Δ(r1, r2) = max_t |s1(t) − s2(t)|, radians.
 double dissimilarity(const Eigen::Ref<const Eigen::VectorXd>& s1,

@@ -89,19 +89,22 @@ struct Pyramid {
   const PyramidLevel& top() const { return levels.back(); }
 };
 
+// The structure of G_0: the relevant triangles and which of them share a triangle edge.
+struct DualGraph {
+  std::vector<int> triangle_ids;              // base vertex v stands for triangle triangle_ids[v]
+  std::vector<std::array<int, 2>> adjacency;  // pairs of base vertices (u < v)
+};
+DualGraph dual_graph(const Triangulation& tri, const FilterResult& filter);
+
 // The base level's content, independent of where it came from.
 struct PyramidInput {
   std::vector<int> triangle_ids;              // base vertex v stands for triangle triangle_ids[v]
   Signals signals;                            // F × V: O_r of each base vertex
   std::vector<std::array<int, 2>> adjacency;  // pairs of base vertices (u < v), any order
-  // Δ(r1, r2) of each adjacency pair, in its order; empty: build_pyramid computes them.
-  std::vector<double> dissimilarity;
+  std::vector<double> dissimilarity;          // Δ(r1, r2) of each adjacency pair, in its order
 };
-
-// G_0 of the paper: the relevant triangles, their signals O_r (stage 3, computed here for these
-// triangles only, by `threads` threads), their edge-sharing adjacency and its Δ.
-PyramidInput dual_graph(const Trajectories& tracks, const Triangulation& tri,
-                        const FilterResult& filter, int threads = 1);
+// G_0 from its structure and stage 3's signals of its vertices and Δ of its adjacency.
+PyramidInput pyramid_input(DualGraph graph, TriangleSignals signals);
 
 // Decides the weight of edges above the base and which picked edges are contracted; a and b
 // are vertex indices of `level`.
@@ -119,7 +122,8 @@ std::unique_ptr<MergeRule> make_merge_rule(const PyramidOptions& options);
 
 // Edge weights and carried signals are computed by `threads` threads; the pyramid does not
 // depend on it. A MergeRule must be safe to call from several threads at once.
-// The input's signals become G_0's (move it in to spare a copy).
+// The input's signals become G_0's (move it in to spare a copy). Throws Error when the input is
+// not a graph of its vertices or lacks a Δ for a pair.
 Pyramid build_pyramid(PyramidInput input, const PyramidOptions& options, int threads = 1);
 Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads = 1);
 

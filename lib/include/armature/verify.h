@@ -43,17 +43,12 @@ struct Joint {
 double inaccuracy(const Part& a, const Part& b, const Hypothesis& h,
                   double give_up_at = std::numeric_limits<double>::infinity());
 
-// The selected joint of every connected pair, ordered by (part_a, part_b). `hypotheses` must be
-// grouped by pair (as generate_hypotheses orders them); pairs are shared among `threads`
-// threads, the result does not depend on it.
-std::vector<Joint> verify_hypotheses(const std::vector<Part>& parts,
-                                     const std::vector<Hypothesis>& hypotheses,
-                                     const VerifyOptions& options, int threads = 1);
-
-// Stages 6 and 7 fused: the same joints as verify_hypotheses(generate_hypotheses(...)), made pair
-// by pair on `threads` threads without holding every hypothesis at once, with each part's
-// rotations computed once, and each hypothesis first checked at the window boundaries (a
-// violation there rejects it without a pass over every frame).
+// Stages 6 and 7, pair by pair: the hypotheses of each pair of parts (pair_hypotheses), and of
+// them the valid one of least μ, as a joint; ordered by (part_a, part_b). Pairs are shared among
+// `threads` threads, the result does not depend on it. No pair's hypotheses outlive it; each
+// part's rotations are computed once, and each hypothesis is first checked at the window
+// boundaries, where a violation rejects it without a pass over every frame (kernels/
+// joint_selection.h). tests/support/reference.h has the plain two-stage form it must equal.
 std::vector<Joint> find_joints(const std::vector<Part>& parts, int num_frames,
                                const HypothesesOptions& hypotheses, const VerifyOptions& verify,
                                int threads = 1);
