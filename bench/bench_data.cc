@@ -1,9 +1,7 @@
-// Seeded benchmark inputs.
+// Seeded benchmark inputs: the analytic chains of armature/synth/analytic.h.
 #include "bench_data.h"
 
-#include "armature/synth/random.h"
-
-#include <Eigen/Geometry>
+#include "armature/synth/analytic.h"
 
 #include <cmath>
 
@@ -12,60 +10,36 @@ namespace {
 
 constexpr double kLength = 200, kWidth = 60, kAreaPerPoint = 100;
 
-// Pose of link j (of the given length) at normalised time s: hinge and angle, each hinge
-// swinging by its own sine.
-void chain_pose(int links, double length, double s, std::vector<Eigen::Vector2d>* hinge,
-                std::vector<double>* angle) {
-  hinge->resize(links);
-  angle->resize(links);
-  Eigen::Vector2d h(100 + 80 * s, 400);
-  double a = 0.3 * s;
-  for (int j = 0; j < links; ++j) {
-    if (j > 0) a += 0.9 * std::sin(2 * M_PI * (1 + 0.3 * j) * s + j);
-    (*hinge)[j] = h;
-    (*angle)[j] = a;
-    h += Eigen::Rotation2Dd(a) * Eigen::Vector2d(length, 0);
-  }
+synth::ChainSceneOptions chain(int links, double length, int frames, uint64_t seed) {
+  synth::ChainSceneOptions o;
+  o.links = links;
+  o.length = length;
+  o.frames = frames;
+  o.swing = 0.9;
+  o.frequency_step = 0.3;
+  o.origin = {100, 400};
+  o.drift = {80, 0};
+  o.root_turn = 0.3;
+  o.seed = seed;
+  return o;
 }
 
 }  // namespace
 
 Trajectories chain_tracks(int points, int frames, int links, uint64_t seed) {
-  synth::Random random(seed, 1);
   const double scale = std::sqrt(points * kAreaPerPoint / (links * kLength * kWidth));
-  const double length = scale * kLength, width = scale * kWidth;
-  std::vector<Eigen::Vector2d> local(points);
-  std::vector<int> link(points);
-  for (int i = 0; i < points; ++i) {
-    link[i] = i * links / points;
-    local[i] = {random.uniform(10, length - 10), random.uniform(-0.5, 0.5) * width};
-  }
-  std::vector<std::vector<Eigen::Vector2d>> p(frames);
-  std::vector<Eigen::Vector2d> hinge;
-  std::vector<double> angle;
-  for (int t = 0; t < frames; ++t) {
-    chain_pose(links, length, static_cast<double>(t) / (frames - 1), &hinge, &angle);
-    for (int i = 0; i < points; ++i) {
-      p[t].push_back(hinge[link[i]] + Eigen::Rotation2Dd(angle[link[i]]) * local[i] +
-                     0.5 * Eigen::Vector2d(random.normal(), random.normal()));
-    }
-  }
-  return Trajectories::from_frames(p);
+  synth::ChainSceneOptions o = chain(links, scale * kLength, frames, seed);
+  o.width = scale * kWidth;
+  o.clearance = 10;
+  o.uniform_points = points;
+  o.sigma = 0.5;
+  return synth::make_chain(o).tracks;
 }
 
-std::vector<Part> chain_parts(int count, int frames, uint64_t) {
-  std::vector<Part> parts(count);
-  std::vector<Eigen::Vector2d> hinge;
-  std::vector<double> angle;
-  for (Part& p : parts) p.orientation.resize(frames);
-  for (int t = 0; t < frames; ++t) {
-    chain_pose(count, kLength, static_cast<double>(t) / (frames - 1), &hinge, &angle);
-    for (int j = 0; j < count; ++j) {
-      parts[j].orientation[t] = angle[j];
-      parts[j].centroid.push_back(hinge[j] + Eigen::Rotation2Dd(angle[j]) * Eigen::Vector2d(kLength / 2, 3));
-    }
-  }
-  return parts;
+std::vector<Part> chain_parts(int count, int frames, uint64_t seed) {
+  synth::ChainSceneOptions o = chain(count, kLength, frames, seed);
+  o.uniform_points = count;  // the points are not used
+  return synth::chain_link_parts(synth::make_chain(o), kLength, 3);
 }
 
 }  // namespace armature::bench

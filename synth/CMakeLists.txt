@@ -1,5 +1,6 @@
 # armature::synth — Box2D scenes, feature sampling, noise models and ground truth.
 add_library(armature_synth
+  src/analytic.cc
   src/features.cc
   src/generate.cc
   src/random.cc

@@ -1,11 +1,12 @@
 # GoogleTest: one <unit>_test.cc per unit, registered by armature_add_test().
 include(GoogleTest)
 
-# Helpers shared by the tests: scenes with analytic ground truth.
-add_library(armature_test_support STATIC support/hinged_scene.cc support/cli_run.cc support/reference.cc)
+# Helpers shared by the tests: running the tool, and the plain reference versions of the kernels.
+# The scenes with analytic ground truth are synth's (armature/synth/analytic.h).
+add_library(armature_test_support STATIC support/cli_run.cc support/reference.cc)
 target_include_directories(armature_test_support PUBLIC support)
 target_compile_definitions(armature_test_support PRIVATE ARMATURE_CLI="$<TARGET_FILE:armature>")
-target_link_libraries(armature_test_support PUBLIC armature::core)
+target_link_libraries(armature_test_support PUBLIC armature::core armature::synth)
 target_compile_options(armature_test_support PRIVATE ${ARMATURE_WARNINGS})
 
 function(armature_add_test name)
@@ -51,8 +52,10 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   armature_core_library(armature_core_avx2 ${isa_armature_core_avx2})
   set(probes)
   foreach(core armature_core armature_core_x86_64 armature_core_avx2)
-    add_executable(isa_probe_${core} isa_probe.cc support/hinged_scene.cc)
-    target_include_directories(isa_probe_${core} PRIVATE support)
+    # The analytic scene's sources are built into each probe, with its instruction set.
+    add_executable(isa_probe_${core} isa_probe.cc ${PROJECT_SOURCE_DIR}/synth/src/analytic.cc
+                   ${PROJECT_SOURCE_DIR}/synth/src/random.cc)
+    target_include_directories(isa_probe_${core} PRIVATE ${PROJECT_SOURCE_DIR}/synth/include)
     target_link_libraries(isa_probe_${core} PRIVATE ${core})
     target_compile_options(isa_probe_${core} PRIVATE ${ARMATURE_WARNINGS} ${isa_${core}})
     list(APPEND probes $<TARGET_FILE:isa_probe_${core}>)

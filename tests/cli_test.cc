@@ -4,7 +4,7 @@
 #include "armature/trajectories_io.h"
 
 #include "cli_run.h"
-#include "hinged_scene.h"
+#include "armature/synth/analytic.h"
 
 #include <gtest/gtest.h>
 
@@ -36,10 +36,10 @@ class Cli : public ::testing::Test {
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
   std::string chain_csv() const {
-    testing::ChainSceneOptions o;
+    synth::ChainSceneOptions o;
     o.links = 3;
     o.sigma = 0.3;
-    return file("chain.csv", trajectories_to_csv(testing::make_chain(o).tracks));
+    return file("chain.csv", trajectories_to_csv(synth::make_chain(o).tracks));
   }
 
   // Exits non-zero, says `needle`, and leaves no model behind.

@@ -2,7 +2,7 @@
 #include "armature/extract.h"
 
 #include "armature/model_json.h"
-#include "hinged_scene.h"
+#include "armature/synth/analytic.h"
 
 #include <gtest/gtest.h>
 
@@ -12,8 +12,8 @@
 namespace armature {
 namespace {
 
-using testing::ChainSceneOptions;
-using testing::Scene;
+using synth::ChainSceneOptions;
+using synth::Scene;
 
 // The true link of each found part, by majority of its points; fails on a part that mixes links.
 std::vector<int> true_link_of_parts(const Model& model, const Scene& scene) {
@@ -48,7 +48,7 @@ INSTANTIATE_TEST_SUITE_P(Settings, ExtractBoth, ::testing::Values(true, false),
 TEST_P(ExtractBoth, TwoHingedRectanglesNoNoise) {
   ChainSceneOptions o;
   o.links = 2;
-  const Scene scene = testing::make_chain(o);
+  const Scene scene = synth::make_chain(o);
   const Model model = extract(scene.tracks, options());
   ASSERT_EQ(model.parts.size(), 2u);
   ASSERT_EQ(model.joints.size(), 1u);
@@ -70,7 +70,7 @@ TEST_P(ExtractBoth, TwoHingedRectanglesNoNoise) {
 TEST_P(ExtractBoth, ThreeLinkChainGivesTheChain) {
   ChainSceneOptions o;
   o.links = 3;
-  const Scene scene = testing::make_chain(o);
+  const Scene scene = synth::make_chain(o);
   const Model model = extract(scene.tracks, options());
   ASSERT_EQ(model.parts.size(), 3u);
   ASSERT_EQ(model.joints.size(), 2u);
@@ -95,7 +95,7 @@ TEST_P(ExtractBoth, NoisyChainStillFindsBothJointsNearTheTruth) {
   o.links = 3;
   o.sigma = 0.5;
   o.seed = 11;
-  const Scene scene = testing::make_chain(o);
+  const Scene scene = synth::make_chain(o);
   const Model model = extract(scene.tracks, options());
   ASSERT_EQ(model.joints.size(), 2u);
   const std::vector<int> links = true_link_of_parts(model, scene);
@@ -107,7 +107,7 @@ TEST_P(ExtractBoth, NoisyChainStillFindsBothJointsNearTheTruth) {
 }
 
 TEST_P(ExtractBoth, UnrelatedObjectsAreSeparatedAndNotJoined) {
-  const Scene scene = testing::make_spinner_and_slider(80);
+  const Scene scene = synth::make_spinner_and_slider(80);
   const Model model = extract(scene.tracks, options());
   EXPECT_EQ(model.num_objects, 2);
   ASSERT_EQ(model.parts.size(), 2u);
@@ -127,7 +127,7 @@ TEST(Extract, SameInputGivesTheSameModel) {
   ChainSceneOptions o;
   o.links = 3;
   o.sigma = 1.0;
-  const Scene scene = testing::make_chain(o);
+  const Scene scene = synth::make_chain(o);
   const std::string first = model_to_json(extract(scene.tracks, {}), false).dump();
   const std::string second = model_to_json(extract(scene.tracks, {}), false).dump();
   EXPECT_EQ(first, second);
@@ -140,7 +140,7 @@ TEST(Extract, OneAndTwoThreadsGiveTheSameBytes) {
     o.length = 90;
     o.sigma = 1.0;
     o.seed = 5;
-    const Scene scene = testing::make_chain(o);
+    const Scene scene = synth::make_chain(o);
     for (ExtractOptions options : {ExtractOptions{}, ExtractOptions::paper()}) {
       options.num_threads = 1;
       const std::string one = model_to_json(extract(scene.tracks, options), false).dump();
@@ -152,7 +152,7 @@ TEST(Extract, OneAndTwoThreadsGiveTheSameBytes) {
 }
 
 TEST(Extract, RejectsInvalidOptionsNamingTheField) {
-  const Scene scene = testing::make_chain({});
+  const Scene scene = synth::make_chain({});
   ExtractOptions bad;
   bad.filter.max_length_variation = -1;
   bad.verify.max_inaccuracy = 0;

@@ -1,7 +1,7 @@
 // Stage 2: edge length variation, relevant and separating triangles, objects.
 #include "armature/filter.h"
 
-#include "hinged_scene.h"
+#include "armature/synth/analytic.h"
 
 #include <gtest/gtest.h>
 
@@ -38,9 +38,9 @@ TEST(Filter, LengthVariationIsMaxMinusMinLength) {
 }
 
 TEST(Filter, TrianglesWithinALinkAreRelevantAndAcrossAHingeSeparating) {
-  testing::ChainSceneOptions o;
+  synth::ChainSceneOptions o;
   o.links = 3;
-  const testing::Scene scene = testing::make_chain(o);
+  const synth::Scene scene = synth::make_chain(o);
   const Triangulation tri = triangulate(first_frame(scene.tracks));
   const FilterResult f = filter_triangles(scene.tracks, tri, {});
   int within = 0, across = 0;
@@ -60,7 +60,7 @@ TEST(Filter, TrianglesWithinALinkAreRelevantAndAcrossAHingeSeparating) {
 }
 
 TEST(Filter, ObjectsAreComponentsOfRelevantTriangles) {
-  const testing::Scene scene = testing::make_spinner_and_slider(60);
+  const synth::Scene scene = synth::make_spinner_and_slider(60);
   const Triangulation tri = triangulate(first_frame(scene.tracks));
   const FilterResult f = filter_triangles(scene.tracks, tri, {});
   ASSERT_EQ(f.num_objects, 2);
@@ -82,11 +82,11 @@ TEST(Filter, ObjectsAreComponentsOfRelevantTriangles) {
 // keeps ε_r where the noise is small.
 TEST(Filter, AdaptiveThresholdFollowsTheTrackerNoise) {
   for (double sigma : {0.5, 2.0, 4.0}) {
-    testing::ChainSceneOptions o;
+    synth::ChainSceneOptions o;
     o.links = 3;
     o.frames = 300;
     o.sigma = sigma;
-    const testing::Scene scene = testing::make_chain(o);
+    const synth::Scene scene = synth::make_chain(o);
     const Triangulation tri = triangulate(first_frame(scene.tracks));
     const FilterResult f = filter_triangles(scene.tracks, tri, {});
     EXPECT_NEAR(f.length_noise, sigma * std::sqrt(2.0), 0.1 * sigma) << sigma;
@@ -101,11 +101,11 @@ TEST(Filter, AdaptiveThresholdFollowsTheTrackerNoise) {
 // At σ = 2 px a fixed ε_r = 15 px makes every rigid triangle separating; the adaptive one keeps
 // them relevant.
 TEST(Filter, AdaptiveThresholdKeepsNoisyLinksRelevant) {
-  testing::ChainSceneOptions o;
+  synth::ChainSceneOptions o;
   o.links = 3;
   o.frames = 300;
   o.sigma = 2;
-  const testing::Scene scene = testing::make_chain(o);
+  const synth::Scene scene = synth::make_chain(o);
   const Triangulation tri = triangulate(first_frame(scene.tracks));
   FilterOptions fixed;
   fixed.adaptive = false;

@@ -5,7 +5,7 @@
 #include "armature/json.h"
 #include "armature/trajectories_io.h"
 
-#include "hinged_scene.h"
+#include "armature/synth/analytic.h"
 
 #include <gtest/gtest.h>
 
@@ -18,13 +18,13 @@ namespace {
 
 const std::string kDemoCsv = std::string(ARMATURE_SOURCE_DIR) + "/tests/data/three_link_chain.csv";
 
-testing::Scene demo_scene() {
-  testing::ChainSceneOptions o;
+synth::Scene demo_scene() {
+  synth::ChainSceneOptions o;
   o.links = 3;
   o.frames = 100;
   o.sigma = 0.5;
   o.seed = 2011;
-  testing::Scene scene = testing::make_chain(o);
+  synth::Scene scene = synth::make_chain(o);
   for (auto& p : scene.tracks.p_image) {  // millipixels are plenty and keep the file small
     p = (p * 1000).array().round() / 1000;
   }
@@ -38,7 +38,7 @@ TEST(DemoData, MatchesItsGenerator) {
 }
 
 TEST(DemoData, ExtractsTheThreeLinkChain) {
-  const testing::Scene scene = demo_scene();
+  const synth::Scene scene = demo_scene();
   const Model model = extract(read_trajectories_csv(kDemoCsv), ExtractOptions::paper());
   ASSERT_EQ(model.parts.size(), 3u);
   ASSERT_EQ(model.joints.size(), 2u);

@@ -3,7 +3,7 @@
 #include "armature/model_json.h"
 #include "armature/trajectories_io.h"
 
-#include "hinged_scene.h"
+#include "armature/synth/analytic.h"
 
 #include <gtest/gtest.h>
 
@@ -45,9 +45,9 @@ TEST(Csv, KeepsSparsePointIds) {
 }
 
 TEST(Csv, RoundTripsExactly) {
-  testing::ChainSceneOptions o;
+  synth::ChainSceneOptions o;
   o.sigma = 0.7;
-  const Trajectories tracks = testing::make_chain(o).tracks;
+  const Trajectories tracks = synth::make_chain(o).tracks;
   const std::string csv = trajectories_to_csv(tracks);
   const Trajectories back = parse_trajectories_csv(csv, "round trip");
   EXPECT_EQ(back.p_image, tracks.p_image);
@@ -112,8 +112,8 @@ TEST(Csv, ReadingAMissingFileNamesIt) {
 }
 
 TEST(ModelJson, HasEveryFieldOfTheFormat) {
-  testing::ChainSceneOptions o;
-  const Model model = extract(testing::make_chain(o).tracks, {});
+  synth::ChainSceneOptions o;
+  const Model model = extract(synth::make_chain(o).tracks, {});
   const auto j = model_to_json(model);
   for (const char* key : {"frames", "points", "objects", "options", "parts", "joints", "tree",
                           "unassigned", "timings"}) {

@@ -6,7 +6,7 @@
 #include "armature/model_json.h"
 #include "armature/trajectories_io.h"
 #include "armature/orientation.h"
-#include "hinged_scene.h"
+#include "armature/synth/analytic.h"
 
 #include <cstdint>
 #include <cstdio>
@@ -54,11 +54,11 @@ int main(int argc, char** argv) {
   }
   try {
     probe(armature::read_trajectories_csv(argv[1]), "demo", argv[2]);
-    armature::testing::ChainSceneOptions o;
+    armature::synth::ChainSceneOptions o;
     o.links = 4;
     o.frames = 237;
     o.sigma = 1.5;  // short edges turn by more than 22.5° between frames
-    probe(armature::testing::make_chain(o).tracks, "noisy-chain", argv[2]);
+    probe(armature::synth::make_chain(o).tracks, "noisy-chain", argv[2]);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "isa_probe: %s\n", e.what());
     return 1;

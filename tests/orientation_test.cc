@@ -1,6 +1,6 @@
 // Stage 3: accumulated edge orientation, triangle orientation, dissimilarity.
 #include "armature/orientation.h"
-#include "hinged_scene.h"
+#include "armature/synth/analytic.h"
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -122,12 +122,12 @@ TEST(Orientation, PairDissimilaritiesAreThoseOfTheFinishedSignals) {
   // A sparse chain (one block of triangles) and a dense one: more than two blocks of 512, with
   // pairs across blocks, whose Δ comes from the finished columns.
   for (double spacing : {12.0, 4.0}) {
-    testing::ChainSceneOptions o;
+    synth::ChainSceneOptions o;
     o.links = 3;
     o.spacing = spacing;
     o.frames = 301;  // tiles of 64 frames and a partial one
     o.sigma = 0.5;
-    const testing::Scene scene = testing::make_chain(o);
+    const synth::Scene scene = synth::make_chain(o);
     const Triangulation tri = triangulate(first_frame(scene.tracks));
     if (spacing < 5) {
       ASSERT_GT(tri.num_triangles(), 1100);

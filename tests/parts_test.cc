@@ -1,7 +1,7 @@
 // Stage 5: parts, point labels and part frames.
 #include "armature/parts.h"
 
-#include "hinged_scene.h"
+#include "armature/synth/analytic.h"
 #include "reference.h"
 
 #include <gtest/gtest.h>
@@ -110,9 +110,9 @@ TEST(Parts, FrameHasCentroidOriginAndSignalAngle) {
 }
 
 TEST(Parts, ChainPartsHoldOneLinkEach) {
-  testing::ChainSceneOptions o;
+  synth::ChainSceneOptions o;
   o.links = 3;
-  const testing::Scene scene = testing::make_chain(o);
+  const synth::Scene scene = synth::make_chain(o);
   const Triangulation tri = triangulate(first_frame(scene.tracks));
   const FilterResult filter = filter_triangles(scene.tracks, tri, {});
   const Pyramid pyramid = build_pyramid(reference::base_of(scene.tracks, tri, filter), PyramidOptions{});

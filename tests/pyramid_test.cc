@@ -1,7 +1,7 @@
 // Stage 4: the irregular graph pyramid, inspected level by level.
 #include "armature/pyramid.h"
 
-#include "hinged_scene.h"
+#include "armature/synth/analytic.h"
 #include "reference.h"
 
 #include <gtest/gtest.h>
@@ -148,9 +148,9 @@ TEST(Pyramid, ContrastTestUsesIntAndAlphaOverSize) {
 }
 
 TEST(Pyramid, BaseLevelIsTheDualGraphOfRelevantTriangles) {
-  testing::ChainSceneOptions o;
+  synth::ChainSceneOptions o;
   o.links = 2;
-  const testing::Scene scene = testing::make_chain(o);
+  const synth::Scene scene = synth::make_chain(o);
   const Triangulation tri = triangulate(first_frame(scene.tracks));
   const FilterResult filter = filter_triangles(scene.tracks, tri, {});
   const PyramidInput in = reference::base_of(scene.tracks, tri, filter);
@@ -171,11 +171,11 @@ TEST(Pyramid, BaseLevelIsTheDualGraphOfRelevantTriangles) {
 // G_0's Δ as stage 3 hands it over (computed with the signals) builds the same pyramid as Δ
 // taken from the finished signals, with either criterion.
 TEST(Pyramid, GivenBaseDissimilaritiesBuildTheSamePyramid) {
-  testing::ChainSceneOptions o;
+  synth::ChainSceneOptions o;
   o.links = 3;
   o.sigma = 0.7;
   o.frames = 301;
-  const testing::Scene scene = testing::make_chain(o);
+  const synth::Scene scene = synth::make_chain(o);
   const Triangulation tri = triangulate(first_frame(scene.tracks));
   const FilterResult filter = filter_triangles(scene.tracks, tri, {});
   const PyramidInput given = reference::base_of(scene.tracks, tri, filter, 2);

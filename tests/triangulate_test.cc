@@ -1,7 +1,8 @@
 // Stage 1: Delaunay triangulation of frame 0.
 #include "armature/triangulate.h"
 
-#include "hinged_scene.h"
+#include "armature/synth/analytic.h"
+#include "armature/synth/random.h"
 
 #include <gtest/gtest.h>
 
@@ -26,7 +27,7 @@ TEST(Triangulate, SquareWithCentreGivesFourTriangles) {
 }
 
 std::vector<Eigen::Vector2d> random_points(int n, uint32_t seed) {
-  testing::PortableRandom random(seed);
+  synth::Random random(seed, 1);
   std::vector<Eigen::Vector2d> p;
   for (int i = 0; i < n; ++i) p.emplace_back(640 * random.uniform(), 480 * random.uniform());
   return p;

@@ -1,26 +1,20 @@
 // Analytic hinged chains for the tests.
-#include "hinged_scene.h"
+#include "armature/synth/analytic.h"
+
+#include "armature/synth/random.h"
 
 #include <Eigen/Geometry>
 
 #include <cmath>
 
-namespace armature::testing {
-
-double PortableRandom::uniform() { return engine_() / 4294967296.0; }
-
-double PortableRandom::normal() {
-  const double u = 1.0 - uniform();  // (0, 1]
-  const double v = uniform();
-  return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * M_PI * v);
-}
+namespace armature::synth {
 
 namespace {
 
 // Grid points inside [x0, x1] × [−w/2, w/2], jittered by up to a fifth of the step so that no
 // four points are cocircular (the Delaunay triangulation is then unique).
 std::vector<Eigen::Vector2d> link_points(double x0, double x1, double width, double spacing,
-                                         PortableRandom& random) {
+                                         Random& random) {
   std::vector<Eigen::Vector2d> out;
   const int nx = static_cast<int>(std::floor((x1 - x0) / spacing)) + 1;
   const int ny = static_cast<int>(std::floor(width / spacing)) + 1;
@@ -39,14 +33,25 @@ std::vector<Eigen::Vector2d> link_points(double x0, double x1, double width, dou
 }  // namespace
 
 Scene make_chain(const ChainSceneOptions& o) {
-  PortableRandom random(o.seed);
+  Random random(o.seed, 1);
   std::vector<std::vector<Eigen::Vector2d>> p_link(o.links);  // points in each link's frame
   Scene scene;
   for (int j = 0; j < o.links; ++j) {
-    p_link[j] = link_points(o.clearance, o.length - o.clearance, o.width, o.spacing, random);
+    if (o.uniform_points > 0) {
+      const int first = (j * o.uniform_points + o.links - 1) / o.links;  // least i of link j
+      const int last = ((j + 1) * o.uniform_points + o.links - 1) / o.links;
+      for (int k = first; k < last; ++k) {
+        const double x = random.uniform(o.clearance, o.length - o.clearance);
+        p_link[j].emplace_back(x, random.uniform(-0.5, 0.5) * o.width);
+      }
+    } else {
+      p_link[j] = link_points(o.clearance, o.length - o.clearance, o.width, o.spacing, random);
+    }
     scene.part_of_point.insert(scene.part_of_point.end(), p_link[j].size(), j);
   }
   scene.joint_tracks.assign(o.links - 1, std::vector<Eigen::Vector2d>(o.frames));
+  scene.hinge.assign(o.links, std::vector<Eigen::Vector2d>(o.frames));
+  scene.angle.assign(o.links, Eigen::VectorXd(o.frames));
   std::vector<std::vector<Eigen::Vector2d>> frames(o.frames);
   for (int t = 0; t < o.frames; ++t) {
     const double s = o.frames > 1 ? static_cast<double>(t) / (o.frames - 1) : 0.0;
@@ -55,8 +60,10 @@ Scene make_chain(const ChainSceneOptions& o) {
     for (int j = 0; j < o.links; ++j) {
       if (j > 0) {
         scene.joint_tracks[j - 1][t] = origin;
-        angle += o.swing * std::sin(2 * M_PI * s * (1.0 + 0.5 * j) + j);
+        angle += o.swing * std::sin(2 * M_PI * (1 + o.frequency_step * j) * s + j);
       }
+      scene.hinge[j][t] = origin;
+      scene.angle[j][t] = angle;
       const Eigen::Rotation2Dd world_R_link(angle);
       for (const auto& p : p_link[j]) {
         Eigen::Vector2d p_world = origin + world_R_link * p;
@@ -71,7 +78,7 @@ Scene make_chain(const ChainSceneOptions& o) {
 }
 
 Scene make_spinner_and_slider(int frames) {
-  PortableRandom random(3);
+  Random random(3, 1);
   const auto spinner = link_points(-60, 60, 60, 14, random);
   const auto slider = link_points(-60, 60, 60, 14, random);
   Scene scene;
@@ -88,4 +95,16 @@ Scene make_spinner_and_slider(int frames) {
   return scene;
 }
 
-}  // namespace armature::testing
+std::vector<Part> chain_link_parts(const Scene& scene, double length, double offset) {
+  std::vector<Part> parts(scene.angle.size());
+  for (size_t j = 0; j < parts.size(); ++j) {
+    parts[j].orientation = scene.angle[j];
+    for (Eigen::Index t = 0; t < scene.angle[j].size(); ++t) {
+      parts[j].centroid.push_back(scene.hinge[j][t] +
+                                  Eigen::Rotation2Dd(scene.angle[j][t]) * Eigen::Vector2d(length / 2, offset));
+    }
+  }
+  return parts;
+}
+
+}  // namespace armature::synth
