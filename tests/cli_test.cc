@@ -197,13 +197,15 @@ TEST_F(Cli, SynthListsScenesWithParameters) {
 
 TEST_F(Cli, SynthRefusesUnknownScenesAndParametersWritingNothing) {
   const std::pair<std::string, std::string> cases[] = {
-      {"--scene octopus", "unknown scene 'octopus'"},
+      {"--scene octopus", "synth --scene: scene: expected one of chain, finger, human, two-objects, random"},
       {"--scene chain -p links=12", "parameter links must be an integer in [2, 8], got 12"},
       {"--scene chain -p legs=1", "has no parameter 'legs'"},
       {"--scene chain -p links", "expects NAME=VALUE"},
       {"--scene chain -p links=two", "expected a number"},
-      {"--scene chain --sigma -1", "features.sigma"},
-      {"--scene chain --frames 1", "synth.frames"},
+      {"--scene chain --sigma -1", "synth --sigma: sigma: must be in [0, 50], got -1"},
+      {"--scene chain --frames 1", "synth --frames: frames: must be in [2, 100000], got 1"},
+      {"--scene chain --sliding 2.5", "synth --sliding: sliding: expected an integer, got '2.5'"},
+      {"--scene chain --seed -1", "synth --seed: seed: must be in [0,"},
   };
   for (const auto& [args, needle] : cases) {
     const CliRun r = run("synth " + args + " -o " + path("out"));

@@ -3,6 +3,7 @@
 #include "armature/eval/sweep.h"
 #include "armature/extract.h"
 #include "armature/model_json.h"
+#include "armature/synth/generate.h"
 #include "settings_flags.h"
 
 #include <gtest/gtest.h>
@@ -13,7 +14,8 @@ namespace armature {
 namespace {
 
 // A valid value other than the default's.
-Json other_value(const Setting<ExtractOptions>& s, const ExtractOptions& defaults) {
+template <typename Options>
+Json other_value(const Setting<Options>& s, const Options& defaults) {
   const Json d = s.get(defaults);
   switch (s.type) {
     case SettingType::kFlag:
@@ -37,15 +39,17 @@ Json other_value(const Setting<ExtractOptions>& s, const ExtractOptions& default
 }
 
 // The command-line words that give `value`.
-std::vector<std::string> words(const Setting<ExtractOptions>& s, const Json& value) {
+template <typename Options>
+std::vector<std::string> words(const Setting<Options>& s, const Json& value) {
   if (s.type == SettingType::kFlag) return {value.get<bool>() ? s.flag() : "--no-" + s.flag().substr(2)};
   return {s.flag(), cli::default_text(value)};
 }
 
-ExtractOptions parse_flags(std::vector<std::string> args) {
+template <typename Options>
+Options parse_flags(const SettingsTable<Options>& table, std::vector<std::string> args) {
   CLI::App app{"test"};
-  ExtractOptions o;
-  cli::add_setting_flags(&app, extract_settings(), &o);
+  Options o;
+  cli::add_setting_flags(&app, table, &o);
   args.insert(args.begin(), "test");
   std::vector<const char*> argv;
   for (const std::string& a : args) argv.push_back(a.c_str());
@@ -60,7 +64,7 @@ TEST(Settings, EveryExtractSettingRoundTripsFlagOptionsJsonOptions) {
     SCOPED_TRACE(s.key);
     const Json v = other_value(s, defaults);
     ASSERT_NE(v, s.get(defaults));
-    const ExtractOptions from_flag = parse_flags(words(s, v));
+    const ExtractOptions from_flag = parse_flags(extract_settings(), words(s, v));
     EXPECT_EQ(s.get(from_flag), v);
     EXPECT_TRUE(from_flag.validate().empty()) << from_flag.validate();
     // Every other setting kept its default.
@@ -94,12 +98,26 @@ TEST(Settings, EveryExtractSettingRoundTripsFlagOptionsJsonOptions) {
   }
 }
 
-TEST(Settings, EverySettingIsInTheHelpWithItsUnitAndRange) {
+// synth's settings: each from its flag to the options, and validated.
+TEST(Settings, EverySynthSettingGoesFromItsFlagToTheOptions) {
+  const synth::SynthOptions defaults;
+  ASSERT_GE(synth::synth_settings().size(), 11u);
+  for (const Setting<synth::SynthOptions>& s : synth::synth_settings()) {
+    SCOPED_TRACE(s.key);
+    const Json v = other_value(s, defaults);
+    const synth::SynthOptions o = parse_flags(synth::synth_settings(), words(s, v));
+    EXPECT_EQ(s.get(o), v);
+    EXPECT_TRUE(o.validate().empty()) << o.validate();
+  }
+}
+
+template <typename Options>
+void expect_in_help(const SettingsTable<Options>& table) {
   CLI::App app{"test"};
-  ExtractOptions o;
-  cli::add_setting_flags(&app, extract_settings(), &o);
+  Options o;
+  cli::add_setting_flags(&app, table, &o);
   const std::string help = app.help();
-  for (const Setting<ExtractOptions>& s : extract_settings()) {
+  for (const Setting<Options>& s : table) {
     EXPECT_NE(help.find(s.flag()), std::string::npos) << s.key;
     if (!s.unit.empty()) {
       EXPECT_NE(help.find(s.unit), std::string::npos) << s.key;
@@ -108,6 +126,11 @@ TEST(Settings, EverySettingIsInTheHelpWithItsUnitAndRange) {
       EXPECT_NE(help.find(s.range.text()), std::string::npos) << s.key;
     }
   }
+}
+
+TEST(Settings, EverySettingIsInTheHelpWithItsUnitAndRange) {
+  expect_in_help(extract_settings());
+  expect_in_help(synth::synth_settings());
 }
 
 TEST(Settings, ValuesOutsideTheRangeOrOfTheWrongTypeAreRefusedNamingTheKey) {

@@ -54,7 +54,10 @@ TEST(SweepConfig, RejectsUnknownKeysAndBadValues) {
   expect_config_error(j, "grids[0]: unknown key \"jitter\"");
   j = small_config();
   j["grids"][0]["sigma"] = {-1};
-  expect_config_error(j, "features.sigma");
+  expect_config_error(j, "grids[0]: sigma: must be in [0, 50], got -1");
+  j = small_config();
+  j["grids"][0]["sliding"] = {1.5};
+  expect_config_error(j, "grids[0]: sliding: expected an integer");
   j = small_config();
   j["scenes"][0]["scene"] = "octopus";
   expect_config_error(j, "scenes[0]: unknown scene 'octopus'");

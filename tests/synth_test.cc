@@ -185,7 +185,7 @@ TEST(Synth, BadOptionsAndScenesAreRefused) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     }
   };
-  expect_error(options("octopus", 1), "unknown scene 'octopus'");
+  expect_error(options("octopus", 1), "scene: expected one of chain, finger, human, two-objects, random, got \"octopus\"");
   SynthOptions o = options("chain", 1);
   o.params = {{"links", 9}};
   expect_error(o, "parameter links must be an integer in [2, 8], got 9");
@@ -195,9 +195,9 @@ TEST(Synth, BadOptionsAndScenesAreRefused) {
   expect_error(o, "scene chain has no parameter 'legs'");
   o = options("chain", 1);
   o.features.sigma = -1;
-  expect_error(o, "features.sigma");
+  expect_error(o, "sigma: must be in [0, 50], got -1");
   o = options("chain", 1, 1);
-  expect_error(o, "synth.frames");
+  expect_error(o, "frames: must be in [2, 100000], got 1");
 }
 
 // The extraction library (default settings) on a noisy Box2D chain: three parts and both

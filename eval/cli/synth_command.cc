@@ -1,5 +1,6 @@
 // `armature synth --scene NAME ... -o DIR`: a Box2D sequence with its ground truth.
 #include "commands.h"
+#include "settings_flags.h"
 
 #include "armature/synth/generate.h"
 
@@ -71,36 +72,12 @@ void run_synth(SynthArgs& args) {
 
 void add_synth_command(CLI::App& app) {
   auto args = std::make_shared<SynthArgs>();
-  synth::SynthOptions& o = args->options;
   CLI::App* cmd = app.add_subcommand(
       "synth", "Simulate a planar articulated scene with Box2D and write DIR/tracks.csv and "
                "DIR/truth.json (nothing is written on error). --list shows the scenes.");
   cmd->add_flag("--list", args->list, "List the scenes and their parameters");
-  cmd->add_option("--scene", o.scene, "Scene name: chain, finger, human, two-objects, random")
-      ->capture_default_str();
   cmd->add_option("-p,--param", args->params, "Scene parameter NAME=VALUE (repeatable; see --list)");
-  cmd->add_option("--frames", o.frames, "Video frames (30 per simulated second), [2, 100000]")
-      ->capture_default_str();
-  cmd->add_option("--sigma", o.features.sigma, "Tracker noise: Gaussian std per coordinate, px")
-      ->capture_default_str();
-  cmd->add_option("--elastic", o.features.elastic,
-                  "Elastic noise: RMS of a smooth displacement field on each link, px")
-      ->capture_default_str();
-  cmd->add_option("--outliers", o.features.outliers,
-                  "Random-walk tracks as a fraction of the other points, [0, 1]")
-      ->capture_default_str();
-  cmd->add_option("--sliding", o.features.sliding,
-                  "Points fixed in the image near joints (the paper's chin case)")
-      ->capture_default_str();
-  cmd->add_option("--density", o.features.density, "Feature points per 1000 px^2 of link")
-      ->capture_default_str();
-  cmd->add_option("--spacing", o.features.spacing, "Least distance between points of a link, px")
-      ->capture_default_str();
-  cmd->add_option("--clearance", o.features.clearance, "Least distance of a point from a hinge, px")
-      ->capture_default_str();
-  cmd->add_option("--substeps", o.simulation.substeps, "Box2D steps per video frame, [1, 100]")
-      ->capture_default_str();
-  cmd->add_option("--seed", o.seed, "Seed of every random draw")->capture_default_str();
+  add_setting_flags(cmd, synth::synth_settings(), &args->options);
   cmd->add_option("-o,--output", args->dir, "Directory to write");
   cmd->callback([args] { run_synth(*args); });
 }

@@ -29,11 +29,14 @@ void check_keys(const Json& j, const std::set<std::string>& allowed, const std::
   }
 }
 
-std::vector<double> axis(const Json& grid, const char* key, const std::string& where) {
-  if (!grid.contains(key)) return {0.0};
-  const auto values = json_field<std::vector<double>>(grid, key, where);
+// The values of one noise axis, each a valid value of that feature setting; [0] when left out.
+std::vector<Json> axis(const Json& grid, const char* key, const std::string& where) {
+  if (!grid.contains(key)) return {Json(0)};
+  const Json& values = json_array(grid, key, where);
   if (values.empty()) throw Error(where + "." + key + ": needs at least one value");
-  return values;
+  synth::FeatureOptions check;
+  for (const Json& v : values) apply_setting(synth::feature_settings(), key, v, where, &check);
+  return std::vector<Json>(values.begin(), values.end());
 }
 
 std::string number(double v) {
@@ -112,21 +115,13 @@ SweepConfig parse_sweep_config(const Json& j, const std::string& source) {
   for (size_t g = 0; g < grids.size(); ++g) {
     const std::string where = source + ": grids[" + std::to_string(g) + "]";
     check_keys(grids[g], {"sigma", "elastic", "outliers", "sliding"}, where);
-    for (double sigma : axis(grids[g], "sigma", where)) {
-      for (double elastic : axis(grids[g], "elastic", where)) {
-        for (double outliers : axis(grids[g], "outliers", where)) {
-          for (double sliding : axis(grids[g], "sliding", where)) {
-            synth::FeatureOptions f;
-            f.sigma = sigma;
-            f.elastic = elastic;
-            f.outliers = outliers;
-            f.sliding = static_cast<int>(sliding);
-            if (const std::string error = f.validate(); !error.empty() || sliding != f.sliding) {
-              throw Error(where + ": " + (error.empty() ? "sliding must be an integer" : error));
-            }
-            if (seen.insert({sigma, elastic, outliers, f.sliding}).second) {
-              c.noise.push_back({sigma, elastic, outliers, f.sliding});
-            }
+    for (const Json& sigma : axis(grids[g], "sigma", where)) {
+      for (const Json& elastic : axis(grids[g], "elastic", where)) {
+        for (const Json& outliers : axis(grids[g], "outliers", where)) {
+          for (const Json& sliding : axis(grids[g], "sliding", where)) {
+            const NoisePoint n{sigma.get<double>(), elastic.get<double>(), outliers.get<double>(),
+                               sliding.get<int>()};
+            if (seen.insert({n.sigma, n.elastic, n.outliers, n.sliding}).second) c.noise.push_back(n);
           }
         }
       }

@@ -18,6 +18,7 @@ std::string number(double v) {
 std::string bound(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   if (v == M_PI) return "pi";
+  if (v == std::floor(v) && std::abs(v) < 1e15) return std::to_string(static_cast<long long>(v));
   return number(v);
 }
 

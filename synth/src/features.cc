@@ -26,24 +26,30 @@ struct Attachment {
   Eigen::Vector2d q;  // px, in the link's frame
 };
 
-std::string range_error(const char* field, double value, const char* range) {
-  std::ostringstream msg;
-  msg << "features." << field << " must be in " << range << ", got " << value;
-  return msg.str();
-}
 
 }  // namespace
 
-std::string FeatureOptions::validate() const {
-  if (!(density > 0 && density <= 100)) return range_error("density", density, "(0, 100] points per 1000 px²");
-  if (!(spacing >= 0 && spacing <= 100)) return range_error("spacing", spacing, "[0, 100] px");
-  if (!(clearance >= 0 && clearance <= 100)) return range_error("clearance", clearance, "[0, 100] px");
-  if (!(elastic >= 0 && elastic <= 50)) return range_error("elastic", elastic, "[0, 50] px");
-  if (!(sigma >= 0 && sigma <= 50)) return range_error("sigma", sigma, "[0, 50] px");
-  if (!(outliers >= 0 && outliers <= 1)) return range_error("outliers", outliers, "[0, 1]");
-  if (!(sliding >= 0 && sliding <= 1000)) return range_error("sliding", sliding, "[0, 1000]");
-  return {};
+const SettingsTable<FeatureOptions>& feature_settings() {
+  static const SettingsTable<FeatureOptions> table = {
+      member_setting("density", &FeatureOptions::density, "points per 1000 px^2", {0, 100, true, false},
+                     "Density of feature points on each link"),
+      member_setting("spacing", &FeatureOptions::spacing, "px", {0, 100},
+                     "Least distance between points of a link"),
+      member_setting("clearance", &FeatureOptions::clearance, "px", {0, 100},
+                     "Least distance of a point from a hinge"),
+      member_setting("elastic", &FeatureOptions::elastic, "px", {0, 50},
+                     "Elastic noise: RMS of a smooth displacement field on each link"),
+      member_setting("sigma", &FeatureOptions::sigma, "px", {0, 50},
+                     "Tracker noise: Gaussian standard deviation per coordinate"),
+      member_setting("outliers", &FeatureOptions::outliers, "fraction", {0, 1},
+                     "Random-walk tracks as a fraction of the other points"),
+      member_setting("sliding", &FeatureOptions::sliding, "", {0, 1000},
+                     "Points fixed in the image near joints (the paper's chin case)"),
+  };
+  return table;
 }
+
+std::string FeatureOptions::validate() const { return validate_settings(feature_settings(), *this); }
 
 std::string to_string(PointKind kind) {
   switch (kind) {

@@ -9,15 +9,27 @@
 
 namespace armature::synth {
 
-std::string SynthOptions::validate() const {
-  if (frames < 2 || frames > 100000) {
-    return "synth.frames must be in [2, 100000], got " + std::to_string(frames);
-  }
-  if (simulation.substeps < 1 || simulation.substeps > 100) {
-    return "synth.simulation.substeps must be in [1, 100], got " + std::to_string(simulation.substeps);
-  }
-  return features.validate();
+const SettingsTable<SynthOptions>& synth_settings() {
+  static const SettingsTable<SynthOptions> table = [] {
+    SettingsTable<SynthOptions> t;
+    std::vector<std::string> scenes;
+    for (const SceneInfo& info : scene_catalogue()) scenes.push_back(info.name);
+    t.push_back(string_choice_setting("scene", &SynthOptions::scene, scenes, "Scene (--list shows them)"));
+    t.push_back(member_setting("frames", &SynthOptions::frames, "", {2, 100000},
+                               "Video frames (30 per simulated second)"));
+    t.push_back(member_setting("seed", &SynthOptions::seed, "", {0, 18446744073709551615.0},
+                               "Seed of every random draw"));
+    const SettingsTable<SimulationOptions> simulation = {member_setting(
+        "substeps", &SimulationOptions::substeps, "", {1, 100}, "Box2D steps per video frame")};
+    t.push_back(nested_settings(simulation, &SynthOptions::simulation).front());
+    const SettingsTable<SynthOptions> features = nested_settings(feature_settings(), &SynthOptions::features);
+    t.insert(t.end(), features.begin(), features.end());
+    return t;
+  }();
+  return table;
 }
+
+std::string SynthOptions::validate() const { return validate_settings(synth_settings(), *this); }
 
 SynthOutput generate(const SynthOptions& options) {
   if (const std::string error = options.validate(); !error.empty()) throw Error(error);

@@ -86,6 +86,20 @@ Setting<Options> choice_setting(std::string key, E Options::*member, std::vector
   return s;
 }
 
+// A setting of a string member that must be one of `names`.
+template <typename Options>
+Setting<Options> string_choice_setting(std::string key, std::string Options::*member,
+                                       std::vector<std::string> names, std::string help) {
+  Setting<Options> s;
+  s.key = std::move(key);
+  s.type = SettingType::kChoice;
+  s.help = std::move(help);
+  s.choices = std::move(names);
+  s.get = [member](const Options& o) { return Json(o.*member); };
+  s.set = [member](Options& o, const Json& v) { o.*member = v.get<std::string>(); };
+  return s;
+}
+
 // The settings of a nested struct `Inner Outer::*`, as settings of Outer.
 template <typename Outer, typename Inner>
 SettingsTable<Outer> nested_settings(const SettingsTable<Inner>& inner, Inner Outer::*member) {

@@ -21,6 +21,7 @@
 
 #include "armature/synth/scene.h"
 #include "armature/synth/simulate.h"
+#include "armature/settings.h"
 #include "armature/types.h"
 
 #include <cstdint>
@@ -41,6 +42,9 @@ struct FeatureOptions {
 
   std::string validate() const;
 };
+
+// density, spacing, clearance, elastic, sigma, outliers, sliding (the seed is SynthOptions').
+const SettingsTable<FeatureOptions>& feature_settings();
 
 enum class PointKind { kLink, kBackground, kSliding, kOutlier };
 std::string to_string(PointKind kind);

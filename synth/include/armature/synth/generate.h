@@ -21,10 +21,13 @@ struct SynthOptions {
   SimulationOptions simulation;          // its frames and seed are replaced by these
   uint64_t seed = 0;
 
-  // Empty when valid, else what is wrong, naming the field. Scene names and parameters are
-  // checked by make_scene().
+  // Empty when valid, else what is wrong, naming the setting. Scene parameters are checked by
+  // make_scene().
   std::string validate() const;
 };
+
+// scene, frames, seed, substeps, then feature_settings(): the flags of `armature synth`.
+const SettingsTable<SynthOptions>& synth_settings();
 
 struct SynthOutput {
   Trajectories tracks;
