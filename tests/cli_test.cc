@@ -6,6 +6,8 @@
 #include "cli_run.h"
 #include "armature/synth/analytic.h"
 
+#include "temp_dir.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -18,28 +20,10 @@ namespace fs = std::filesystem;
 using testing::CliRun;
 CliRun run(const std::string& args) { return testing::run_cli(args); }
 
-class Cli : public ::testing::Test {
+class Cli : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("armature_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string file(const std::string& name, const std::string& content) const {
-    const std::string path = (dir_ / name).string();
-    write_text_file_atomic(path, content);
-    return path;
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
   std::string chain_csv() const {
-    synth::ChainSceneOptions o;
-    o.links = 3;
-    o.sigma = 0.3;
-    return file("chain.csv", trajectories_to_csv(synth::make_chain(o).tracks));
+    return file("chain.csv", trajectories_to_csv(synth::make_chain(synth::chain_options(3, 100, 0.3)).tracks));
   }
 
   // Exits non-zero, says `needle`, and leaves no model behind.

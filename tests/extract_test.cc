@@ -46,9 +46,7 @@ INSTANTIATE_TEST_SUITE_P(Settings, ExtractBoth, ::testing::Values(true, false),
                          [](const auto& p) { return p.param ? "paper" : "defaults"; });
 
 TEST_P(ExtractBoth, TwoHingedRectanglesNoNoise) {
-  ChainSceneOptions o;
-  o.links = 2;
-  const Scene scene = synth::make_chain(o);
+  const Scene scene = synth::make_chain(synth::chain_options(2));
   const Model model = extract(scene.tracks, options());
   ASSERT_EQ(model.parts.size(), 2u);
   ASSERT_EQ(model.joints.size(), 1u);
@@ -61,16 +59,14 @@ TEST_P(ExtractBoth, TwoHingedRectanglesNoNoise) {
 
   const ModelJoint& joint = model.joints[0];
   EXPECT_LT(joint.inaccuracy, 1e-6);
-  ASSERT_EQ(joint.track.size(), static_cast<size_t>(o.frames));
+  ASSERT_EQ(joint.track.size(), static_cast<size_t>(scene.tracks.num_frames));
   EXPECT_LT(track_error(joint, scene.joint_tracks[0]), 1e-6);
   ASSERT_EQ(model.tree.size(), 1u);
   EXPECT_EQ(std::set<int>(model.tree[0].begin(), model.tree[0].end()), (std::set<int>{0, 1}));
 }
 
 TEST_P(ExtractBoth, ThreeLinkChainGivesTheChain) {
-  ChainSceneOptions o;
-  o.links = 3;
-  const Scene scene = synth::make_chain(o);
+  const Scene scene = synth::make_chain(synth::chain_options(3));
   const Model model = extract(scene.tracks, options());
   ASSERT_EQ(model.parts.size(), 3u);
   ASSERT_EQ(model.joints.size(), 2u);

@@ -38,9 +38,7 @@ TEST(Filter, LengthVariationIsMaxMinusMinLength) {
 }
 
 TEST(Filter, TrianglesWithinALinkAreRelevantAndAcrossAHingeSeparating) {
-  synth::ChainSceneOptions o;
-  o.links = 3;
-  const synth::Scene scene = synth::make_chain(o);
+  const synth::Scene scene = synth::make_chain(synth::chain_options(3));
   const Triangulation tri = triangulate(first_frame(scene.tracks));
   const FilterResult f = filter_triangles(scene.tracks, tri, {});
   int within = 0, across = 0;
@@ -82,11 +80,7 @@ TEST(Filter, ObjectsAreComponentsOfRelevantTriangles) {
 // keeps ε_r where the noise is small.
 TEST(Filter, AdaptiveThresholdFollowsTheTrackerNoise) {
   for (double sigma : {0.5, 2.0, 4.0}) {
-    synth::ChainSceneOptions o;
-    o.links = 3;
-    o.frames = 300;
-    o.sigma = sigma;
-    const synth::Scene scene = synth::make_chain(o);
+    const synth::Scene scene = synth::make_chain(synth::chain_options(3, 300, sigma));
     const Triangulation tri = triangulate(first_frame(scene.tracks));
     const FilterResult f = filter_triangles(scene.tracks, tri, {});
     EXPECT_NEAR(f.length_noise, sigma * std::sqrt(2.0), 0.1 * sigma) << sigma;
@@ -101,11 +95,7 @@ TEST(Filter, AdaptiveThresholdFollowsTheTrackerNoise) {
 // At σ = 2 px a fixed ε_r = 15 px makes every rigid triangle separating; the adaptive one keeps
 // them relevant.
 TEST(Filter, AdaptiveThresholdKeepsNoisyLinksRelevant) {
-  synth::ChainSceneOptions o;
-  o.links = 3;
-  o.frames = 300;
-  o.sigma = 2;
-  const synth::Scene scene = synth::make_chain(o);
+  const synth::Scene scene = synth::make_chain(synth::chain_options(3, 300, 2));
   const Triangulation tri = triangulate(first_frame(scene.tracks));
   FilterOptions fixed;
   fixed.adaptive = false;

@@ -4,6 +4,8 @@
 #include "armature/json.h"
 #include "cli_run.h"
 
+#include "temp_dir.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -23,17 +25,12 @@ const char* kBaseline = R"({
              "methods": {"paper": {"paper": true}, "default": {}}},
   "tolerances": {"grouping.misclassification": 0.02, "joints.recall": 0.05, "joints.error_mean": 0.25}})";
 
-class Gate : public ::testing::Test {
+class Gate : public armature::testing::TempDirTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("armature_gate_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    baseline_ = (dir_ / "baseline.json").string();
-    write_text_file_atomic(baseline_, kBaseline);
+    TempDirTest::SetUp();
+    baseline_ = file("baseline.json", kBaseline);
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
   std::string baseline_;
 };
 

@@ -110,9 +110,7 @@ TEST(Parts, FrameHasCentroidOriginAndSignalAngle) {
 }
 
 TEST(Parts, ChainPartsHoldOneLinkEach) {
-  synth::ChainSceneOptions o;
-  o.links = 3;
-  const synth::Scene scene = synth::make_chain(o);
+  const synth::Scene scene = synth::make_chain(synth::chain_options(3));
   const Triangulation tri = triangulate(first_frame(scene.tracks));
   const FilterResult filter = filter_triangles(scene.tracks, tri, {});
   const Pyramid pyramid = build_pyramid(reference::base_of(scene.tracks, tri, filter), PyramidOptions{});

@@ -148,9 +148,7 @@ TEST(Pyramid, ContrastTestUsesIntAndAlphaOverSize) {
 }
 
 TEST(Pyramid, BaseLevelIsTheDualGraphOfRelevantTriangles) {
-  synth::ChainSceneOptions o;
-  o.links = 2;
-  const synth::Scene scene = synth::make_chain(o);
+  const synth::Scene scene = synth::make_chain(synth::chain_options(2));
   const Triangulation tri = triangulate(first_frame(scene.tracks));
   const FilterResult filter = filter_triangles(scene.tracks, tri, {});
   const PyramidInput in = reference::base_of(scene.tracks, tri, filter);
@@ -171,11 +169,7 @@ TEST(Pyramid, BaseLevelIsTheDualGraphOfRelevantTriangles) {
 // G_0's Δ as stage 3 hands it over (computed with the signals) builds the same pyramid as Δ
 // taken from the finished signals, with either criterion.
 TEST(Pyramid, GivenBaseDissimilaritiesBuildTheSamePyramid) {
-  synth::ChainSceneOptions o;
-  o.links = 3;
-  o.sigma = 0.7;
-  o.frames = 301;
-  const synth::Scene scene = synth::make_chain(o);
+  const synth::Scene scene = synth::make_chain(synth::chain_options(3, 301, 0.7));
   const Triangulation tri = triangulate(first_frame(scene.tracks));
   const FilterResult filter = filter_triangles(scene.tracks, tri, {});
   const PyramidInput given = reference::base_of(scene.tracks, tri, filter, 2);

@@ -4,6 +4,8 @@
 #include "armature/json.h"
 #include "cli_run.h"
 
+#include "temp_dir.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -116,17 +118,12 @@ TEST(Sweep, ResultsDoNotDependOnTheNumberOfThreads) {
 using armature::testing::CliRun;
 CliRun run(const std::string& args) { return armature::testing::run_cli(args); }
 
-class SweepCli : public ::testing::Test {
+class SweepCli : public armature::testing::TempDirTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("armature_sweep_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    write_text_file_atomic(path("c.json"), small_config().dump());
+    TempDirTest::SetUp();
+    file("c.json", small_config().dump());
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
 };
 
 TEST_F(SweepCli, WritesCsvSummaryAndPlotsAndResumes) {

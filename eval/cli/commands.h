@@ -4,7 +4,21 @@
 
 #include <CLI/CLI.hpp>
 
+#include <memory>
+#include <string>
+#include <utility>
+
 namespace armature::cli {
+
+// A subcommand of `app` whose arguments are parsed into an Args that `run` then takes.
+template <typename Args>
+std::pair<CLI::App*, std::shared_ptr<Args>> add_command(CLI::App& app, const std::string& name,
+                                                        const std::string& help, void (*run)(const Args&)) {
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(name, help);
+  cmd->callback([args, run] { run(*args); });
+  return {cmd, args};
+}
 
 void add_extract_command(CLI::App& app);
 void add_synth_command(CLI::App& app);

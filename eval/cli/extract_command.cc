@@ -53,12 +53,10 @@ void run_extract(const ExtractArgs& args) {
 }  // namespace
 
 void add_extract_command(CLI::App& app) {
-  auto args = std::make_shared<ExtractArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "extract",
-      "Find rigid parts, joints and the kinematic tree in a trajectories CSV and write the model "
-      "JSON. Thresholds default to the paper's (Table 1, synthetic sequence); grouping defaults "
-      "to the part-signal criterion, which measured better (--paper for the paper's).");
+  const auto [cmd, args] = add_command<ExtractArgs>(
+      app, "extract", "Find rigid parts, joints and the kinematic tree in a trajectories CSV and write the model "
+                     "JSON. Thresholds default to the paper's (Table 1, synthetic sequence); grouping defaults "
+                     "to the part-signal criterion, which measured better (--paper for the paper's).", run_extract);
   cmd->add_option("tracks", args->tracks, "Trajectories: a CSV (header frame,point,x,y; pixels) or a Hopkins 155 .mat")
       ->required();
   cmd->add_option("-o,--output", args->model, "Model JSON to write (nothing is written on error)")
@@ -75,7 +73,6 @@ void add_extract_command(CLI::App& app) {
   add_setting_flags(cmd, extract_settings(), &args->options);
   cmd->add_flag("--no-timings", args->no_timings,
                 "Leave the per-stage timings out of the model, so reruns are byte-identical");
-  cmd->callback([args] { run_extract(*args); });
 }
 
 }  // namespace armature::cli

@@ -82,17 +82,15 @@ void run_gate(const GateArgs& args) {
 }  // namespace
 
 void add_gate_command(CLI::App& app) {
-  auto args = std::make_shared<GateArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "gate", "Run the baseline's fixed quick sweep and compare each aggregated metric with the "
-              "baseline within its tolerance; exit 1 on a regression");
+  const auto [cmd, args] = add_command<GateArgs>(
+      app, "gate", "Run the baseline's fixed quick sweep and compare each aggregated metric with the "
+                  "baseline within its tolerance; exit 1 on a regression", run_gate);
   cmd->add_option("baseline", args->baseline, "Baseline JSON (config, tolerances, metrics)")->required();
   cmd->add_option("--set", args->settings,
                   "KEY=VALUE: a setting of `armature extract` (its flag without dashes, e.g. eps_r=10) "
                   "applied to every method (repeatable)");
   cmd->add_flag("--update", args->update, "Write the measured metrics as the new baseline");
   add_threads_flag(cmd, &args->threads, "the runs");
-  cmd->callback([args] { run_gate(*args); });
 }
 
 }  // namespace armature::cli

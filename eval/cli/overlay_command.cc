@@ -48,10 +48,9 @@ void run_overlay(const OverlayArgs& args) {
 }  // namespace
 
 void add_overlay_command(CLI::App& app) {
-  auto args = std::make_shared<OverlayArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "overlay", "Draw frames of a trajectories CSV with a model (parts, triangles, joints) and "
-                 "the true joints (green rings) into a PNG, frames side by side");
+  const auto [cmd, args] = add_command<OverlayArgs>(
+      app, "overlay", "Draw frames of a trajectories CSV with a model (parts, triangles, joints) and "
+                     "the true joints (green rings) into a PNG, frames side by side", run_overlay);
   cmd->add_option("tracks", args->tracks, "Trajectories CSV")->required();
   cmd->add_option("--model", args->model, "Model JSON from armature extract");
   cmd->add_option("--truth", args->truth, "Truth JSON from armature synth");
@@ -59,7 +58,6 @@ void add_overlay_command(CLI::App& app) {
   cmd->add_option("--width", args->width, "Width of each frame's picture, px")->check(CLI::Range(16, 8192))->capture_default_str();
   cmd->add_option("--height", args->height, "Height of each frame's picture, px")->check(CLI::Range(16, 8192))->capture_default_str();
   cmd->add_option("-o,--output", args->output, "PNG to write")->required();
-  cmd->callback([args] { run_overlay(*args); });
 }
 
 }  // namespace armature::cli

@@ -39,11 +39,10 @@ void run_score(const ScoreArgs& args) {
 }  // namespace
 
 void add_score_command(CLI::App& app) {
-  auto args = std::make_shared<ScoreArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "score", "Score a model against the truth of a synthesised sequence: grouping "
-               "(misclassification after the best one-to-one matching, unassigned, ARI), joints "
-               "(recall, precision, localisation error in px and in link lengths), tree edges");
+  const auto [cmd, args] = add_command<ScoreArgs>(
+      app, "score", "Score a model against the truth of a synthesised sequence: grouping "
+                   "(misclassification after the best one-to-one matching, unassigned, ARI), joints "
+                   "(recall, precision, localisation error in px and in link lengths), tree edges", run_score);
   cmd->add_option("truth", args->truth, "Truth JSON from armature synth, or a Hopkins 155 .mat (its motion groups)")
       ->required();
   cmd->add_option("model", args->model, "Model JSON from armature extract")->required();
@@ -51,7 +50,6 @@ void add_score_command(CLI::App& app) {
   cmd->add_flag("--no-background", args->no_background, "Leave the background's points out of grouping scores");
   cmd->add_flag("--no-unlabelled", args->no_unlabelled,
                 "Leave outliers and sliding points out of grouping scores");
-  cmd->callback([args] { run_score(*args); });
 }
 
 }  // namespace armature::cli

@@ -101,17 +101,15 @@ void run_sweep(const SweepArgs& args) {
 }  // namespace
 
 void add_sweep_command(CLI::App& app) {
-  auto args = std::make_shared<SweepArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "sweep", "Run an accuracy sweep (scenes x noise grid x seeds x methods) on all cores, "
-               "resuming an interrupted one; writes DIR/NAME.csv, DIR/NAME.md and DIR/NAME-*.png");
+  const auto [cmd, args] = add_command<SweepArgs>(
+      app, "sweep", "Run an accuracy sweep (scenes x noise grid x seeds x methods) on all cores, "
+                   "resuming an interrupted one; writes DIR/NAME.csv, DIR/NAME.md and DIR/NAME-*.png", run_sweep);
   cmd->add_option("config", args->config, "Sweep config JSON (see eval/include/armature/eval/sweep.h)")->required();
   cmd->add_option("-o,--output", args->dir, "Directory for the CSV, summary and plots")->capture_default_str();
   add_threads_flag(cmd, &args->threads, "the runs (each extraction runs on one)");
   cmd->add_option("--shard", args->shard, "K/N: run only every N-th run, starting with the K-th (1-based)");
   cmd->add_option("--merge", args->merge, "Join these shard CSVs into DIR/NAME.csv and report");
   cmd->add_flag("--no-report", args->no_report, "Write only the CSV");
-  cmd->callback([args] { run_sweep(*args); });
 }
 
 }  // namespace armature::cli

@@ -52,7 +52,8 @@ std::map<std::string, double> parse_params(const std::vector<std::string>& items
   return out;
 }
 
-void run_synth(SynthArgs& args) {
+void run_synth(const SynthArgs& given) {
+  SynthArgs args = given;
   if (args.list) {
     print_catalogue();
     return;
@@ -71,15 +72,13 @@ void run_synth(SynthArgs& args) {
 }  // namespace
 
 void add_synth_command(CLI::App& app) {
-  auto args = std::make_shared<SynthArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "synth", "Simulate a planar articulated scene with Box2D and write DIR/tracks.csv and "
-               "DIR/truth.json (nothing is written on error). --list shows the scenes.");
+  const auto [cmd, args] = add_command<SynthArgs>(
+      app, "synth", "Simulate a planar articulated scene with Box2D and write DIR/tracks.csv and "
+                   "DIR/truth.json (nothing is written on error). --list shows the scenes.", run_synth);
   cmd->add_flag("--list", args->list, "List the scenes and their parameters");
   cmd->add_option("-p,--param", args->params, "Scene parameter NAME=VALUE (repeatable; see --list)");
   add_setting_flags(cmd, synth::synth_settings(), &args->options);
   cmd->add_option("-o,--output", args->dir, "Directory to write");
-  cmd->callback([args] { run_synth(*args); });
 }
 
 }  // namespace armature::cli

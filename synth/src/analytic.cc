@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <tuple>
 
 namespace armature::synth {
 
@@ -75,6 +76,12 @@ Scene make_chain(const ChainSceneOptions& o) {
   }
   scene.tracks = Trajectories::from_frames(frames);
   return scene;
+}
+
+ChainSceneOptions chain_options(int links, int frames, double sigma) {
+  ChainSceneOptions o;
+  std::tie(o.links, o.frames, o.sigma) = std::tie(links, frames, sigma);
+  return o;
 }
 
 Scene make_spinner_and_slider(int frames) {

@@ -49,6 +49,8 @@ struct Scene {
 };
 
 Scene make_chain(const ChainSceneOptions& options);
+// The default options but for these.
+ChainSceneOptions chain_options(int links, int frames = 100, double sigma = 0);
 
 // Two unrelated rigid rectangles: one spinning about its centre, one translating.
 Scene make_spinner_and_slider(int frames);
