@@ -82,7 +82,15 @@ LabelAgreement compare_labels(const std::vector<int>& truth, const std::vector<i
   return out;
 }
 
-Metrics score(const synth::Truth& truth, const Model& model, const ScoreOptions& options) {
+namespace {
+
+// Point id → label maps of the found parts and the true parts (−1 for outliers and sliding
+// points), after checking that model and truth are of the same sequence.
+struct PointLabels {
+  std::map<int, int> found, truth;
+};
+
+PointLabels point_labels(const synth::Truth& truth, const Model& model) {
   if (model.frames != truth.frames) {
     throw Error("score: the model has " + std::to_string(model.frames) + " frames, the truth " +
                 std::to_string(truth.frames));
@@ -91,27 +99,30 @@ Metrics score(const synth::Truth& truth, const Model& model, const ScoreOptions&
     throw Error("score: the model has " + std::to_string(model.num_points) + " points, the truth " +
                 std::to_string(truth.points.size()));
   }
-  std::map<int, int> found_part;  // point id -> model part
+  PointLabels l;
   for (const ModelPart& p : model.parts) {
-    for (int id : p.points) found_part[id] = p.id;
+    for (int id : p.points) l.found[id] = p.id;
   }
-  std::map<int, int> true_part;  // point id -> true part, −1 for outliers and sliding points
-  for (const synth::TruthPoint& p : truth.points) true_part[p.id] = p.part;
-  for (const auto& [id, part] : found_part) {
-    if (!true_part.count(id)) throw Error("score: model point " + std::to_string(id) + " is not in the truth");
+  for (const synth::TruthPoint& p : truth.points) l.truth[p.id] = p.part;
+  for (const auto& [id, part] : l.found) {
+    if (!l.truth.count(id)) throw Error("score: model point " + std::to_string(id) + " is not in the truth");
   }
+  return l;
+}
 
-  Metrics m;
-  // Grouping, over the points scored.
+// The grouping metrics over the points scored, and the true part each found part stands for
+// (the one most of its points belong to; −1 for a part with none).
+GroupingMetrics grouping_metrics(const synth::Truth& truth, const Model& model, const PointLabels& labels,
+                                 const ScoreOptions& options, std::vector<int>* stands_for) {
   std::vector<int> t_labels, f_labels;
   for (const synth::TruthPoint& p : truth.points) {
     const bool background = p.part >= 0 && truth.parts[p.part].background;
     if ((background && !options.background) || (p.part < 0 && !options.unlabelled)) continue;
     t_labels.push_back(p.part);
-    const auto it = found_part.find(p.id);
-    f_labels.push_back(it == found_part.end() ? -1 : it->second);
+    const auto it = labels.found.find(p.id);
+    f_labels.push_back(it == labels.found.end() ? -1 : it->second);
   }
-  GroupingMetrics& g = m.grouping;
+  GroupingMetrics g;
   g.points = static_cast<int>(t_labels.size());
   const LabelAgreement agreement = compare_labels(t_labels, f_labels);
   g.misclassification = agreement.misclassification;
@@ -134,18 +145,20 @@ Metrics score(const synth::Truth& truth, const Model& model, const ScoreOptions&
   };
   for (const auto& [t, shares] : by_true) g.over_segmented += split(shares);
   for (const auto& [f, shares] : by_found) g.under_segmented += split(shares);
-
-  // Each found part stands for the true part most of its points belong to.
-  std::vector<int> stands_for(model.parts.size(), -1);
+  stands_for->assign(model.parts.size(), -1);
   for (const auto& [f, shares] : by_found) {
-    stands_for[f] = std::max_element(shares.begin(), shares.end(), [](const auto& a, const auto& b) {
-                      return a.second < b.second;
-                    })->first;
+    (*stands_for)[f] = std::max_element(shares.begin(), shares.end(), [](const auto& a, const auto& b) {
+                         return a.second < b.second;
+                       })->first;
   }
-  auto mapped = [&](int a, int b) { return std::set<int>{stands_for[a], stands_for[b]}; };
+  return g;
+}
 
-  // Joints.
-  JointMetrics& jm = m.joints;
+// The true parts two found parts stand for, as an unordered pair.
+std::set<int> mapped(const std::vector<int>& stands_for, int a, int b) { return {stands_for[a], stands_for[b]}; }
+
+JointMetrics joint_metrics(const synth::Truth& truth, const Model& model, const std::vector<int>& stands_for) {
+  JointMetrics jm;
   jm.true_joints = static_cast<int>(truth.joints.size());
   jm.found_joints = static_cast<int>(model.joints.size());
   std::vector<double> errors, relative;
@@ -153,7 +166,7 @@ Metrics score(const synth::Truth& truth, const Model& model, const ScoreOptions&
     const std::set<int> want(tj.parts.begin(), tj.parts.end());
     double best = std::numeric_limits<double>::infinity();
     for (const ModelJoint& fj : model.joints) {
-      if (mapped(fj.parts[0], fj.parts[1]) != want) continue;
+      if (mapped(stands_for, fj.parts[0], fj.parts[1]) != want) continue;
       double e = 0;
       for (int t = 0; t < truth.frames; ++t) e += (fj.track[t] - tj.track[t]).norm();
       best = std::min(best, e / truth.frames);
@@ -168,32 +181,45 @@ Metrics score(const synth::Truth& truth, const Model& model, const ScoreOptions&
   jm.precision = jm.found_joints ? static_cast<double>(jm.matched) / jm.found_joints : kNaN;
   if (errors.empty()) {
     jm.error_mean = jm.error_median = jm.error_max = jm.relative_error_mean = kNaN;
-  } else {
-    std::vector<double> sorted = errors;
-    std::sort(sorted.begin(), sorted.end());
-    const size_t k = sorted.size();
-    jm.error_median = k % 2 ? sorted[k / 2] : 0.5 * (sorted[k / 2 - 1] + sorted[k / 2]);
-    jm.error_max = sorted.back();
-    jm.error_mean = 0;
-    for (double e : errors) jm.error_mean += e / k;
-    jm.relative_error_mean = 0;
-    for (double r : relative) jm.relative_error_mean += r / k;
+    return jm;
   }
+  std::vector<double> sorted = errors;
+  std::sort(sorted.begin(), sorted.end());
+  const size_t k = sorted.size();
+  jm.error_median = k % 2 ? sorted[k / 2] : 0.5 * (sorted[k / 2 - 1] + sorted[k / 2]);
+  jm.error_max = sorted.back();
+  jm.error_mean = 0;
+  for (double e : errors) jm.error_mean += e / k;
+  jm.relative_error_mean = 0;
+  for (double r : relative) jm.relative_error_mean += r / k;
+  return jm;
+}
 
-  // Tree edges, undirected.
-  TreeMetrics& tm = m.tree;
+// Tree edges, undirected.
+TreeMetrics tree_metrics(const synth::Truth& truth, const Model& model, const std::vector<int>& stands_for) {
+  TreeMetrics tm;
   std::set<std::set<int>> true_edges, hit;
   for (const synth::TruthJoint& tj : truth.joints) true_edges.insert({tj.parts[0], tj.parts[1]});
   tm.true_edges = static_cast<int>(true_edges.size());
   tm.found_edges = static_cast<int>(model.tree.size());
-  int correct = 0;
   for (const auto& [a, b] : model.tree) {
-    const std::set<int> e = mapped(a, b);
-    if (true_edges.count(e) && hit.insert(e).second) ++correct;
+    const std::set<int> e = mapped(stands_for, a, b);
+    if (true_edges.count(e) && hit.insert(e).second) ++tm.matched;
   }
-  tm.matched = correct;
-  tm.precision = tm.found_edges ? static_cast<double>(correct) / tm.found_edges : kNaN;
-  tm.recall = tm.true_edges ? static_cast<double>(correct) / tm.true_edges : kNaN;
+  tm.precision = tm.found_edges ? static_cast<double>(tm.matched) / tm.found_edges : kNaN;
+  tm.recall = tm.true_edges ? static_cast<double>(tm.matched) / tm.true_edges : kNaN;
+  return tm;
+}
+
+}  // namespace
+
+Metrics score(const synth::Truth& truth, const Model& model, const ScoreOptions& options) {
+  const PointLabels labels = point_labels(truth, model);
+  Metrics m;
+  std::vector<int> stands_for;
+  m.grouping = grouping_metrics(truth, model, labels, options, &stands_for);
+  m.joints = joint_metrics(truth, model, stands_for);
+  m.tree = tree_metrics(truth, model, stands_for);
   return m;
 }
 

@@ -1,6 +1,7 @@
 // Stage 4 — Borůvka contraction of the dual graph into an irregular graph pyramid.
 #include "armature/pyramid.h"
 
+#include "buckets.h"
 #include "disjoint_sets.h"
 #include "parallel.h"
 #include "kernels/simd.h"
@@ -67,17 +68,14 @@ PyramidEdge edge_of(uint64_t key, double weight) {
 // edges then read the signals of nearby vertices, which are still in cache, and each thread's
 // share of the order is a compact region. Only the order of work, never a result, follows it.
 std::vector<int> breadth_first_order(int num_vertices, const std::vector<PyramidEdge>& edges) {
-  std::vector<int> start(num_vertices + 1, 0), incident(2 * edges.size());
-  for (const PyramidEdge& e : edges) {
-    ++start[e.u + 1];
-    ++start[e.v + 1];
-  }
-  for (int v = 0; v < num_vertices; ++v) start[v + 1] += start[v];
-  std::vector<int> fill(start.begin(), start.end() - 1);
-  for (int k = 0; k < static_cast<int>(edges.size()); ++k) {
-    incident[fill[edges[k].u]++] = k;
-    incident[fill[edges[k].v]++] = k;
-  }
+  const Buckets incidence = counting_sort(num_vertices, [&edges](auto put) {
+    for (int k = 0; k < static_cast<int>(edges.size()); ++k) {
+      put(edges[k].u, k);
+      put(edges[k].v, k);
+    }
+  });
+  const std::vector<int>& start = incidence.first;
+  const std::vector<int>& incident = incidence.items;
   std::vector<int> order, queue;
   order.reserve(edges.size());
   queue.reserve(num_vertices);
@@ -261,24 +259,6 @@ void select_kernel_edges(PyramidLevel& level, const MergeRule& rule) {
   }
 }
 
-// The members of each kernel, in vertex order, so that every new vertex is summed the same way
-// whatever the number of threads: members[first[k] .. first[k + 1]) are k's children.
-struct Kernels {
-  std::vector<int> first, members, field_size;
-};
-
-Kernels group_by_parent(const PyramidLevel& level, int num_next) {
-  const int num_vertices = static_cast<int>(level.vertices.size());
-  Kernels k{std::vector<int>(num_next + 1, 0), std::vector<int>(num_vertices), std::vector<int>(num_next, 0)};
-  for (int v = 0; v < num_vertices; ++v) {
-    ++k.first[level.parent[v] + 1];
-    k.field_size[level.parent[v]] += level.vertices[v].size();
-  }
-  for (int p = 0; p < num_next; ++p) k.first[p + 1] += k.first[p];
-  std::vector<int> fill(k.first.begin(), k.first.end() - 1);
-  for (int v = 0; v < num_vertices; ++v) k.members[fill[level.parent[v]]++] = v;
-  return k;
-}
 
 // Step 3: the contraction kernels of level's kernel edges, their survivors (the lowest vertex of
 // each), and the next level's vertices with their receptive fields, Int and carried signals.
@@ -298,21 +278,29 @@ PyramidLevel contract_level(PyramidLevel& level, int num_triangles, int threads)
   }
   for (int v = 0; v < num_vertices; ++v) level.parent[v] = level.parent[kernels.find(v)];
 
+  // The members of each kernel, in vertex order, so that every new vertex is summed the same way
+  // whatever the number of threads: members[first[p] .. first[p + 1]) are p's children.
   const int num_next = static_cast<int>(next.size());
-  const Kernels k = group_by_parent(level, num_next);
+  const Buckets kernel = counting_sort(num_next, [&level, num_vertices](auto put) {
+    for (int v = 0; v < num_vertices; ++v) put(level.parent[v], v);
+  });
+  const std::vector<int>& first = kernel.first;
+  const std::vector<int>& members = kernel.items;
+  std::vector<int> field_size(num_next, 0);
+  for (int v = 0; v < num_vertices; ++v) field_size[level.parent[v]] += level.vertices[v].size();
   // Each triangle is copied into its vertex's field once per level.
 #pragma omp parallel for num_threads(threads_for(num_triangles, threads)) schedule(dynamic, 16)
   for (int p = 0; p < num_next; ++p) {
     PyramidVertex& vertex = next[p];
-    vertex.receptive_field.reserve(k.field_size[p]);
-    for (int i = k.first[p]; i < k.first[p + 1]; ++i) {
-      const PyramidVertex& child = level.vertices[k.members[i]];
+    vertex.receptive_field.reserve(field_size[p]);
+    for (int i = first[p]; i < first[p + 1]; ++i) {
+      const PyramidVertex& child = level.vertices[members[i]];
       vertex.receptive_field.insert(vertex.receptive_field.end(), child.receptive_field.begin(),
                                     child.receptive_field.end());
       vertex.internal = std::max(vertex.internal, child.internal);
     }
     // A vertex that did not merge keeps its field, which is sorted already.
-    if (k.first[p + 1] - k.first[p] > 1) std::sort(vertex.receptive_field.begin(), vertex.receptive_field.end());
+    if (first[p + 1] - first[p] > 1) std::sort(vertex.receptive_field.begin(), vertex.receptive_field.end());
   }
   // The carried signals: each child's signal weighted into its parent's column (the last child
   // divides it by the parent's size), the children taken in vertex order — the order of
@@ -326,11 +314,11 @@ PyramidLevel contract_level(PyramidLevel& level, int num_triangles, int threads)
     const int share = omp_get_thread_num(), shares = omp_get_num_threads();
     const int begin = static_cast<int>(static_cast<int64_t>(num_next) * share / shares);
     const int end = static_cast<int>(static_cast<int64_t>(num_next) * (share + 1) / shares);
-    const int lowest = begin < end ? k.members[k.first[begin]] : num_vertices;
+    const int lowest = begin < end ? members[first[begin]] : num_vertices;
     for (int v = lowest; v < num_vertices; ++v) {
       const int p = level.parent[v];
       if (p < begin || p >= end) continue;
-      simd::mean_term(v == k.members[k.first[p]], v == k.members[k.first[p + 1] - 1],
+      simd::mean_term(v == members[first[p]], v == members[first[p + 1] - 1],
                       level.vertices[v].size(), level.signals.col(v).data(),
                       static_cast<double>(next[p].size()), frames, up.signals.col(p).data());
     }

@@ -1,6 +1,7 @@
 // Stage 1 — Delaunay triangulation of frame 0 with cv::Subdiv2D.
 #include "armature/triangulate.h"
 
+#include "buckets.h"
 #include "kernels/spatial_order.h"
 
 #include <opencv2/imgproc.hpp>
@@ -109,23 +110,23 @@ Triangulation triangulate(const std::vector<Eigen::Vector2d>& p_frame0) {
   struct Side {
     int high, triangle, k;
   };
-  std::vector<int> start(n + 1, 0);
-  for (const auto& t : tri.triangles) {
-    for (int k = 0; k < 3; ++k) ++start[std::min(t[k], t[(k + 1) % 3]) + 1];
-  }
-  for (int i = 0; i < n; ++i) start[i + 1] += start[i];
-  std::vector<Side> sides(start[n]);
-  std::vector<int> fill(start.begin(), start.end() - 1);
-  for (int r = 0; r < tri.num_triangles(); ++r) {
-    const auto& t = tri.triangles[r];
-    for (int k = 0; k < 3; ++k) {
-      const int a = t[k], b = t[(k + 1) % 3];
-      sides[fill[std::min(a, b)]++] = {std::max(a, b), r, k};
+  // Side k of triangle r is item 3r + k, from corner k to corner k + 1.
+  const Buckets by_low = counting_sort(n, [&tri](auto put) {
+    for (int r = 0; r < tri.num_triangles(); ++r) {
+      const auto& t = tri.triangles[r];
+      for (int k = 0; k < 3; ++k) put(std::min(t[k], t[(k + 1) % 3]), 3 * r + k);
     }
+  });
+  std::vector<Side> sides;
+  sides.reserve(by_low.items.size());
+  for (int item : by_low.items) {
+    const auto& t = tri.triangles[item / 3];
+    const int k = item % 3;
+    sides.push_back({std::max(t[k], t[(k + 1) % 3]), item / 3, k});
   }
   tri.triangle_edges.resize(tri.triangles.size());
   for (int low = 0; low < n; ++low) {
-    const auto first = sides.begin() + start[low], last = sides.begin() + start[low + 1];
+    const auto first = sides.begin() + by_low.first[low], last = sides.begin() + by_low.first[low + 1];
     // By the higher point, then by triangle and side.
     std::sort(first, last, [](const Side& x, const Side& y) {
       return std::tie(x.high, x.triangle, x.k) < std::tie(y.high, y.triangle, y.k);
