@@ -161,7 +161,7 @@ TEST_F(Cli, ScoreReadsTruthAndModelAndRefusesMismatchedOnes) {
   const auto metrics = nlohmann::json::parse(ok.output);
   EXPECT_EQ(metrics["joints"]["true"], 2);
   EXPECT_EQ(metrics["grouping"]["parts_true"], 3);
-  EXPECT_NE(run("score " + path("a/truth.json") + " " + path("a/model.json") + " --text").output.find("misclassified"),
+  EXPECT_NE(run("score " + path("a/truth.json") + " " + path("a/model.json") + " --text").output.find("\njoints: true joints 2, "),
             std::string::npos);
   const CliRun bad = run("score " + path("b/truth.json") + " " + path("a/model.json"));
   EXPECT_NE(bad.status, 0);

@@ -1,9 +1,12 @@
 // Scoring on hand-made cases with known answers.
+#include "armature/eval/gate.h"
 #include "armature/eval/score.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace armature::eval {
 namespace {
@@ -135,6 +138,40 @@ TEST(Score, JsonHasEveryMetric) {
   for (const char* g : {"grouping", "joints", "tree"}) EXPECT_TRUE(j.contains(g)) << g;
   EXPECT_TRUE(j["joints"]["error_mean"].is_null());
   EXPECT_EQ(j["grouping"]["parts_true"], 3);
+}
+
+}  // namespace
+}  // namespace armature::eval
+
+namespace armature::eval {
+namespace {
+
+// Every metric of the table is in the text report, with its label, in its unit.
+TEST(Score, TextReportShowsEveryMetricInItsUnit) {
+  Metrics m;
+  m.grouping.misclassification = 0.25;
+  m.joints.error_mean = 1.5;
+  m.joints.error_median = std::numeric_limits<double>::quiet_NaN();
+  m.joints.true_joints = 3;
+  const std::string text = brief_report(m);
+  for (const MetricSpec& s : metric_table()) EXPECT_NE(text.find(s.label + " "), std::string::npos) << s.name;
+  EXPECT_NE(text.find("misclassification 25.0 %"), std::string::npos) << text;
+  EXPECT_NE(text.find("joint error 1.5 px"), std::string::npos) << text;
+  EXPECT_NE(text.find("joint error (median) none"), std::string::npos) << text;
+  EXPECT_NE(text.find("true joints 3,"), std::string::npos) << text;
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 3);
+}
+
+// Each metric has one direction; the gate reads it from the table.
+TEST(Score, MetricDirectionsComeFromTheTable) {
+  EXPECT_TRUE(lower_is_better("joints.error_mean"));
+  EXPECT_FALSE(lower_is_better("joints.recall"));
+  EXPECT_FALSE(lower_is_better("joints.found"));  // a count: neither
+  for (const MetricSpec& s : metric_table()) {
+    EXPECT_EQ(lower_is_better(s.name), s.better == Better::kLower) << s.name;
+    EXPECT_EQ(find_metric(s.name), &s);
+  }
+  EXPECT_EQ(find_metric("joints.colour"), nullptr);
 }
 
 }  // namespace

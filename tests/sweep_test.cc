@@ -1,5 +1,6 @@
 // Sweep configs, plans, thread-independence, resume, shards and merge.
 #include "armature/eval/sweep.h"
+#include "armature/eval/sweep_files.h"
 
 #include "armature/json.h"
 #include "cli_run.h"
@@ -184,6 +185,72 @@ TEST_F(SweepCli, BadConfigsAndShardsAreRefused) {
   r = run("sweep " + path("c.json") + " -o " + path("out") + " --shard 4/3");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("--shard expects K/N"), std::string::npos) << r.output;
+}
+
+TEST(SweepFiles, ShardsPartitionThePlan) {
+  const SweepConfig c = parse_sweep_config(small_config(), "c.json");
+  const std::vector<eval::Run> plan = plan_runs(c);
+  std::vector<int> seen(plan.size(), 0);
+  for (int k = 1; k <= 5; ++k) {
+    for (const eval::Run& r : shard_runs(plan, parse_shard(std::to_string(k) + "/5"))) {
+      EXPECT_EQ(r.index % 5, k - 1);
+      ++seen[r.index];
+    }
+  }
+  EXPECT_EQ(seen, std::vector<int>(plan.size(), 1));
+  for (const char* bad : {"0/3", "4/3", "1/0", "1-3", "1/3x", ""}) EXPECT_THROW(parse_shard(bad), Error) << bad;
+  EXPECT_EQ(sweep_csv_path("d", c, {}), "d/t.csv");
+  EXPECT_EQ(sweep_csv_path("d", c, {2, 3}), "d/t.shard-2-of-3.csv");
+  EXPECT_EQ(columns_path("d/t.csv"), "d/t.columns.json");
+}
+
+class SweepFilesRun : public armature::testing::TempDirTest {};
+
+// A shard resumed from its CSV runs only what the CSV lacks, and ends as the CSV of a run that
+// was never interrupted; the merge of every shard is the whole sweep.
+TEST_F(SweepFilesRun, ResumesWhereItStoppedAndMergesShards) {
+  auto j = small_config();
+  j["seeds"] = {1};
+  const SweepConfig c = parse_sweep_config(j, "c.json");
+  const std::vector<eval::Run> plan = plan_runs(c);
+  const auto quiet = [](const ShardOutcome&) {};
+  size_t ran = 0;
+  const auto count = [&ran](size_t, size_t) { ++ran; };
+  const ShardOutcome whole = run_sweep_shard(c, path("whole"), {}, 2, quiet, count);
+  EXPECT_EQ(ran, plan.size());
+  const std::string full = read_text_file(whole.csv);
+  // Cut the CSV after its first three rows, as an interrupted sweep leaves it.
+  std::string cut = full.substr(0, full.find('\n') + 1);
+  size_t at = cut.size();
+  for (int row = 0; row < 3; ++row) at = full.find('\n', at) + 1;
+  cut = full.substr(0, at);
+  std::filesystem::create_directories(path("resumed"));
+  file("resumed/t.csv", cut);
+  ran = 0;
+  const ShardOutcome resumed = run_sweep_shard(c, path("resumed"), {}, 1, quiet, count);
+  EXPECT_EQ(resumed.resumed, 1u);  // run 0 had both methods' rows; run 1 only one
+  EXPECT_EQ(ran, plan.size() - 1);
+  EXPECT_EQ(without_timings(read_text_file(resumed.csv)), without_timings(full));
+  EXPECT_TRUE(std::filesystem::exists(columns_path(resumed.csv)));
+  std::vector<std::string> parts;
+  for (int k = 1; k <= 2; ++k) parts.push_back(run_sweep_shard(c, path("shards"), {k, 2}, 1, quiet, count).csv);
+  EXPECT_EQ(without_timings(read_text_file(merge_sweep_csvs(c, path("merged"), parts))), without_timings(full));
+  try {
+    merge_sweep_csvs(c, path("partial"), {parts[0]});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("rows are missing"), std::string::npos) << e.what();
+  }
+  // A row of another config is refused, naming the file and line.
+  auto other = j;
+  other["frames"] = 61;
+  try {
+    read_csv_rows(whole.csv, parse_sweep_config(other, "o.json"), plan);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(whole.csv + ":2: run 0 does not match this config"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <limits>
 #include <map>
@@ -299,19 +300,29 @@ nlohmann::ordered_json metrics_to_json(const Metrics& m) {
 }
 
 std::string brief_report(const Metrics& m) {
+  // One line per group of the metric table, each value in its unit: fractions as percentages,
+  // counts as integers, "none" where a metric is undefined (no joint matched, none found).
   std::ostringstream s;
-  s << std::fixed << std::setprecision(1);
-  s << "grouping: " << 100 * m.grouping.misclassification << "% misclassified ("
-    << 100 * m.grouping.unassigned << "% unassigned), ARI " << std::setprecision(3) << m.grouping.ari
-    << ", parts " << m.grouping.parts_found << " found / " << m.grouping.parts_true << " true ("
-    << m.grouping.over_segmented << " over-, " << m.grouping.under_segmented << " under-segmented)\n";
-  s << std::setprecision(2) << "joints: " << m.joints.matched << " of " << m.joints.true_joints
-    << " found, " << m.joints.found_joints << " reported (recall " << m.joints.recall << ", precision "
-    << m.joints.precision << "), error mean " << m.joints.error_mean << " px, median "
-    << m.joints.error_median << " px, max " << m.joints.error_max << " px ("
-    << 100 * m.joints.relative_error_mean << "% of link length)\n";
-  s << "tree: " << m.tree.matched << " of " << m.tree.true_edges << " edges (precision "
-    << m.tree.precision << ", recall " << m.tree.recall << ")\n";
+  std::string group;
+  for (const MetricField& f : flatten(m)) {
+    const std::string& name = f.spec->name;
+    const std::string g = name.substr(0, name.find('.'));
+    s << (g == group ? ", " : (group.empty() ? "" : "\n") + g + ": ") << f.spec->label << " ";
+    group = g;
+    char buf[64];
+    if (std::isnan(f.value)) {
+      s << "none";
+    } else if (f.spec->count()) {
+      s << static_cast<long>(f.value);
+    } else if (f.spec->unit == "fraction") {
+      std::snprintf(buf, sizeof buf, "%.1f %%", 100 * f.value);
+      s << buf;
+    } else {
+      std::snprintf(buf, sizeof buf, "%.3g", f.value);
+      s << buf << (f.spec->unit.empty() ? "" : " " + f.spec->unit);
+    }
+  }
+  s << "\n";
   return s.str();
 }
 

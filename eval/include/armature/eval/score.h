@@ -94,6 +94,8 @@ struct MetricField {
   double value;
 };
 std::vector<MetricField> flatten(const Metrics& m);
+// The metrics as text: a line per group of metric_table(), each value in its unit ("none" where
+// undefined).
 std::string brief_report(const Metrics& m);
 
 // Misclassification and ARI of found labels (−1: unassigned) against true labels (−1: "no
