@@ -32,7 +32,7 @@ function(armature_core_library name)
   target_link_libraries(${name}
     PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
     PRIVATE opencv_core opencv_imgproc OpenMP::OpenMP_CXX PkgConfig::MATIO)
-  # No fused multiply-add: the SIMD clones (src/simd.h) must round alike on every CPU. No errno
+  # No fused multiply-add: the SIMD clones (src/kernels/simd.h) must round alike on every CPU. No errno
   # from math functions and no floating-point traps (nothing reads either), so that std::sqrt and
   # the selects of branch-free code vectorise on AVX2 as on AVX-512; values do not change. The
   # inlined SIMD helpers pass 64-byte vectors, which -Wpsabi would flag in the baseline clone.

@@ -1,4 +1,4 @@
-// Analytic hinged chains for the tests.
+// Analytic hinged chains for the tests and the benchmarks.
 #include "armature/synth/analytic.h"
 
 #include "armature/synth/random.h"
