@@ -1,5 +1,6 @@
 // The settings tables: every setting goes from its flag to the options, to the model JSON and
 // back, is a sweep key and a CSV column, is in --help, and is refused out of its range.
+#include "armature/eval/score.h"
 #include "armature/eval/sweep.h"
 #include "armature/extract.h"
 #include "armature/model_json.h"
@@ -98,17 +99,29 @@ TEST(Settings, EveryExtractSettingRoundTripsFlagOptionsJsonOptions) {
   }
 }
 
-// synth's settings: each from its flag to the options, and validated.
-TEST(Settings, EverySynthSettingGoesFromItsFlagToTheOptions) {
-  const synth::SynthOptions defaults;
-  ASSERT_GE(synth::synth_settings().size(), 11u);
-  for (const Setting<synth::SynthOptions>& s : synth::synth_settings()) {
+// Each setting from its flag to the options, every other one left at its default.
+template <typename Options>
+void expect_flags_reach_the_options(const SettingsTable<Options>& table) {
+  const Options defaults{};
+  for (const Setting<Options>& s : table) {
     SCOPED_TRACE(s.key);
     const Json v = other_value(s, defaults);
-    const synth::SynthOptions o = parse_flags(synth::synth_settings(), words(s, v));
+    const Options o = parse_flags(table, words(s, v));
     EXPECT_EQ(s.get(o), v);
-    EXPECT_TRUE(o.validate().empty()) << o.validate();
+    EXPECT_EQ(validate_settings(table, o), "");
+    for (const Setting<Options>& t : table) {
+      if (t.key != s.key) {
+        EXPECT_EQ(t.get(o), t.get(defaults)) << t.key;
+      }
+    }
   }
+}
+
+TEST(Settings, EverySynthAndScoreSettingGoesFromItsFlagToTheOptions) {
+  ASSERT_GE(synth::synth_settings().size(), 11u);
+  expect_flags_reach_the_options(synth::synth_settings());
+  ASSERT_EQ(eval::score_settings().size(), 2u);
+  expect_flags_reach_the_options(eval::score_settings());
 }
 
 template <typename Options>
@@ -131,6 +144,7 @@ void expect_in_help(const SettingsTable<Options>& table) {
 TEST(Settings, EverySettingIsInTheHelpWithItsUnitAndRange) {
   expect_in_help(extract_settings());
   expect_in_help(synth::synth_settings());
+  expect_in_help(eval::score_settings());
 }
 
 TEST(Settings, ValuesOutsideTheRangeOrOfTheWrongTypeAreRefusedNamingTheKey) {

@@ -54,9 +54,11 @@ void run_extract(const ExtractArgs& args) {
 
 void add_extract_command(CLI::App& app) {
   const auto [cmd, args] = add_command<ExtractArgs>(
-      app, "extract", "Find rigid parts, joints and the kinematic tree in a trajectories CSV and write the model "
-                     "JSON. Thresholds default to the paper's (Table 1, synthetic sequence); grouping defaults "
-                     "to the part-signal criterion, which measured better (--paper for the paper's).", run_extract);
+      app, "extract", "Find rigid parts, joints and the kinematic tree in a trajectories CSV and "
+                      "write the model JSON. Thresholds default to the paper's (Table 1, synthetic "
+                      "sequence); grouping defaults to the part-signal criterion, which measured "
+                      "better (--paper for the paper's).",
+                      run_extract);
   cmd->add_option("tracks", args->tracks, "Trajectories: a CSV (header frame,point,x,y; pixels) or a Hopkins 155 .mat")
       ->required();
   cmd->add_option("-o,--output", args->model, "Model JSON to write (nothing is written on error)")

@@ -83,8 +83,9 @@ void run_gate(const GateArgs& args) {
 
 void add_gate_command(CLI::App& app) {
   const auto [cmd, args] = add_command<GateArgs>(
-      app, "gate", "Run the baseline's fixed quick sweep and compare each aggregated metric with the "
-                  "baseline within its tolerance; exit 1 on a regression", run_gate);
+      app, "gate", "Run the baseline's fixed quick sweep and compare each aggregated metric with "
+                   "the baseline within its tolerance; exit 1 on a regression",
+                   run_gate);
   cmd->add_option("baseline", args->baseline, "Baseline JSON (config, tolerances, metrics)")->required();
   cmd->add_option("--set", args->settings,
                   "KEY=VALUE: a setting of `armature extract` (its flag without dashes, e.g. eps_r=10) "

@@ -112,8 +112,9 @@ void run_hopkins(const HopkinsArgs& args) {
 
 void add_hopkins_command(CLI::App& app) {
   const auto [cmd, args] = add_command<HopkinsArgs>(
-      app, "hopkins", "Extract every Hopkins 155 sequence under DIR and tabulate misclassification against "
-                     "its motion groups, beside the known methods' figures", run_hopkins);
+      app, "hopkins", "Extract every Hopkins 155 sequence under DIR and tabulate misclassification "
+                      "against its motion groups, beside the known methods' figures",
+                      run_hopkins);
   cmd->add_option("dir", args->dir, "Directory of <name>/<name>_truth.mat sequences")->required();
   cmd->add_option("-o,--output", args->output, "Markdown table to write")->capture_default_str();
   add_threads_flag(cmd, &args->threads, "each extraction");

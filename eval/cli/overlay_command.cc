@@ -49,8 +49,9 @@ void run_overlay(const OverlayArgs& args) {
 
 void add_overlay_command(CLI::App& app) {
   const auto [cmd, args] = add_command<OverlayArgs>(
-      app, "overlay", "Draw frames of a trajectories CSV with a model (parts, triangles, joints) and "
-                     "the true joints (green rings) into a PNG, frames side by side", run_overlay);
+      app, "overlay", "Draw frames of a trajectories CSV with a model (parts, triangles, joints) "
+                      "and the true joints (green rings) into a PNG, frames side by side",
+                      run_overlay);
   cmd->add_option("tracks", args->tracks, "Trajectories CSV")->required();
   cmd->add_option("--model", args->model, "Model JSON from armature extract");
   cmd->add_option("--truth", args->truth, "Truth JSON from armature synth");

@@ -103,7 +103,9 @@ void run_sweep(const SweepArgs& args) {
 void add_sweep_command(CLI::App& app) {
   const auto [cmd, args] = add_command<SweepArgs>(
       app, "sweep", "Run an accuracy sweep (scenes x noise grid x seeds x methods) on all cores, "
-                   "resuming an interrupted one; writes DIR/NAME.csv, DIR/NAME.md and DIR/NAME-*.png", run_sweep);
+                    "resuming an interrupted one; writes DIR/NAME.csv, DIR/NAME.md and "
+                    "DIR/NAME-*.png",
+                    run_sweep);
   cmd->add_option("config", args->config, "Sweep config JSON (see eval/include/armature/eval/sweep.h)")->required();
   cmd->add_option("-o,--output", args->dir, "Directory for the CSV, summary and plots")->capture_default_str();
   add_threads_flag(cmd, &args->threads, "the runs (each extraction runs on one)");

@@ -74,7 +74,8 @@ void run_synth(const SynthArgs& given) {
 void add_synth_command(CLI::App& app) {
   const auto [cmd, args] = add_command<SynthArgs>(
       app, "synth", "Simulate a planar articulated scene with Box2D and write DIR/tracks.csv and "
-                   "DIR/truth.json (nothing is written on error). --list shows the scenes.", run_synth);
+                    "DIR/truth.json (nothing is written on error). --list shows the scenes.",
+                    run_synth);
   cmd->add_flag("--list", args->list, "List the scenes and their parameters");
   cmd->add_option("-p,--param", args->params, "Scene parameter NAME=VALUE (repeatable; see --list)");
   add_setting_flags(cmd, synth::synth_settings(), &args->options);

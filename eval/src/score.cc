@@ -214,6 +214,16 @@ TreeMetrics tree_metrics(const synth::Truth& truth, const Model& model, const st
 
 }  // namespace
 
+const SettingsTable<ScoreOptions>& score_settings() {
+  static const SettingsTable<ScoreOptions> table = {
+      member_setting("background", &ScoreOptions::background, "", {},
+                     "Score the background's points in the grouping metrics"),
+      member_setting("unlabelled", &ScoreOptions::unlabelled, "", {},
+                     "Score outliers and sliding points in the grouping metrics (right when unassigned)"),
+  };
+  return table;
+}
+
 Metrics score(const synth::Truth& truth, const Model& model, const ScoreOptions& options) {
   const PointLabels labels = point_labels(truth, model);
   Metrics m;

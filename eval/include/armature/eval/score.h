@@ -21,6 +21,7 @@
 #pragma once
 
 #include "armature/extract.h"
+#include "armature/settings.h"
 #include "armature/synth/truth.h"
 
 #include <nlohmann/json.hpp>
@@ -34,6 +35,8 @@ struct ScoreOptions {
   bool background = true;   // score the background's points (false: leave them out)
   bool unlabelled = true;   // score outliers and sliding points (false: leave them out)
 };
+// background, unlabelled: the flags of `armature score`.
+const SettingsTable<ScoreOptions>& score_settings();
 
 struct GroupingMetrics {
   int points = 0;                   // points scored
