@@ -1,6 +1,7 @@
 # armature::eval — the evaluation library: scoring, sweeps (plan, execution, CSV files), the gate,
 # datasets. The `armature` command line tool is in cli/.
 add_library(armature_eval
+  src/oracle.cc
   src/score.cc
   src/sweep.cc
   src/sweep_files.cc

@@ -258,6 +258,8 @@ const std::vector<MetricSpec>& metric_table() {
       {"joints.error_max", "px", Better::kLower, "joint error (max)", false, [](M m) { return m.joints.error_max; }},
       {"joints.relative_error_mean", "fraction", Better::kLower, "joint error / link length", false,
        [](M m) { return m.joints.relative_error_mean; }},
+      {"joints.error_vs_oracle", "", Better::kLower, "joint error / oracle", true,
+       [](M m) { return m.joints.error_vs_oracle; }},
       {"tree.true_edges", "count", Better::kNeither, "true tree edges", false, [](M m) { return double(m.tree.true_edges); }},
       {"tree.found_edges", "count", Better::kNeither, "tree edges found", false, [](M m) { return double(m.tree.found_edges); }},
       {"tree.matched", "count", Better::kHigher, "tree edges matched", false, [](M m) { return double(m.tree.matched); }},

@@ -1,6 +1,7 @@
 // Sweep configs, the run plan, parallel execution and CSV rows.
 #include "armature/eval/sweep.h"
 
+#include "armature/eval/oracle.h"
 #include "armature/json.h"
 #include "armature/synth/generate.h"
 
@@ -75,7 +76,7 @@ void apply_method_settings(const Json& settings, const std::string& where, Extra
   // "paper" first, whatever its place: the other keys change the paper's method.
   if (settings.contains("paper") && json_field<bool>(settings, "paper", where)) *o = ExtractOptions::paper();
   for (const auto& [key, value] : settings.items()) {
-    if (key != "paper") apply_setting(method_settings(), key, value, where, o);
+    if (key != "paper" && key != "method") apply_setting(method_settings(), key, value, where, o);
   }
 }
 
@@ -138,7 +139,16 @@ SweepConfig parse_sweep_config(const Json& j, const std::string& source) {
     }
     MethodSpec m;
     m.name = name;
-    apply_method_settings(settings, source + ": methods." + name, &m.options);
+    const std::string where = source + ": methods." + name;
+    if (settings.is_object() && settings.contains("method")) {
+      const std::string kind = json_field<std::string>(settings, "method", where);
+      if (kind != "oracle" && kind != "extract") {
+        throw Error(where + ".method: expected \"extract\" or \"oracle\", got \"" + kind + "\"");
+      }
+      if (kind == "oracle" && settings.size() != 1) throw Error(where + ": the oracle takes no settings");
+      if (kind == "oracle") m.kind = MethodKind::kOracle;
+    }
+    apply_method_settings(settings, where, &m.options);
     c.methods.push_back(std::move(m));
   }
   return c;
@@ -182,13 +192,23 @@ std::vector<RunResult> execute_run(const SweepConfig& c, const Run& run) {
     try {
       ExtractOptions options = m.options;
       options.num_threads = 1;  // runs, not stages, share the cores
-      const Model model = extract(data.tracks, options);
+      const Model model =
+          m.kind == MethodKind::kOracle ? oracle_model(data.tracks, data.truth) : extract(data.tracks, options);
       r.metrics = score(data.truth, model);
       r.timings = model.timings;
     } catch (const Error& e) {
       r.error = e.what();
     }
     out.push_back(std::move(r));
+  }
+  // Every method's joint error against the oracle's on this run's data.
+  for (size_t k = 0; k < c.methods.size(); ++k) {
+    if (c.methods[k].kind != MethodKind::kOracle || !out[k].error.empty()) continue;
+    const double limit = out[k].metrics.joints.error_mean;
+    for (RunResult& r : out) {
+      if (r.error.empty() && limit > 0) r.metrics.joints.error_vs_oracle = r.metrics.joints.error_mean / limit;
+    }
+    break;
   }
   return out;
 }
@@ -248,7 +268,7 @@ std::string csv_row(const SweepConfig& c, const RunResult& r) {
   }
   s << csv_run_prefix(c, r.run, r.method);
   for (const Setting<ExtractOptions>& setting : extract_settings()) {
-    if (setting.changes_result) s << "," << setting_text(setting, o);
+    if (setting.changes_result) s << "," << (m.kind == MethodKind::kOracle ? "" : setting_text(setting, o));
   }
   s << "," << error;
   for (const MetricField& f : flatten(r.metrics)) {

@@ -26,6 +26,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,8 @@ struct JointMetrics {
   // Over matched joints; NaN when none matched.
   double error_mean = 0, error_median = 0, error_max = 0;  // px
   double relative_error_mean = 0;                          // fraction of the links' length
+  // error_mean over the oracle's on the same data (set by sweeps that run the oracle), else NaN.
+  double error_vs_oracle = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct TreeMetrics {

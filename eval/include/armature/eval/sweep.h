@@ -10,7 +10,8 @@
 // settings: paper (true: start from ExtractOptions::paper(), whatever its place), then any key of
 // extract_settings() that changes results (the flags of `armature extract` without dashes:
 // eps_r, adaptive_eps_r, criterion, alpha, min_triangles, eps_a, windows, eps_v). Unknown keys
-// are errors.
+// are errors. {"method": "oracle"} is the oracle (oracle.h), with no other key; when a config has
+// one, every method's joints.error_vs_oracle is its joint error over the oracle's on the same run.
 //
 // A run is one (scene, noise point, seed): its data are synthesised once and extracted with
 // every method. Run indices follow the order scenes × noise points × seeds.
@@ -40,9 +41,14 @@ struct NoisePoint {
   int sliding = 0;
 };
 
+// What a method is: the extraction with its settings, or the oracle (oracle.h), which reads the
+// truth and takes no settings.
+enum class MethodKind { kExtract, kOracle };
+
 struct MethodSpec {
   std::string name;
-  ExtractOptions options;
+  MethodKind kind = MethodKind::kExtract;
+  ExtractOptions options;  // kExtract
 };
 
 struct SweepConfig {

@@ -1,0 +1,114 @@
+// The oracle's part frames and joints.
+#include "armature/eval/oracle.h"
+
+#include <Eigen/Dense>
+
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <set>
+
+namespace armature::eval {
+namespace {
+
+// A part's frame at every frame: centroid and least-squares rotation from frame 0.
+struct RigidTrack {
+  std::vector<Eigen::Vector2d> centroid;
+  std::vector<double> angle;
+  Eigen::Vector2d to_world(int t, const Eigen::Vector2d& p_part) const {
+    return centroid[t] + Eigen::Rotation2Dd(angle[t]) * p_part;
+  }
+};
+
+RigidTrack fit_rigid_track(const Trajectories& tracks, const std::vector<int>& points) {
+  RigidTrack r;
+  const int frames = tracks.num_frames;
+  for (int t = 0; t < frames; ++t) {
+    Eigen::Vector2d m = Eigen::Vector2d::Zero();
+    for (int i : points) m += tracks.at(t, i);
+    r.centroid.push_back(m / static_cast<double>(points.size()));
+  }
+  for (int t = 0; t < frames; ++t) {
+    double cross = 0, dot = 0;
+    for (int i : points) {
+      const Eigen::Vector2d p = tracks.at(0, i) - r.centroid[0], q = tracks.at(t, i) - r.centroid[t];
+      cross += p.x() * q.y() - p.y() * q.x();
+      dot += p.dot(q);
+    }
+    r.angle.push_back(points.size() > 1 ? std::atan2(cross, dot) : 0.0);
+  }
+  return r;
+}
+
+ModelJoint fit_joint(const RigidTrack& a, const RigidTrack& b, std::array<int, 2> parts) {
+  const int frames = static_cast<int>(a.angle.size());
+  Eigen::MatrixXd m(2 * frames, 4);
+  Eigen::VectorXd rhs(2 * frames);
+  for (int t = 0; t < frames; ++t) {
+    m.block<2, 2>(2 * t, 0) = Eigen::Rotation2Dd(a.angle[t]).toRotationMatrix();
+    m.block<2, 2>(2 * t, 2) = -Eigen::Rotation2Dd(b.angle[t]).toRotationMatrix();
+    rhs.segment<2>(2 * t) = b.centroid[t] - a.centroid[t];
+  }
+  const Eigen::Vector4d c = m.completeOrthogonalDecomposition().solve(rhs);
+  ModelJoint j;
+  j.parts = parts;
+  j.local_a = c.head<2>();
+  j.local_b = c.tail<2>();
+  for (int t = 0; t < frames; ++t) {
+    const Eigen::Vector2d pa = a.to_world(t, j.local_a), pb = b.to_world(t, j.local_b);
+    j.track.push_back((pa + pb) / 2);
+    j.inaccuracy = std::max(j.inaccuracy, (pa - pb).norm());
+  }
+  return j;
+}
+
+}  // namespace
+
+Model oracle_model(const Trajectories& tracks, const synth::Truth& truth) {
+  const auto start = std::chrono::steady_clock::now();
+  if (tracks.num_frames != truth.frames || tracks.num_points() != static_cast<int>(truth.points.size())) {
+    throw Error("oracle: the truth is of " + std::to_string(truth.frames) + " frames and " +
+                std::to_string(truth.points.size()) + " points, the tracks of " +
+                std::to_string(tracks.num_frames) + " and " + std::to_string(tracks.num_points()));
+  }
+  std::map<int, int> index_of;  // point id -> index
+  for (int i = 0; i < tracks.num_points(); ++i) index_of[tracks.point_ids[i]] = i;
+  std::map<int, std::vector<int>> members;  // true part -> point indices
+  Model model;
+  model.frames = tracks.num_frames;
+  model.num_points = tracks.num_points();
+  for (const synth::TruthPoint& p : truth.points) {
+    const auto it = index_of.find(p.id);
+    if (it == index_of.end()) throw Error("oracle: truth point " + std::to_string(p.id) + " is not in the tracks");
+    if (p.part >= 0) {
+      members[p.part].push_back(it->second);
+    } else {
+      model.unassigned.push_back(p.id);
+    }
+  }
+  std::map<int, int> model_part;  // true part -> model part id
+  std::vector<RigidTrack> frames;
+  std::set<int> objects;
+  for (const auto& [part, points] : members) {
+    model_part[part] = static_cast<int>(model.parts.size());
+    ModelPart mp;
+    mp.id = static_cast<int>(model.parts.size());
+    mp.object = truth.parts.at(part).object;
+    objects.insert(mp.object);
+    for (int i : points) mp.points.push_back(tracks.point_ids[i]);
+    model.parts.push_back(std::move(mp));
+    frames.push_back(fit_rigid_track(tracks, points));
+  }
+  model.num_objects = static_cast<int>(objects.size());
+  for (const synth::TruthJoint& tj : truth.joints) {
+    const auto a = model_part.find(tj.parts[0]), b = model_part.find(tj.parts[1]);
+    if (a == model_part.end() || b == model_part.end()) continue;  // a part without points
+    std::array<int, 2> ids{std::min(a->second, b->second), std::max(a->second, b->second)};
+    model.joints.push_back(fit_joint(frames[ids[0]], frames[ids[1]], ids));
+    model.tree.push_back({a->second, b->second});
+  }
+  model.timings.total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return model;
+}
+
+}  // namespace armature::eval
