@@ -1,6 +1,7 @@
 // Stage 7: inaccuracy μ and the selection of joints.
 #include "armature/verify.h"
 
+#include "armature/synth/random.h"
 #include "reference.h"
 
 #include <Eigen/Geometry>
@@ -84,7 +85,8 @@ TEST(Verify, NoJointWhenNoHypothesisBeatsEpsV) {
   EXPECT_EQ(reference::verify_hypotheses({h.a, h.b}, {hypothesis(h, {0, 1})}, options).size(), 1u);
 }
 
-// The fused stage finds exactly the joints of generate_hypotheses + verify_hypotheses.
+// Without refinement (the paper), the fused stage finds exactly the joints of
+// generate_hypotheses + verify_hypotheses.
 TEST(Verify, FindJointsEqualsGenerateThenVerify) {
   const Hinged h = make_hinged(80);
   Part c = h.b;  // a third part, joined to nothing
@@ -95,6 +97,7 @@ TEST(Verify, FindJointsEqualsGenerateThenVerify) {
   for (double eps_v : {20.0, 3.0}) {
     VerifyOptions v;
     v.max_inaccuracy = eps_v;
+    v.refine = false;
     const HypothesesOptions hyp;
     for (int threads : {1, 2}) {
       const auto fused = find_joints(parts, 80, hyp, v, threads);
@@ -112,6 +115,51 @@ TEST(Verify, FindJointsEqualsGenerateThenVerify) {
       }
     }
   }
+}
+
+// Least squares over every frame recovers an exact hinge from any start, and Huber's loss keeps
+// frames where a part's frame slips from dragging it.
+TEST(Verify, RefinementRecoversTheHingeDespiteSlippingFrames) {
+  Hinged h = make_hinged(120);
+  const auto [a0, b0] = refine_joint(h.a, h.b, {0, 0}, {0, 0}, 0);
+  EXPECT_LT((a0 - h.k_a).norm(), 1e-9);
+  EXPECT_LT((b0 - h.k_b).norm(), 1e-9);
+  // Small noise on every frame, and 10 frames where A's frame is 25 px off.
+  synth::Random random(4, 1);
+  for (int t = 0; t < 120; ++t) h.a.centroid[t] += 0.2 * Eigen::Vector2d(random.normal(), random.normal());
+  for (int t = 40; t < 50; ++t) h.a.centroid[t].x() += 25;
+  const auto error = [&h](const Eigen::Vector2d& c_a) {
+    double e = 0;
+    for (int t = 0; t < 120; ++t) e += (h.a.to_world(t, c_a) - h.joint[t]).norm() / 120;
+    return e;
+  };
+  const auto [plain, plain_b] = refine_joint(h.a, h.b, h.k_a, h.k_b, 0);
+  const auto [robust, robust_b] = refine_joint(h.a, h.b, plain, plain_b, 5);
+  EXPECT_GT(error(plain), 1.0);    // least squares is dragged by the slipping frames
+  EXPECT_LT(error(robust), 0.5 * error(plain));
+}
+
+// find_joints refines the selected joint (the default): on noisy parts it is nearer the truth
+// than the hypothesis it came from, and still valid.
+TEST(Verify, FindJointsRefinesTheSelectedJoint) {
+  Hinged h = make_hinged(100);
+  synth::Random random(9, 1);
+  for (int t = 0; t < 100; ++t) {
+    h.a.centroid[t] += Eigen::Vector2d(random.normal(), random.normal());
+    h.a.orientation[t] += 0.01 * random.normal();
+  }
+  VerifyOptions refined, paper;
+  paper.refine = false;
+  const Joint r = find_joints({h.a, h.b}, 100, {}, refined).at(0);
+  const Joint p = find_joints({h.a, h.b}, 100, {}, paper).at(0);
+  const auto error = [&h](const Joint& j) {
+    double e = 0;
+    for (int t = 0; t < 100; ++t) e += (j.track[t] - h.joint[t]).norm() / 100;
+    return e;
+  };
+  EXPECT_LT(error(r), error(p));
+  EXPECT_LT(r.inaccuracy, refined.max_inaccuracy);
+  EXPECT_EQ(r.t1, p.t1);  // the same hypothesis, refined
 }
 
 TEST(Verify, ValidateNamesTheField) {

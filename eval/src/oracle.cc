@@ -1,60 +1,48 @@
 // The oracle's part frames and joints.
 #include "armature/eval/oracle.h"
 
-#include <Eigen/Dense>
+#include "armature/verify.h"
+
+#include <Eigen/Geometry>
 
 #include <chrono>
 #include <cmath>
 #include <map>
 #include <set>
+#include <tuple>
 
 namespace armature::eval {
 namespace {
 
-// A part's frame at every frame: centroid and least-squares rotation from frame 0.
-struct RigidTrack {
-  std::vector<Eigen::Vector2d> centroid;
-  std::vector<double> angle;
-  Eigen::Vector2d to_world(int t, const Eigen::Vector2d& p_part) const {
-    return centroid[t] + Eigen::Rotation2Dd(angle[t]) * p_part;
-  }
-};
-
-RigidTrack fit_rigid_track(const Trajectories& tracks, const std::vector<int>& points) {
-  RigidTrack r;
+// A part's frame at every frame: the centroid of its points, and their least-squares rotation
+// from frame 0.
+Part fit_rigid_frames(const Trajectories& tracks, const std::vector<int>& points) {
+  Part part;
   const int frames = tracks.num_frames;
   for (int t = 0; t < frames; ++t) {
     Eigen::Vector2d m = Eigen::Vector2d::Zero();
     for (int i : points) m += tracks.at(t, i);
-    r.centroid.push_back(m / static_cast<double>(points.size()));
+    part.centroid.push_back(m / static_cast<double>(points.size()));
   }
+  part.orientation.resize(frames);
   for (int t = 0; t < frames; ++t) {
     double cross = 0, dot = 0;
     for (int i : points) {
-      const Eigen::Vector2d p = tracks.at(0, i) - r.centroid[0], q = tracks.at(t, i) - r.centroid[t];
+      const Eigen::Vector2d p = tracks.at(0, i) - part.centroid[0], q = tracks.at(t, i) - part.centroid[t];
       cross += p.x() * q.y() - p.y() * q.x();
       dot += p.dot(q);
     }
-    r.angle.push_back(points.size() > 1 ? std::atan2(cross, dot) : 0.0);
+    part.orientation[t] = points.size() > 1 ? std::atan2(cross, dot) : 0.0;
   }
-  return r;
+  return part;
 }
 
-ModelJoint fit_joint(const RigidTrack& a, const RigidTrack& b, std::array<int, 2> parts) {
-  const int frames = static_cast<int>(a.angle.size());
-  Eigen::MatrixXd m(2 * frames, 4);
-  Eigen::VectorXd rhs(2 * frames);
-  for (int t = 0; t < frames; ++t) {
-    m.block<2, 2>(2 * t, 0) = Eigen::Rotation2Dd(a.angle[t]).toRotationMatrix();
-    m.block<2, 2>(2 * t, 2) = -Eigen::Rotation2Dd(b.angle[t]).toRotationMatrix();
-    rhs.segment<2>(2 * t) = b.centroid[t] - a.centroid[t];
-  }
-  const Eigen::Vector4d c = m.completeOrthogonalDecomposition().solve(rhs);
+// The least-squares joint of two parts (refine_joint without reweighting).
+ModelJoint fit_joint(const Part& a, const Part& b, std::array<int, 2> parts) {
   ModelJoint j;
   j.parts = parts;
-  j.local_a = c.head<2>();
-  j.local_b = c.tail<2>();
-  for (int t = 0; t < frames; ++t) {
+  std::tie(j.local_a, j.local_b) = refine_joint(a, b, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), 0);
+  for (size_t t = 0; t < a.centroid.size(); ++t) {
     const Eigen::Vector2d pa = a.to_world(t, j.local_a), pb = b.to_world(t, j.local_b);
     j.track.push_back((pa + pb) / 2);
     j.inaccuracy = std::max(j.inaccuracy, (pa - pb).norm());
@@ -87,7 +75,7 @@ Model oracle_model(const Trajectories& tracks, const synth::Truth& truth) {
     }
   }
   std::map<int, int> model_part;  // true part -> model part id
-  std::vector<RigidTrack> frames;
+  std::vector<Part> frames;
   std::set<int> objects;
   for (const auto& [part, points] : members) {
     model_part[part] = static_cast<int>(model.parts.size());
@@ -97,7 +85,7 @@ Model oracle_model(const Trajectories& tracks, const synth::Truth& truth) {
     objects.insert(mp.object);
     for (int i : points) mp.points.push_back(tracks.point_ids[i]);
     model.parts.push_back(std::move(mp));
-    frames.push_back(fit_rigid_track(tracks, points));
+    frames.push_back(fit_rigid_frames(tracks, points));
   }
   model.num_objects = static_cast<int>(objects.size());
   for (const synth::TruthJoint& tj : truth.joints) {

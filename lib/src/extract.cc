@@ -68,6 +68,7 @@ ExtractOptions ExtractOptions::paper() {
   o.pyramid.alpha = 1.0;
   o.parts.min_triangles = 1;
   o.filter.adaptive = false;
+  o.verify.refine = false;
   return o;
 }
 

@@ -3,6 +3,7 @@
 
 #include "kernels/joint_selection.h"
 
+#include <Eigen/Dense>
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -16,11 +17,56 @@ const SettingsTable<VerifyOptions>& verify_settings() {
       member_setting("eps_v", &VerifyOptions::max_inaccuracy, "px", {0, INFINITY, true, true},
                      "eps_v: a joint is valid iff its two part-frame positions stay closer than "
                      "this in every frame"),
+      member_setting("refine_joints", &VerifyOptions::refine, "", {},
+                     "Refine each joint by robust least squares over every frame (false: the "
+                     "hypothesis' joint, as the paper)"),
   };
   return table;
 }
 
 std::string VerifyOptions::validate() const { return validate_settings(verify_settings(), *this); }
+
+namespace {
+
+// ‖a(t) − b(t)‖ of the joint (c_a, c_b) at every frame.
+std::vector<double> gaps(const Part& a, const Part& b, const Eigen::Vector2d& c_a, const Eigen::Vector2d& c_b) {
+  std::vector<double> out(a.centroid.size());
+  for (size_t t = 0; t < out.size(); ++t) out[t] = (a.to_world(t, c_a) - b.to_world(t, c_b)).norm();
+  return out;
+}
+
+}  // namespace
+
+std::pair<Eigen::Vector2d, Eigen::Vector2d> refine_joint(const Part& a, const Part& b,
+                                                         const Eigen::Vector2d& c_a,
+                                                         const Eigen::Vector2d& c_b, int iterations) {
+  const int frames = static_cast<int>(a.centroid.size());
+  Eigen::Vector4d c;
+  c << c_a, c_b;
+  std::vector<double> weight(frames, 1.0);
+  for (int pass = 0; pass <= iterations; ++pass) {
+    if (pass > 0) {
+      // Huber weights from the current estimate's distances.
+      std::vector<double> r = gaps(a, b, c.head<2>(), c.tail<2>());
+      std::vector<double> sorted = r;
+      std::nth_element(sorted.begin(), sorted.begin() + frames / 2, sorted.end());
+      const double k = 1.345 * 1.4826 * sorted[frames / 2];
+      if (!(k > 0)) break;  // an exact fit: nothing to reweight
+      for (int t = 0; t < frames; ++t) weight[t] = r[t] <= k ? 1.0 : k / r[t];
+    }
+    // Normal equations of [R_A(t), −R_B(t)] c = m_B(t) − m_A(t), weighted.
+    Eigen::Matrix4d n = Eigen::Matrix4d::Zero();
+    Eigen::Vector4d rhs = Eigen::Vector4d::Zero();
+    for (int t = 0; t < frames; ++t) {
+      Eigen::Matrix<double, 2, 4> j;
+      j << Eigen::Rotation2Dd(a.orientation[t]).toRotationMatrix(), -Eigen::Rotation2Dd(b.orientation[t]).toRotationMatrix();
+      n += weight[t] * j.transpose() * j;
+      rhs += weight[t] * j.transpose() * (b.centroid[t] - a.centroid[t]);
+    }
+    c = n.completeOrthogonalDecomposition().solve(rhs);
+  }
+  return {c.head<2>(), c.tail<2>()};
+}
 
 double inaccuracy(const Part& a, const Part& b, const Hypothesis& h, double give_up_at) {
   double mu = 0;
@@ -30,6 +76,26 @@ double inaccuracy(const Part& a, const Part& b, const Hypothesis& h, double give
   }
   return mu;
 }
+
+namespace {
+
+// The joint refined over every frame when it stays valid; its μ and track from the refined
+// local positions.
+void refine_selected(const std::vector<Part>& parts, const VerifyOptions& verify, Joint& j) {
+  constexpr int kReweightings = 5;
+  const Part& a = parts[j.part_a];
+  const Part& b = parts[j.part_b];
+  const auto [c_a, c_b] = refine_joint(a, b, j.c_part_a, j.c_part_b, kReweightings);
+  const std::vector<double> r = gaps(a, b, c_a, c_b);
+  const double mu = *std::max_element(r.begin(), r.end());
+  if (!(mu < verify.max_inaccuracy)) return;
+  j.c_part_a = c_a;
+  j.c_part_b = c_b;
+  j.inaccuracy = mu;
+  for (size_t t = 0; t < j.track.size(); ++t) j.track[t] = (a.to_world(t, c_a) + b.to_world(t, c_b)) / 2;
+}
+
+}  // namespace
 
 std::vector<Joint> find_joints(const std::vector<Part>& parts, int num_frames,
                                const HypothesesOptions& hypotheses, const VerifyOptions& verify,
@@ -49,6 +115,11 @@ std::vector<Joint> find_joints(const std::vector<Part>& parts, int num_frames,
   std::vector<Joint> joints;
   for (auto& j : chosen) {
     if (j) joints.push_back(std::move(*j));
+  }
+  if (verify.refine) {
+    const int num_joints = static_cast<int>(joints.size());
+#pragma omp parallel for num_threads(threads) schedule(dynamic)
+    for (int k = 0; k < num_joints; ++k) refine_selected(parts, verify, joints[k]);
   }
   return joints;
 }

@@ -24,11 +24,15 @@ struct VerifyOptions {
   // ε_v, pixels: the largest inaccuracy μ of a valid joint. Paper Table 1: 20 (human),
   // 10 (finger), 20 (synthetic). Range (0, ∞).
   double max_inaccuracy = 20.0;
+  // Beyond the paper (false in ExtractOptions::paper()): refine each selected joint over every
+  // frame by robust least squares (refine_joint below); the refined joint replaces the
+  // hypothesis' when its μ is still below ε_v.
+  bool refine = true;
 
   std::string validate() const;
 };
 
-// eps_v.
+// eps_v, refine_joints.
 const SettingsTable<VerifyOptions>& verify_settings();
 
 struct Joint {
@@ -38,6 +42,16 @@ struct Joint {
   Eigen::Vector2d c_part_a, c_part_b;  // the joint in each part's frame, pixels
   std::vector<Eigen::Vector2d> track;  // image position per frame, pixels
 };
+
+// The joint's local positions (c_a, c_b) that minimise Σ_t ρ(‖a(t) − b(t)‖), with
+// a(t) = m_A(t) + R(O_A(t)) c_a and b(t) likewise: linear least squares in four unknowns (the
+// minimum-norm solution when the system is singular). With iterations > 0, ρ is Huber's loss,
+// its scale 1.345 × 1.4826 × the median distance of the current estimate (IRLS from (c_a, c_b),
+// that many reweightings), so that frames where a part's frame slips do not drag the joint;
+// with 0, plain least squares (the start is not used).
+std::pair<Eigen::Vector2d, Eigen::Vector2d> refine_joint(const Part& a, const Part& b,
+                                                         const Eigen::Vector2d& c_a,
+                                                         const Eigen::Vector2d& c_b, int iterations);
 
 // μ of hypothesis h; stops early and returns a value ≥ give_up_at once μ reaches it.
 double inaccuracy(const Part& a, const Part& b, const Hypothesis& h,
