@@ -35,6 +35,17 @@ std::vector<double> gaps(const Part& a, const Part& b, const Eigen::Vector2d& c_
   return out;
 }
 
+// Per frame, the 2 × 4 matrix [R_A(t), −R_B(t)] of the joint's linear system: a(t) − b(t) =
+// J(t) (c_a, c_b) + m_A(t) − m_B(t).
+std::vector<Eigen::Matrix<double, 2, 4>> joint_jacobians(const Part& a, const Part& b) {
+  std::vector<Eigen::Matrix<double, 2, 4>> out(a.centroid.size());
+  for (size_t t = 0; t < out.size(); ++t) {
+    out[t] << Eigen::Rotation2Dd(a.orientation[t]).toRotationMatrix(),
+        -Eigen::Rotation2Dd(b.orientation[t]).toRotationMatrix();
+  }
+  return out;
+}
+
 }  // namespace
 
 std::pair<Eigen::Vector2d, Eigen::Vector2d> refine_joint(const Part& a, const Part& b,
@@ -43,11 +54,12 @@ std::pair<Eigen::Vector2d, Eigen::Vector2d> refine_joint(const Part& a, const Pa
   const int frames = static_cast<int>(a.centroid.size());
   Eigen::Vector4d c;
   c << c_a, c_b;
-  std::vector<double> weight(frames, 1.0);
+  const std::vector<Eigen::Matrix<double, 2, 4>> jacobian = joint_jacobians(a, b);
+  std::vector<double> weight(frames, 1.0), r(frames);
   for (int pass = 0; pass <= iterations; ++pass) {
     if (pass > 0) {
       // Huber weights from the current estimate's distances.
-      std::vector<double> r = gaps(a, b, c.head<2>(), c.tail<2>());
+      for (int t = 0; t < frames; ++t) r[t] = (jacobian[t] * c + a.centroid[t] - b.centroid[t]).norm();
       std::vector<double> sorted = r;
       std::nth_element(sorted.begin(), sorted.begin() + frames / 2, sorted.end());
       const double k = 1.345 * 1.4826 * sorted[frames / 2];
@@ -58,8 +70,7 @@ std::pair<Eigen::Vector2d, Eigen::Vector2d> refine_joint(const Part& a, const Pa
     Eigen::Matrix4d n = Eigen::Matrix4d::Zero();
     Eigen::Vector4d rhs = Eigen::Vector4d::Zero();
     for (int t = 0; t < frames; ++t) {
-      Eigen::Matrix<double, 2, 4> j;
-      j << Eigen::Rotation2Dd(a.orientation[t]).toRotationMatrix(), -Eigen::Rotation2Dd(b.orientation[t]).toRotationMatrix();
+      const Eigen::Matrix<double, 2, 4>& j = jacobian[t];
       n += weight[t] * j.transpose() * j;
       rhs += weight[t] * j.transpose() * (b.centroid[t] - a.centroid[t]);
     }
