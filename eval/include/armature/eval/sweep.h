@@ -9,7 +9,7 @@
 // [0]); the noise points are the union of the grids' points, in order, without repeats. Method
 // settings: paper (true: start from ExtractOptions::paper(), whatever its place), then any key of
 // extract_settings() that changes results (the flags of `armature extract` without dashes:
-// eps_r, adaptive_eps_r, criterion, alpha, min_triangles, eps_a, windows, eps_v). Unknown keys
+// eps_r, adaptive_eps_r, criterion, alpha, min_triangles, eps_a, windows, eps_v, refine_joints). Unknown keys
 // are errors. {"method": "oracle"} is the oracle (oracle.h), with no other key; when a config has
 // one, every method's joints.error_vs_oracle is its joint error over the oracle's on the same run.
 //
