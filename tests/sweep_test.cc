@@ -80,8 +80,19 @@ TEST(SweepConfig, RejectsUnknownKeysAndBadValues) {
   j["seeds"] = nlohmann::ordered_json::array();
   expect_config_error(j, "seeds: needs at least one seed");
   j = small_config();
+  j["seeds"] = {1, -1};
+  expect_config_error(j, "c.json.seeds: seed: must be in [0,");
+  j = small_config();
+  j["frames"] = 40.9;
+  expect_config_error(j, "c.json: frames: expected an integer in [2, 100000], got 40.9");
+  for (const char* name : {"", ".hidden", "/tmp/x", "../up", "x'; touch PWNED; echo '"}) {
+    j = small_config();
+    j["name"] = name;
+    expect_config_error(j, "c.json.name: must be 1 to 100 letters");
+  }
+  j = small_config();
   j["frames"] = "many";
-  expect_config_error(j, "c.json.frames: wrong type");
+  expect_config_error(j, "c.json: frames: expected an integer in [2, 100000], got \"many\"");
 }
 
 // The CSV rows without the timing columns, which are the only ones that differ between reruns.

@@ -89,9 +89,23 @@ SweepConfig parse_sweep_config(const Json& j, const std::string& source) {
   check_keys(j, {"name", "frames", "seeds", "scenes", "grids", "methods"}, source);
   SweepConfig c;
   if (j.contains("name")) c.name = json_field<std::string>(j, "name", source);
-  if (j.contains("frames")) c.frames = json_field<int>(j, "frames", source);
-  if (c.frames < 2 || c.frames > 100000) throw Error(source + ".frames: must be in [2, 100000]");
-  c.seeds = json_field<std::vector<uint64_t>>(j, "seeds", source);
+  // The name is the output files' name inside -o: a plain file name, never a path.
+  if (c.name.empty() || c.name.front() == '.' || c.name.size() > 100 ||
+      c.name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.-") !=
+          std::string::npos) {
+    throw Error(source + ".name: must be 1 to 100 letters, digits, '_', '-' or '.', not starting with "
+                         "'.' (it names the output files), got \"" + c.name + "\"");
+  }
+  // frames and seeds are synth's settings, checked as such (no truncation, no wrapping).
+  synth::SynthOptions checked;
+  if (j.contains("frames")) {
+    apply_setting(synth::synth_settings(), "frames", j["frames"], source, &checked);
+    c.frames = checked.frames;
+  }
+  for (const Json& seed : json_array(j, "seeds", source)) {
+    apply_setting(synth::synth_settings(), "seed", seed, source + ".seeds", &checked);
+    c.seeds.push_back(checked.seed);
+  }
   if (c.seeds.empty()) throw Error(source + ".seeds: needs at least one seed");
 
   const Json& scenes = json_array(j, "scenes", source);
