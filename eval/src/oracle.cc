@@ -42,11 +42,7 @@ ModelJoint fit_joint(const Part& a, const Part& b, std::array<int, 2> parts) {
   ModelJoint j;
   j.parts = parts;
   std::tie(j.local_a, j.local_b) = refine_joint(a, b, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), 0);
-  for (size_t t = 0; t < a.centroid.size(); ++t) {
-    const Eigen::Vector2d pa = a.to_world(t, j.local_a), pb = b.to_world(t, j.local_b);
-    j.track.push_back((pa + pb) / 2);
-    j.inaccuracy = std::max(j.inaccuracy, (pa - pb).norm());
-  }
+  j.inaccuracy = joint_track(a, b, j.local_a, j.local_b, &j.track);
   return j;
 }
 

@@ -28,13 +28,6 @@ std::string VerifyOptions::validate() const { return validate_settings(verify_se
 
 namespace {
 
-// ‖a(t) − b(t)‖ of the joint (c_a, c_b) at every frame.
-std::vector<double> gaps(const Part& a, const Part& b, const Eigen::Vector2d& c_a, const Eigen::Vector2d& c_b) {
-  std::vector<double> out(a.centroid.size());
-  for (size_t t = 0; t < out.size(); ++t) out[t] = (a.to_world(t, c_a) - b.to_world(t, c_b)).norm();
-  return out;
-}
-
 // Per frame, the 2 × 4 matrix [R_A(t), −R_B(t)] of the joint's linear system: a(t) − b(t) =
 // J(t) (c_a, c_b) + m_A(t) − m_B(t).
 std::vector<Eigen::Matrix<double, 2, 4>> joint_jacobians(const Part& a, const Part& b) {
@@ -79,6 +72,18 @@ std::pair<Eigen::Vector2d, Eigen::Vector2d> refine_joint(const Part& a, const Pa
   return {c.head<2>(), c.tail<2>()};
 }
 
+double joint_track(const Part& a, const Part& b, const Eigen::Vector2d& c_a, const Eigen::Vector2d& c_b,
+                   std::vector<Eigen::Vector2d>* track) {
+  double mu = 0;
+  track->resize(a.centroid.size());
+  for (size_t t = 0; t < track->size(); ++t) {
+    const Eigen::Vector2d pa = a.to_world(t, c_a), pb = b.to_world(t, c_b);
+    (*track)[t] = (pa + pb) / 2;
+    mu = std::max(mu, (pa - pb).norm());
+  }
+  return mu;
+}
+
 double inaccuracy(const Part& a, const Part& b, const Hypothesis& h, double give_up_at) {
   double mu = 0;
   const int frames = static_cast<int>(a.centroid.size());
@@ -97,13 +102,13 @@ void refine_selected(const std::vector<Part>& parts, const VerifyOptions& verify
   const Part& a = parts[j.part_a];
   const Part& b = parts[j.part_b];
   const auto [c_a, c_b] = refine_joint(a, b, j.c_part_a, j.c_part_b, kReweightings);
-  const std::vector<double> r = gaps(a, b, c_a, c_b);
-  const double mu = *std::max_element(r.begin(), r.end());
+  std::vector<Eigen::Vector2d> track;
+  const double mu = joint_track(a, b, c_a, c_b, &track);
   if (!(mu < verify.max_inaccuracy)) return;
   j.c_part_a = c_a;
   j.c_part_b = c_b;
   j.inaccuracy = mu;
-  for (size_t t = 0; t < j.track.size(); ++t) j.track[t] = (a.to_world(t, c_a) + b.to_world(t, c_b)) / 2;
+  j.track = std::move(track);
 }
 
 }  // namespace

@@ -53,6 +53,11 @@ std::pair<Eigen::Vector2d, Eigen::Vector2d> refine_joint(const Part& a, const Pa
                                                          const Eigen::Vector2d& c_a,
                                                          const Eigen::Vector2d& c_b, int iterations);
 
+// The joint of local positions (c_a, c_b): its image track (a(t) + b(t)) / 2 into *track (one
+// position per frame), and its inaccuracy μ = max_t ‖a(t) − b(t)‖, returned.
+double joint_track(const Part& a, const Part& b, const Eigen::Vector2d& c_a, const Eigen::Vector2d& c_b,
+                   std::vector<Eigen::Vector2d>* track);
+
 // μ of hypothesis h; stops early and returns a value ≥ give_up_at once μ reaches it.
 double inaccuracy(const Part& a, const Part& b, const Hypothesis& h,
                   double give_up_at = std::numeric_limits<double>::infinity());

@@ -18,10 +18,7 @@ Joint make_joint(const Part& a, const Part& b, const Hypothesis& h, double mu) {
   j.t2 = h.t2;
   j.c_part_a = h.c_part_a;
   j.c_part_b = h.c_part_b;
-  j.track.resize(a.centroid.size());
-  for (size_t t = 0; t < j.track.size(); ++t) {
-    j.track[t] = (a.to_world(t, h.c_part_a) + b.to_world(t, h.c_part_b)) / 2;
-  }
+  joint_track(a, b, h.c_part_a, h.c_part_b, &j.track);  // μ is known, from the selection
   return j;
 }
 
