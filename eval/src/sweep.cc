@@ -7,7 +7,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <charconv>
 #include <map>
 #include <mutex>
 #include <set>
@@ -40,12 +39,6 @@ std::vector<Json> axis(const Json& grid, const char* key, const std::string& whe
   return std::vector<Json>(values.begin(), values.end());
 }
 
-std::string number(double v) {
-  char buf[64];
-  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
-  return std::string(buf, end);
-}
-
 // The settings a method may give: those that change results (threads are the sweep's).
 const SettingsTable<ExtractOptions>& method_settings() {
   static const SettingsTable<ExtractOptions> table = [] {
@@ -65,7 +58,7 @@ std::string SceneEntry::label() const {
   std::string s = scene + "(";
   bool first = true;
   for (const auto& [k, v] : params) {
-    s += (first ? "" : ";") + k + "=" + number(v);
+    s += (first ? "" : ";") + k + "=" + shortest_text(v);
     first = false;
   }
   return s + ")";
@@ -266,8 +259,8 @@ std::string csv_header() {
 std::string csv_run_prefix(const SweepConfig& c, const Run& run, const std::string& method) {
   std::ostringstream s;
   s << row_key(run.index, method) << "," << c.scenes[run.scene].label() << "," << c.frames << ","
-    << run.seed << "," << number(run.noise.sigma) << "," << number(run.noise.elastic) << ","
-    << number(run.noise.outliers) << "," << run.noise.sliding;
+    << run.seed << "," << shortest_text(run.noise.sigma) << "," << shortest_text(run.noise.elastic) << ","
+    << shortest_text(run.noise.outliers) << "," << run.noise.sliding;
   return s.str();
 }
 
@@ -287,10 +280,10 @@ std::string csv_row(const SweepConfig& c, const RunResult& r) {
   s << "," << error;
   for (const MetricField& f : flatten(r.metrics)) {
     s << ",";
-    if (r.error.empty() && !std::isnan(f.value)) s << number(f.value);
+    if (r.error.empty() && !std::isnan(f.value)) s << shortest_text(f.value);
   }
-  s << "," << number(r.synth_seconds) << "," << number(r.timings.total) << "," << number(r.timings.orientation)
-    << "," << number(r.timings.pyramid) << "," << number(r.timings.joints);
+  s << "," << shortest_text(r.synth_seconds) << "," << shortest_text(r.timings.total) << "," << shortest_text(r.timings.orientation)
+    << "," << shortest_text(r.timings.pyramid) << "," << shortest_text(r.timings.joints);
   return s.str();
 }
 

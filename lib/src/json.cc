@@ -1,6 +1,7 @@
 // JSON and text-file helpers shared by every reader and writer.
 #include "armature/json.h"
 
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -8,6 +9,12 @@
 #include <system_error>
 
 namespace armature {
+
+std::string shortest_text(double v) {
+  char buf[64];
+  return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+}
+
 namespace {
 // The whole file in a buffer that is not zeroed first.
 std::pair<std::unique_ptr<char[]>, size_t> read_file(const std::string& path) {

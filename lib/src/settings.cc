@@ -10,20 +10,15 @@
 namespace armature {
 namespace {
 
-std::string number(double v) {
-  char buf[64];
-  return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
-}
-
 std::string bound(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   if (v == M_PI) return "pi";
   if (v == std::floor(v) && std::abs(v) < 1e15) return std::to_string(static_cast<long long>(v));
-  return number(v);
+  return shortest_text(v);
 }
 
 std::string shown(const Json& value) {
-  if (value.is_number_float()) return number(value.get<double>());
+  if (value.is_number_float()) return shortest_text(value.get<double>());
   return value.dump();
 }
 
@@ -113,7 +108,7 @@ std::string text(SettingType type, const Json& value) {
     case SettingType::kInteger:
       return std::to_string(value.get<long long>());
     case SettingType::kReal:
-      return number(value.get<double>());
+      return shortest_text(value.get<double>());
   }
   return {};
 }

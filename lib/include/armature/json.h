@@ -17,6 +17,9 @@ namespace armature {
 
 using Json = nlohmann::ordered_json;
 
+// The shortest text that reads back to the same double (CSV cells, messages).
+std::string shortest_text(double v);
+
 std::string read_text_file(const std::string& path);
 void write_text_file_atomic(const std::string& path, const std::string& text);
 
