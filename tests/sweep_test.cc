@@ -48,13 +48,52 @@ TEST(SweepConfig, PlansScenesTimesUniqueNoiseTimesSeeds) {
   EXPECT_EQ(c.scenes[0].label(), "chain(links=2)");
 }
 
+TEST(SweepConfig, AxesAreSynthAndMethodSettingsWithTheirDefaults) {
+  auto j = small_config();
+  j["grids"] = nlohmann::ordered_json::parse(
+      R"([{"density": [2, 30], "spacing": [1.5], "frames": [30]}, {"amplitude": [0.5, 2], "eps_r": [10]}])");
+  const SweepConfig c = parse_sweep_config(j, "c.json");
+  ASSERT_EQ(c.noise.size(), 4u);
+  EXPECT_EQ(c.noise[0].density, 2);
+  EXPECT_EQ(c.noise[1].density, 30);
+  EXPECT_EQ(c.noise[1].spacing, 1.5);
+  EXPECT_EQ(c.noise[1].frames, 30);
+  EXPECT_EQ(c.noise[1].amplitude, 1);  // synth's default
+  EXPECT_EQ(c.noise[1].sigma, 0);      // a noise axis left out is 0
+  EXPECT_EQ(c.noise[2].frames, 60);    // the config's
+  EXPECT_EQ(c.noise[2].density, synth::FeatureOptions{}.density);
+  EXPECT_EQ(c.noise[3].amplitude, 2);
+  // A method axis applies to every extracting method on top of its own settings.
+  const std::vector<eval::Run> runs = plan_runs(c);
+  const eval::Run& run = runs[3 * 2];  // scene 0, point 3, seed 1
+  EXPECT_EQ(run.noise.amplitude, 2);
+  for (const MethodSpec& m : c.methods) EXPECT_EQ(method_options(m, run).filter.max_length_variation, 10);
+  EXPECT_EQ(method_options(c.methods[0], run).pyramid.criterion, MergeCriterion::kMstContrast);
+  EXPECT_EQ(method_options(c.methods[0], runs[0]).filter.max_length_variation, 15);
+  // The row says what the run was.
+  const std::string prefix = csv_run_prefix(c, runs[2], "paper");
+  EXPECT_EQ(prefix, "2,paper,chain(links=2),1,30,0,0,0,0,30,1.5,1");
+}
+
 TEST(SweepConfig, RejectsUnknownKeysAndBadValues) {
   auto j = small_config();
   j["colour"] = "red";
   expect_config_error(j, "c.json: unknown key \"colour\"");
   j = small_config();
   j["grids"][0]["jitter"] = {1};
-  expect_config_error(j, "grids[0]: unknown key \"jitter\"");
+  expect_config_error(j, "grids[0]: unknown axis \"jitter\" (expected one of: frames, sigma");
+  j = small_config();
+  j["grids"][0]["amplitude"] = {0};
+  expect_config_error(j, "grids[0]: amplitude: must be in [0.05, 4], got 0");
+  j = small_config();
+  j["grids"][0]["frames"] = {1};
+  expect_config_error(j, "grids[0]: frames: must be in [2, 100000], got 1");
+  j = small_config();
+  j["grids"][0]["eps_r"] = {-2};
+  expect_config_error(j, "grids[0]: eps_r: must be in (0, inf), got -2");
+  j = small_config();
+  j["grids"][0]["density"] = nlohmann::ordered_json::array();
+  expect_config_error(j, "grids[0].density: expected an array of at least one value");
   j = small_config();
   j["grids"][0]["sigma"] = {-1};
   expect_config_error(j, "grids[0]: sigma: must be in [0, 50], got -1");
@@ -256,7 +295,8 @@ TEST_F(SweepFilesRun, ResumesWhereItStoppedAndMergesShards) {
   auto other = j;
   other["frames"] = 61;
   try {
-    read_csv_rows(whole.csv, parse_sweep_config(other, "o.json"), plan);
+    const SweepConfig o = parse_sweep_config(other, "o.json");
+    read_csv_rows(whole.csv, o, plan_runs(o));
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find(whole.csv + ":2: run 0 does not match this config"), std::string::npos)

@@ -2,7 +2,8 @@
 """Summary (Markdown) and plots (PNG) of an armature sweep CSV.
 
 usage: sweep_report.py SWEEP.csv COLUMNS.json OUTDIR NAME
-Writes OUTDIR/NAME.md and OUTDIR/NAME-<axis>.png for every noise axis that varies. The metrics
+Writes OUTDIR/NAME.md and OUTDIR/NAME-<axis>.png for every axis that varies: the data's axes
+and the method settings that vary within a method (COLUMNS.json lists both). The metrics
 summarised, their labels, units and directions are the ones `armature sweep` describes in
 COLUMNS.json (from the tool's metric table), not a list of this script's. Uses only the standard
 library and Debian's python3-matplotlib.
@@ -19,13 +20,30 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-AXES = ["sigma", "elastic", "outliers", "sliding"]
+UNITS = {"sigma": "px", "elastic": "px", "spacing": "px", "density": "per 1000 px²"}
 
 
-def summary_metrics(columns_path):
+def varying_axes(columns, rows):
+    """The data axes and method settings that take more than one value within some method."""
+    out = []
+    for key in columns["axes"] + columns["settings"]:
+        per_method = defaultdict(set)
+        for r in rows:
+            per_method[r["method"]].add(r[key])
+        if any(len(v) > 1 for v in per_method.values()):
+            out.append(key)
+    return out
+
+
+def number(text):
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def summary_metrics(columns):
     """(column, label, format, better) of each metric the tool marks for the summary."""
-    with open(columns_path) as f:
-        columns = json.load(f)
     out = []
     for m in columns["metrics"]:
         if not m["summary"]:
@@ -55,16 +73,19 @@ def fmt(fmt_, m, sd):
 
 def main():
     path, columns_path, outdir, name = sys.argv[1:5]
-    metrics = summary_metrics(columns_path)
+    with open(columns_path) as f:
+        columns = json.load(f)
+    metrics = summary_metrics(columns)
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))
     if not rows:
         sys.exit(f"{path}: no rows")
+    AXES = varying_axes(columns, rows) or ["sigma"]
     methods = list(dict.fromkeys(r["method"] for r in rows))
     scenes = list(dict.fromkeys(r["scene"] for r in rows))
     seeds = sorted({r["seed"] for r in rows}, key=int)
-    noise_key = lambda r: tuple(float(r[a]) for a in AXES)  # noqa: E731
-    points = sorted({noise_key(r) for r in rows})
+    noise_key = lambda r: tuple(r[a] for a in AXES)  # noqa: E731
+    points = sorted({noise_key(r) for r in rows}, key=lambda p: [(isinstance(number(v), str), number(v)) for v in p])
     failed = [r for r in rows if r["error"]]
 
     groups = defaultdict(list)  # (scene, noise, method) -> rows
@@ -72,9 +93,10 @@ def main():
         groups[(r["scene"], noise_key(r), r["method"])].append(r)
 
     md = [f"# Sweep `{name}`", ""]
-    md.append(f"{len(rows)} extractions: {len(scenes)} scene(s) × {len(points)} noise point(s) × "
-              f"{len(seeds)} seed(s) × {len(methods)} method(s) ({', '.join(methods)}); "
-              f"{rows[0]['frames']} frames each. Cells are mean ± standard deviation over seeds; "
+    frames = sorted({int(r["frames"]) for r in rows})
+    md.append(f"{len(rows)} extractions: {len(scenes)} scene(s) × {len(points)} point(s) of the axes "
+              f"({', '.join(AXES)}) × {len(seeds)} seed(s) × {len(methods)} method(s) ({', '.join(methods)}); "
+              f"{'/'.join(map(str, frames))} frames. Cells are mean ± standard deviation over seeds; "
               "misclassification counts unassigned points; joint error is the mean over frames of "
               "the distance to Box2D's joint, over matched joints. "
               f"{len(failed)} extraction(s) failed" + (":" if failed else "."))
@@ -103,12 +125,12 @@ def main():
                 if not g:
                     continue
                 cells = [fmt(f_, *mean_sd([value(r, key) for r in g])[:2]) for key, _, f_, _ in metrics]
-                md.append("| " + " | ".join(f"{v:g}" for v in p) + f" | {meth} | " + " | ".join(cells) + " |")
+                md.append("| " + " | ".join(p) + f" | {meth} | " + " | ".join(cells) + " |")
         md.append("")
 
     # Plots: one figure per varying axis, the other axes at their most common value.
     for ai, axis in enumerate(AXES):
-        values = sorted({p[ai] for p in points})
+        values = {p[ai] for p in points}
         if len(values) < 2:
             continue
         # The other axes stay at their most common values.
@@ -116,7 +138,9 @@ def main():
         line_points = [p for p in points if all(k == ai or p[k] == others[k] for k in range(len(AXES)))]
         if len(line_points) < 2:
             continue
-        fixed = ", ".join(f"{AXES[k]} = {others[k]:g}" for k in range(len(AXES)) if k != ai)
+        if any(isinstance(number(v), str) for v in values):
+            continue  # a choice setting: the tables show it
+        fixed = ", ".join(f"{AXES[k]} = {others[k]}" for k in range(len(AXES)) if k != ai)
         fig, axes_ = plt.subplots(len(scenes), len(metrics), figsize=(3.2 * len(metrics), 2.6 * len(scenes)),
                                   squeeze=False)
         for si, scene in enumerate(scenes):
@@ -129,7 +153,7 @@ def main():
                         vals = [v for v in vals if not math.isnan(v)]
                         if not vals:
                             continue
-                        xs.append(p[ai])
+                        xs.append(float(p[ai]))
                         ms.append(statistics.fmean(vals))
                         lo.append(min(vals))
                         hi.append(max(vals))
@@ -140,7 +164,9 @@ def main():
                 ax.tick_params(labelsize=7)
                 ax.grid(alpha=0.3)
                 if si == len(scenes) - 1:
-                    ax.set_xlabel(f"{axis} (px)" if axis in ("sigma", "elastic") else axis, fontsize=8)
+                    ax.set_xlabel(f"{axis} ({UNITS[axis]})" if axis in UNITS else axis, fontsize=8)
+                    if axis in ("density", "frames"):
+                        ax.set_xscale("log")
         axes_[0][0].legend(fontsize=7)
         fig.suptitle(f"{name}: metrics vs {axis} ({fixed}); line = mean over seeds, band = min–max",
                      fontsize=9)

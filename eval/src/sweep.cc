@@ -29,16 +29,6 @@ void check_keys(const Json& j, const std::set<std::string>& allowed, const std::
   }
 }
 
-// The values of one noise axis, each a valid value of that feature setting; [0] when left out.
-std::vector<Json> axis(const Json& grid, const char* key, const std::string& where) {
-  if (!grid.contains(key)) return {Json(0)};
-  const Json& values = json_array(grid, key, where);
-  if (values.empty()) throw Error(where + "." + key + ": needs at least one value");
-  synth::FeatureOptions check;
-  for (const Json& v : values) apply_setting(synth::feature_settings(), key, v, where, &check);
-  return std::vector<Json>(values.begin(), values.end());
-}
-
 // The settings a method may give: those that change results (threads are the sweep's).
 const SettingsTable<ExtractOptions>& method_settings() {
   static const SettingsTable<ExtractOptions> table = [] {
@@ -51,7 +41,59 @@ const SettingsTable<ExtractOptions>& method_settings() {
   return table;
 }
 
+// The values of one axis of a grid, each checked as the setting it is.
+std::vector<Json> axis_values(const std::string& key, const Json& values, const std::string& where) {
+  if (!values.is_array() || values.empty()) throw Error(where + "." + key + ": expected an array of at least one value");
+  for (const Json& v : values) {
+    if (std::count(synth_axes().begin(), synth_axes().end(), key)) {
+      synth::SynthOptions check;
+      apply_setting(synth::synth_settings(), key, v, where, &check);
+    } else {
+      ExtractOptions check;
+      apply_setting(method_settings(), key, v, where, &check);
+    }
+  }
+  return std::vector<Json>(values.begin(), values.end());
+}
+
+// The point of a grid at one value per axis, on top of the axes' defaults.
+NoisePoint grid_point(const std::vector<std::pair<std::string, Json>>& values, int frames, const std::string& where) {
+  synth::SynthOptions so;
+  so.frames = frames;
+  so.features.sigma = so.features.elastic = so.features.outliers = 0;
+  so.features.sliding = 0;
+  NoisePoint n;
+  for (const auto& [key, value] : values) {
+    if (std::count(synth_axes().begin(), synth_axes().end(), key)) {
+      apply_setting(synth::synth_settings(), key, value, where, &so);
+    } else {
+      n.settings[key] = value;
+    }
+  }
+  n.frames = so.frames;
+  n.sigma = so.features.sigma;
+  n.elastic = so.features.elastic;
+  n.outliers = so.features.outliers;
+  n.sliding = so.features.sliding;
+  n.density = so.features.density;
+  n.spacing = so.features.spacing;
+  n.amplitude = so.simulation.amplitude;
+  return n;
+}
+
+std::string point_text(const NoisePoint& n) {
+  return std::to_string(n.frames) + "," + shortest_text(n.sigma) + "," + shortest_text(n.elastic) + "," +
+         shortest_text(n.outliers) + "," + std::to_string(n.sliding) + "," + shortest_text(n.density) + "," +
+         shortest_text(n.spacing) + "," + shortest_text(n.amplitude);
+}
+
 }  // namespace
+
+const std::vector<std::string>& synth_axes() {
+  static const std::vector<std::string> axes = {"frames",  "sigma",   "elastic", "outliers",
+                                                "sliding", "density", "spacing", "amplitude"};
+  return axes;
+}
 
 std::string SceneEntry::label() const {
   if (params.empty()) return scene;
@@ -119,19 +161,34 @@ SweepConfig parse_sweep_config(const Json& j, const std::string& source) {
 
   const Json& grids = json_array(j, "grids", source);
   if (grids.empty()) throw Error(source + ".grids: needs at least one grid");
-  std::set<std::tuple<double, double, double, int>> seen;
+  std::set<std::string> seen;
   for (size_t g = 0; g < grids.size(); ++g) {
     const std::string where = source + ": grids[" + std::to_string(g) + "]";
-    check_keys(grids[g], {"sigma", "elastic", "outliers", "sliding"}, where);
-    for (const Json& sigma : axis(grids[g], "sigma", where)) {
-      for (const Json& elastic : axis(grids[g], "elastic", where)) {
-        for (const Json& outliers : axis(grids[g], "outliers", where)) {
-          for (const Json& sliding : axis(grids[g], "sliding", where)) {
-            const NoisePoint n{sigma.get<double>(), elastic.get<double>(), outliers.get<double>(),
-                               sliding.get<int>()};
-            if (seen.insert({n.sigma, n.elastic, n.outliers, n.sliding}).second) c.noise.push_back(n);
-          }
+    if (!grids[g].is_object()) throw Error(where + ": expected an object of axes");
+    std::vector<std::pair<std::string, std::vector<Json>>> axes;
+    for (const auto& [key, values] : grids[g].items()) {
+      if (!std::count(synth_axes().begin(), synth_axes().end(), key) && !find_setting(method_settings(), key)) {
+        std::string list;
+        for (const std::string& a : synth_axes()) list += a + ", ";
+        for (const std::string& k : result_keys(method_settings())) list += k + ", ";
+        throw Error(where + ": unknown axis \"" + key + "\" (expected one of: " + list.substr(0, list.size() - 2) + ")");
+      }
+      axes.emplace_back(key, axis_values(key, values, where));
+    }
+    // Every combination, the last axis fastest.
+    std::vector<size_t> at(axes.size(), 0);
+    for (bool more = true; more;) {
+      std::vector<std::pair<std::string, Json>> values;
+      for (size_t a = 0; a < axes.size(); ++a) values.emplace_back(axes[a].first, axes[a].second[at[a]]);
+      NoisePoint n = grid_point(values, c.frames, where);
+      if (seen.insert(point_text(n) + n.settings.dump()).second) c.noise.push_back(std::move(n));
+      more = false;
+      for (size_t a = axes.size(); a-- > 0;) {
+        if (++at[a] < axes[a].second.size()) {
+          more = true;
+          break;
         }
+        at[a] = 0;
       }
     }
   }
@@ -177,16 +234,26 @@ std::vector<Run> plan_runs(const SweepConfig& c) {
   return runs;
 }
 
+ExtractOptions method_options(const MethodSpec& m, const Run& run) {
+  ExtractOptions o = m.options;
+  for (const auto& [key, value] : run.noise.settings.items()) apply_setting(method_settings(), key, value, "grid", &o);
+  o.num_threads = 1;  // runs, not stages, share the cores
+  return o;
+}
+
 std::vector<RunResult> execute_run(const SweepConfig& c, const Run& run) {
   synth::SynthOptions so;
   so.scene = c.scenes[run.scene].scene;
   so.params = c.scenes[run.scene].params;
-  so.frames = c.frames;
+  so.frames = run.noise.frames;
   so.seed = run.seed;
   so.features.sigma = run.noise.sigma;
   so.features.elastic = run.noise.elastic;
   so.features.outliers = run.noise.outliers;
   so.features.sliding = run.noise.sliding;
+  so.features.density = run.noise.density;
+  so.features.spacing = run.noise.spacing;
+  so.simulation.amplitude = run.noise.amplitude;
   const auto start = std::chrono::steady_clock::now();
   const synth::SynthOutput data = synth::generate(so);
   const double synth_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -197,8 +264,7 @@ std::vector<RunResult> execute_run(const SweepConfig& c, const Run& run) {
     r.method = m.name;
     r.synth_seconds = synth_seconds;
     try {
-      ExtractOptions options = m.options;
-      options.num_threads = 1;  // runs, not stages, share the cores
+      const ExtractOptions options = method_options(m, run);  // runs, not stages, share the cores
       const Model model =
           m.kind == MethodKind::kOracle ? oracle_model(data.tracks, data.truth) : extract(data.tracks, options);
       r.metrics = score(data.truth, model);
@@ -248,7 +314,8 @@ void execute_runs(const SweepConfig& c, const std::vector<Run>& runs, int jobs,
 std::string row_key(int run, const std::string& method) { return std::to_string(run) + "," + method; }
 
 std::string csv_header() {
-  std::string h = "run,method,scene,frames,seed,sigma,elastic,outliers,sliding";
+  std::string h = "run,method,scene,seed";
+  for (const std::string& axis : synth_axes()) h += "," + axis;
   for (const std::string& key : result_keys(extract_settings())) h += "," + key;
   h += ",error";
   for (const MetricSpec& m : metric_table()) h += "," + m.name;
@@ -258,16 +325,15 @@ std::string csv_header() {
 
 std::string csv_run_prefix(const SweepConfig& c, const Run& run, const std::string& method) {
   std::ostringstream s;
-  s << row_key(run.index, method) << "," << c.scenes[run.scene].label() << "," << c.frames << ","
-    << run.seed << "," << shortest_text(run.noise.sigma) << "," << shortest_text(run.noise.elastic) << ","
-    << shortest_text(run.noise.outliers) << "," << run.noise.sliding;
+  s << row_key(run.index, method) << "," << c.scenes[run.scene].label() << "," << run.seed << ","
+    << point_text(run.noise);
   return s.str();
 }
 
 std::string csv_row(const SweepConfig& c, const RunResult& r) {
   const MethodSpec& m = *std::find_if(c.methods.begin(), c.methods.end(),
                                       [&](const MethodSpec& x) { return x.name == r.method; });
-  const ExtractOptions& o = m.options;
+  const ExtractOptions o = method_options(m, r.run);
   std::ostringstream s;
   std::string error = r.error;
   for (char& ch : error) {

@@ -92,6 +92,7 @@ namespace {
 void write_csv(const std::string& csv, const std::string& text) {
   write_text_file_atomic(csv, text);
   nlohmann::ordered_json columns;
+  columns["axes"] = synth_axes();
   columns["settings"] = result_keys(extract_settings());
   columns["metrics"] = metric_table_to_json();
   write_text_file_atomic(columns_path(csv), columns.dump(1) + "\n");

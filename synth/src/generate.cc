@@ -19,9 +19,12 @@ const SettingsTable<SynthOptions>& synth_settings() {
                                "Video frames (30 per simulated second)"));
     t.push_back(member_setting("seed", &SynthOptions::seed, "", {0, 18446744073709551615.0},
                                "Seed of every random draw"));
-    const SettingsTable<SimulationOptions> simulation = {member_setting(
-        "substeps", &SimulationOptions::substeps, "", {1, 100}, "Box2D steps per video frame")};
-    t.push_back(nested_settings(simulation, &SynthOptions::simulation).front());
+    const SettingsTable<SimulationOptions> simulation = {
+        member_setting("substeps", &SimulationOptions::substeps, "", {1, 100}, "Box2D steps per video frame"),
+        member_setting("amplitude", &SimulationOptions::amplitude, "factor", {0.05, 4},
+                       "Scales every joint's motion (and range) about the centre of its range")};
+    const SettingsTable<SynthOptions> nested = nested_settings(simulation, &SynthOptions::simulation);
+    t.insert(t.end(), nested.begin(), nested.end());
     const SettingsTable<SynthOptions> features = nested_settings(feature_settings(), &SynthOptions::features);
     t.insert(t.end(), features.begin(), features.end());
     return t;
@@ -62,7 +65,7 @@ SynthOutput generate(const SynthOptions& options) {
   t.settings["features"] = {{"density", f.density}, {"spacing", f.spacing}, {"clearance", f.clearance}};
   t.settings["noise"] = {{"sigma", f.sigma}, {"elastic", f.elastic}, {"outliers", f.outliers},
                          {"sliding", f.sliding}};
-  t.settings["simulation"] = {{"substeps", sim_options.substeps},
+  t.settings["simulation"] = {{"substeps", sim_options.substeps}, {"amplitude", sim_options.amplitude},
                               {"velocity_iterations", sim_options.velocity_iterations},
                               {"position_iterations", sim_options.position_iterations}};
   for (size_t i = 0; i < features.truth.size(); ++i) {

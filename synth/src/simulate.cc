@@ -68,11 +68,11 @@ struct Rig {
 // Link `spec` of a body whose links start at global id `first`: its Box2D body at its pose at
 // frame 0 (the root on its path, every other link at its motor's first target) and its hinge.
 LinkState add_link(b2World& world, Random& random, const Rig& rig, const LinkSpec& spec, int first,
-                   const RootPath& path) {
+                   const RootPath& path, double amplitude) {
   LinkState state;
   state.rest = spec.rest_angle;
   state.mid = 0.5 * (spec.lower + spec.upper);
-  state.half = 0.5 * (spec.upper - spec.lower);
+  state.half = 0.5 * (spec.upper - spec.lower) * amplitude;
   state.profile = Profile::draw(random, 1, 2);
   const int parent = spec.parent < 0 ? -1 : first + spec.parent;
   Eigen::Vector2d hinge;
@@ -109,14 +109,14 @@ LinkState add_link(b2World& world, Random& random, const Rig& rig, const LinkSpe
     jd.maxMotorTorque = 1e12f;
     jd.enableLimit = true;
     // Box2D's joint angle is relative to the pose at creation, q*(0).
-    jd.lowerAngle = static_cast<float>(spec.rest_angle + spec.lower - state.target(0));
-    jd.upperAngle = static_cast<float>(spec.rest_angle + spec.upper - state.target(0));
+    jd.lowerAngle = static_cast<float>(spec.rest_angle + state.mid - state.half - state.target(0));
+    jd.upperAngle = static_cast<float>(spec.rest_angle + state.mid + state.half - state.target(0));
     state.joint = static_cast<b2RevoluteJoint*>(world.CreateJoint(&jd));
   }
   return state;
 }
 
-Rig build_rig(b2World& world, Random& random, const SceneSpec& scene) {
+Rig build_rig(b2World& world, Random& random, const SceneSpec& scene, double amplitude) {
   Rig rig;
   for (const BodySpec& body : scene.bodies) {
     const int first = static_cast<int>(rig.links.size());
@@ -131,7 +131,7 @@ Rig build_rig(b2World& world, Random& random, const SceneSpec& scene) {
     }
     rig.paths.push_back(path);
     for (const LinkSpec& spec : body.links) {
-      LinkState state = add_link(world, random, rig, spec, first, path);
+      LinkState state = add_link(world, random, rig, spec, first, path, amplitude);
       rig.root_of_link.push_back(static_cast<int>(rig.paths.size()) - 1);
       rig.parent_of_link.push_back(spec.parent < 0 ? -1 : first + spec.parent);
       rig.links.push_back(state);
@@ -180,7 +180,7 @@ Simulation simulate(const SceneSpec& scene, const SimulationOptions& options) {
   Random random(options.seed, kMotionStream);
   b2World world(b2Vec2(0, 0));
   world.SetAllowSleeping(false);
-  Rig rig = build_rig(world, random, scene);
+  Rig rig = build_rig(world, random, scene, options.amplitude);
 
   Simulation sim;
   for (size_t l = 0; l < rig.links.size(); ++l) {

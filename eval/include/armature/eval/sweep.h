@@ -5,13 +5,16 @@
 //    "scenes": [{"scene": "chain", "params": {"links": 3}}, {"scene": "human"}],
 //    "grids": [{"sigma": [0, 1, 2, 4, 8], "elastic": [1]}, {"sigma": [0.5], "elastic": [0, 2, 8]}],
 //    "methods": {"paper": {"paper": true}, "robust": {"criterion": "part-signal", "alpha": 2}}}
-// Each grid is the product of its axes (sigma, elastic, outliers, sliding; an axis left out is
-// [0]); the noise points are the union of the grids' points, in order, without repeats. Method
-// settings: paper (true: start from ExtractOptions::paper(), whatever its place), then any key of
-// extract_settings() that changes results (the flags of `armature extract` without dashes:
-// eps_r, adaptive_eps_r, criterion, alpha, min_triangles, eps_a, windows, eps_v, refine_joints). Unknown keys
-// are errors. {"method": "oracle"} is the oracle (oracle.h), with no other key; when a config has
-// one, every method's joints.error_vs_oracle is its joint error over the oracle's on the same run.
+// Each grid is the product of its axes; the points are the union of the grids' points, in order,
+// without repeats. Axes are synth's settings frames, sigma, elastic, outliers, sliding, density,
+// spacing and amplitude (an axis left out is the config's frames, 0 for the four noise axes,
+// synth's default for the others), and any method setting below, which then applies to every
+// extracting method on top of its own settings. Method settings: paper (true: start from
+// ExtractOptions::paper(), whatever its place), then any key of extract_settings() that changes
+// results (the flags of `armature extract` without dashes: eps_r, adaptive_eps_r, criterion,
+// alpha, min_triangles, eps_a, windows, eps_v, refine_joints). Unknown keys are errors.
+// {"method": "oracle"} is the oracle (oracle.h), with no other key; when a config has one, every
+// method's joints.error_vs_oracle is its joint error over the oracle's on the same run.
 //
 // A run is one (scene, noise point, seed): its data are synthesised once and extracted with
 // every method. Run indices follow the order scenes × noise points × seeds.
@@ -19,6 +22,7 @@
 
 #include "armature/eval/score.h"
 #include "armature/extract.h"
+#include "armature/synth/generate.h"
 
 #include <nlohmann/json.hpp>
 
@@ -36,10 +40,20 @@ struct SceneEntry {
   std::string label() const;  // "chain" or "chain(links=5)"
 };
 
+// A point of the grids: the data's settings that the sweep varies (synth's settings of these
+// names), and the method settings it varies.
 struct NoisePoint {
+  int frames = 200;
   double sigma = 0, elastic = 0, outliers = 0;
   int sliding = 0;
+  double density = synth::FeatureOptions{}.density;
+  double spacing = synth::FeatureOptions{}.spacing;
+  double amplitude = synth::SimulationOptions{}.amplitude;
+  nlohmann::ordered_json settings = nlohmann::ordered_json::object();  // method settings, by key
 };
+
+// The axes that are synth's settings, in the CSV's order.
+const std::vector<std::string>& synth_axes();
 
 // What a method is: the extraction with its settings, or the oracle (oracle.h), which reads the
 // truth and takes no settings.
@@ -89,6 +103,10 @@ struct RunResult {
   double synth_seconds = 0;
   std::string error;  // non-empty when extraction failed on this run's data
 };
+
+// The options an extracting method runs `run` with: its own, then the run's method axes, on one
+// thread (runs, not stages, share the cores).
+ExtractOptions method_options(const MethodSpec& method, const Run& run);
 
 // Synthesises the run's data and extracts and scores it with every method (one result each).
 std::vector<RunResult> execute_run(const SweepConfig& config, const Run& run);

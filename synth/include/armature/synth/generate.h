@@ -26,7 +26,7 @@ struct SynthOptions {
   std::string validate() const;
 };
 
-// scene, frames, seed, substeps, then feature_settings(): the flags of `armature synth`.
+// scene, frames, seed, substeps, amplitude, then feature_settings(): the flags of `armature synth`.
 const SettingsTable<SynthOptions>& synth_settings();
 
 struct SynthOutput {

@@ -11,7 +11,8 @@
 //   joint:  q*(s) = rest + mid + 0.9 half (sin(2π c₁ s + φ₁) + a sin(2π c₂ s + φ₂)) / (1 + a),
 //           mid, half the centre and half-width of [lower, upper], c₁ ∈ [1, 2], c₂ ∈ [2, 4],
 //           a ∈ [0, 0.5]; the motor's speed each step is the one that reaches q* at the step's end.
-// So every joint sweeps at least 1.8 half-widths of its range in every sequence.
+// So every joint sweeps at least 1.8 half-widths of its range in every sequence. `amplitude`
+// multiplies half (and the joint's limits about mid).
 //
 // Ground truth comes from Box2D itself: link poses from the bodies, joint positions as the
 // midpoint of the revolute joint's two anchors, and the joint's constraint error as the
@@ -35,6 +36,10 @@ constexpr double kFramesPerSecond = 30.0;
 struct SimulationOptions {
   int frames = 300;               // video frames, ≥ 2
   int substeps = 8;               // Box2D steps per frame, [1, 100]
+  // Scales every joint's motion about the centre of its range (range and limits alike), so
+  // that sweeps can ask how small an articulation the method still sees; the root's path is
+  // unchanged. [0.05, 4].
+  double amplitude = 1;
   int velocity_iterations = 30;   // Box2D solver iterations per step
   int position_iterations = 20;
   uint64_t seed = 0;
