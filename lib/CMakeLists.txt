@@ -7,6 +7,7 @@ set(ARMATURE_CORE_SOURCES
   src/json.cc
   src/model_json.cc
   src/orientation.cc
+  src/motion.cc
   src/parts.cc
   src/pyramid.cc
   src/settings.cc

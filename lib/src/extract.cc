@@ -69,6 +69,8 @@ ExtractOptions ExtractOptions::paper() {
   o.parts.min_triangles = 1;
   o.filter.adaptive = false;
   o.verify.refine = false;
+  o.motion.enabled = false;
+  o.tree.tree_joints = false;
   return o;
 }
 
@@ -79,8 +81,10 @@ const SettingsTable<ExtractOptions>& extract_settings() {
     add(nested_settings(filter_settings(), &ExtractOptions::filter));
     add(nested_settings(pyramid_settings(), &ExtractOptions::pyramid));
     add(nested_settings(parts_settings(), &ExtractOptions::parts));
+    add(nested_settings(motion_settings(), &ExtractOptions::motion));
     add(nested_settings(hypotheses_settings(), &ExtractOptions::hypotheses));
     add(nested_settings(verify_settings(), &ExtractOptions::verify));
+    add(nested_settings(tree_settings(), &ExtractOptions::tree));
     Setting<ExtractOptions> threads = member_setting(
         "threads", &ExtractOptions::num_threads, "", {0, 256},
         "Worker threads (0: every core); the model does not depend on it");
@@ -118,7 +122,14 @@ Model extract(const Trajectories& tracks, const ExtractOptions& options) {
   const Pyramid pyramid =
       build_pyramid(pyramid_input(std::move(graph), std::move(signals)), options.pyramid, threads);
   model.timings.pyramid = clock.lap();
-  const PartsResult parts = extract_parts(tracks, tri, filter, pyramid, options.parts, threads);
+  // With stage 5b, min_triangles applies to its merged parts, not to the pyramid's.
+  PartsOptions pyramid_parts = options.parts;
+  if (options.motion.enabled) pyramid_parts.min_triangles = 1;
+  PartsResult parts = extract_parts(tracks, tri, filter, pyramid, pyramid_parts, threads);
+  const MotionResult motion =
+      group_by_motion(tracks, tri, options.motion, options.parts.min_triangles, &parts, threads);
+  model.motion_noise = motion.noise;
+  model.motion_merges = motion.merges;
   model.timings.parts = clock.lap();
   const std::vector<Joint> joints =
       find_joints(parts.parts, tracks.num_frames, options.hypotheses, options.verify, threads);
@@ -139,8 +150,11 @@ Model extract(const Trajectories& tracks, const ExtractOptions& options) {
     }
     model.parts.push_back(std::move(out));
   }
-  for (const Joint& j : joints) {
-    model.joints.push_back({{j.part_a, j.part_b}, j.inaccuracy, j.c_part_a, j.c_part_b, j.track});
+  std::vector<bool> reported(joints.size(), !options.tree.tree_joints);
+  for (int k : tree.joint_of_edge) reported[k] = true;
+  for (size_t k = 0; k < joints.size(); ++k) {
+    const Joint& j = joints[k];
+    if (reported[k]) model.joints.push_back({{j.part_a, j.part_b}, j.inaccuracy, j.c_part_a, j.c_part_b, j.track});
   }
   model.tree = tree.edges;
   for (int i : parts.unassigned) model.unassigned.push_back(id[i]);

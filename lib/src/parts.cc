@@ -16,6 +16,17 @@ Eigen::Vector2d Part::to_part(int t, const Eigen::Vector2d& p_world) const {
   return Eigen::Rotation2Dd(-orientation[t]) * (p_world - centroid[t]);
 }
 
+// One trajectory after another (the storage order), summed in point order.
+std::vector<Eigen::Vector2d> mean_track(const Trajectories& tracks, const std::vector<int>& points) {
+  std::vector<Eigen::Vector2d> mean(tracks.num_frames);
+  double* sum = mean.data()->data();  // (x, y) per frame, as a track
+  for (int i : points) {
+    simd::mean_term(i == points.front(), i == points.back(), 1.0, tracks.track(i)->data(),
+                    static_cast<double>(points.size()), 2 * tracks.num_frames, sum);
+  }
+  return mean;
+}
+
 const SettingsTable<PartsOptions>& parts_settings() {
   static const SettingsTable<PartsOptions> table = {
       member_setting("min_triangles", &PartsOptions::min_triangles, "triangles", {1, 1000},
@@ -57,19 +68,9 @@ PartsResult extract_parts(const Trajectories& tracks, const Triangulation& tri,
     part.frame_points.erase(std::unique(part.frame_points.begin(), part.frame_points.end()),
                             part.frame_points.end());
   }
-  // Centroids, one trajectory after another (the storage order), summed in point order.
   const int num_parts = static_cast<int>(out.parts.size());
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
-  for (int id = 0; id < num_parts; ++id) {
-    Part& part = out.parts[id];
-    part.centroid.resize(tracks.num_frames);
-    double* sum = part.centroid.data()->data();  // (x, y) per frame, as a track
-    for (int i : part.frame_points) {
-      simd::mean_term(i == part.frame_points.front(), i == part.frame_points.back(), 1.0,
-                      tracks.track(i)->data(), static_cast<double>(part.frame_points.size()),
-                      2 * tracks.num_frames, sum);
-    }
-  }
+  for (int id = 0; id < num_parts; ++id) out.parts[id].centroid = mean_track(tracks, out.parts[id].frame_points);
 
   out.part_of_point.assign(n, -1);
   for (int i = 0; i < n; ++i) {

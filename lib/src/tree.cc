@@ -9,6 +9,17 @@
 
 namespace armature {
 
+const SettingsTable<TreeOptions>& tree_settings() {
+  static const SettingsTable<TreeOptions> table = {
+      member_setting("tree_joints", &TreeOptions::tree_joints, "", {},
+                     "Report the kinematic tree's joints only; a valid joint that would close a "
+                     "cycle is dropped (false: every valid joint, as the paper)"),
+  };
+  return table;
+}
+
+std::string TreeOptions::validate() const { return validate_settings(tree_settings(), *this); }
+
 KinematicTree kinematic_tree(const std::vector<Part>& parts, const std::vector<Joint>& joints) {
   const int num_parts = static_cast<int>(parts.size());
   std::vector<int> order(joints.size());

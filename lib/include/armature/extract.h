@@ -6,10 +6,12 @@
 
 #include "armature/filter.h"
 #include "armature/hypotheses.h"
+#include "armature/motion.h"
 #include "armature/parts.h"
 #include "armature/pyramid.h"
 #include "armature/settings.h"
 #include "armature/types.h"
+#include "armature/tree.h"
 #include "armature/verify.h"
 
 #include <Eigen/Core>
@@ -24,8 +26,10 @@ struct ExtractOptions {
   FilterOptions filter;
   PyramidOptions pyramid;
   PartsOptions parts;
+  MotionOptions motion;
   HypothesesOptions hypotheses;
   VerifyOptions verify;
+  TreeOptions tree;
   // Worker threads for the parallel stages; 0: every core. The model does not depend on it.
   // Range [0, 256].
   int num_threads = 0;
@@ -43,7 +47,7 @@ struct ExtractOptions {
 
 // Every setting of the extraction, in the order of the stages, then `threads` (which does not
 // change the model): eps_r, adaptive_eps_r, criterion, alpha, min_triangles, eps_a, windows,
-// eps_v, refine_joints, threads.
+// motion_groups, merge_scale, assign_scale, eps_v, refine_joints, tree_joints, threads.
 const SettingsTable<ExtractOptions>& extract_settings();
 
 // The model, with point ids as in the input (not indices).
@@ -68,6 +72,8 @@ struct Model {
   ExtractOptions options;
   double length_noise = 0;         // the filter's estimate of per-frame length noise, px
   double relevance_threshold = 0;  // the ε_r the filter used, px
+  double motion_noise = 0;         // the noise scale s of stage 5b (motion.h), px; 0 when off
+  int motion_merges = 0;           // parts merged by stage 5b
   std::vector<ModelPart> parts;
   std::vector<ModelJoint> joints;
   std::vector<std::array<int, 2>> tree;  // [parent, child] part ids

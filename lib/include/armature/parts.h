@@ -60,6 +60,10 @@ struct PartsResult {
   std::vector<int> unassigned;   // point indices with no part, ascending
 };
 
+// The mean of the points' trajectories, per frame: a part's centroid m(t). `points` is not
+// empty and ascending.
+std::vector<Eigen::Vector2d> mean_track(const Trajectories& tracks, const std::vector<int>& points);
+
 PartsResult extract_parts(const Trajectories& tracks, const Triangulation& tri,
                           const FilterResult& filter, const Pyramid& pyramid,
                           const PartsOptions& options, int threads = 1);

@@ -52,7 +52,7 @@ struct PyramidOptions {
   // α of the contrast test, radians × triangles: a component of |C| triangles accepts an edge up
   // to α/|C| heavier than its internal weight Int(C). Not given by the paper; 2 with
   // kPartSignal, 1 with kMstContrast (paper()). Range (0, ∞).
-  double alpha = 2.0;
+  double alpha = 0.5;
 
   std::string validate() const;
 };

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "armature/parts.h"
+#include "armature/settings.h"
 #include "armature/verify.h"
 
 #include <array>
@@ -18,6 +19,18 @@ struct KinematicTree {
   std::vector<int> joint_of_edge;         // index into the joints given
   std::vector<int> roots;                 // one per tree (a part without joints is its own)
 };
+
+struct TreeOptions {
+  // The model is a tree: its joints are the tree's edges, and a valid joint that would close a
+  // cycle is dropped (false: every valid joint is reported, as the paper's Sec. 4.2 selects
+  // them; the tree is the same).
+  bool tree_joints = true;
+
+  std::string validate() const;
+};
+
+// tree_joints.
+const SettingsTable<TreeOptions>& tree_settings();
 
 KinematicTree kinematic_tree(const std::vector<Part>& parts, const std::vector<Joint>& joints);
 

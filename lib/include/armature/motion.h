@@ -1,0 +1,67 @@
+// Stage 5b — parts by rigid motion (beyond the paper; off in ExtractOptions::paper()).
+//
+// The pyramid groups triangles by their orientation signals, whose noise grows as triangles
+// shrink: how finely it splits a body depends on the point density. This stage judges parts by
+// what makes them parts, one rigid motion of their points, on a scale taken from the data.
+//
+// Each part P has, per frame t, the least-squares rigid motion (rotation R_t, translation) that
+// carries its labelled points from frame 0 to frame t (Kabsch in 2D: the rotation is the
+// argument of Σ conj(x̃_i(0)) x̃_i(t), x̃ centred). A point's residual under P is the RMS over
+// frames of the distance between its position and P's motion applied to its frame-0 position:
+//     e_i(P) = sqrt(mean_t ‖R_t (x_i(0) − x̄(0)) + x̄(t) − x_i(t)‖²).
+// The noise scale s is the median of e_i(own part) over the labelled points: tracker and
+// elastic noise as the parts see it, in pixels, whatever the density, length or amplitude.
+//
+// 1. Merging. Two parts that share a triangulation edge are one rigid body when one motion
+//    explains both nearly as well as two: their excess
+//        d(A, B) = sqrt(Σ_t [SSR_t(A ∪ B) − SSR_t(A) − SSR_t(B)] / (F · n_A n_B / (n_A + n_B)))
+//    (SSR_t the sum of squared residuals of the rigid fit at frame t) is the RMS relative
+//    displacement of the two motions over the parts' points, pixels. The pair of least d merges
+//    while d ≤ merge_scale · s, one pair at a time (ties: the lower part ids); the merged part
+//    carries the union of the triangles and the triangle-weighted mean of the orientation
+//    signals, as the pyramid's contraction would.
+//    The pyramid's parts come in whatever their size (PartsOptions::min_triangles applies to
+//    the merged parts), so that small fragments of a body join it instead of being lost.
+// 2. Assignment. Every point goes to the part, among its own and those of its Delaunay
+//    neighbours, whose motion explains it best (least e_i), if e_i ≤ assign_scale · s; else it is
+//    unassigned (an outlier, or a point no nearby part moves like). This is repeated with the
+//    labels found until none changes, so that assigned points carry their parts' candidacy to
+//    their neighbours. A part left without points is dropped.
+#pragma once
+
+#include "armature/parts.h"
+#include "armature/settings.h"
+#include "armature/triangulate.h"
+#include "armature/types.h"
+
+#include <string>
+
+namespace armature {
+
+struct MotionOptions {
+  bool enabled = true;       // false: the pyramid's parts as they are (the paper)
+  // Multiples of the noise scale s. A relative motion of merge_scale · s between two parts'
+  // rigid fits is the most that still counts as one body; a point farther than assign_scale · s
+  // from every nearby part's motion is unassigned. Range (0, 100].
+  double merge_scale = 3;
+  double assign_scale = 4;
+
+  std::string validate() const;
+};
+
+// motion_groups, merge_scale, assign_scale.
+const SettingsTable<MotionOptions>& motion_settings();
+
+struct MotionResult {
+  double noise = 0;  // s, pixels
+  int merges = 0;
+};
+
+// Rewrites `parts` (merged, relabelled, ids renumbered in the order of each part's lowest
+// former id). Does nothing when !options.enabled. The result does not depend on `threads`.
+// Parts of fewer than `min_triangles` triangles after merging are dropped before assignment.
+MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tri,
+                             const MotionOptions& options, int min_triangles, PartsResult* parts,
+                             int threads = 1);
+
+}  // namespace armature

@@ -1,0 +1,169 @@
+// Stage 5b: merging parts by rigid motion, the noise scale, and assignment by motion.
+#include "armature/motion.h"
+
+#include "armature/synth/analytic.h"
+#include "armature/synth/random.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+
+namespace armature {
+namespace {
+
+// Parts given as point sets over a chain's points: each part gets every triangle whose three
+// vertices it holds, and its centroid and orientation signal from its points (the test checks
+// the labels, not the frames).
+PartsResult given_parts(const Trajectories& tracks, const Triangulation& tri, const std::vector<int>& label) {
+  PartsResult r;
+  int num = 0;
+  for (int l : label) num = std::max(num, l + 1);
+  r.parts.resize(num);
+  r.part_of_point = label;
+  for (int i = 0; i < static_cast<int>(label.size()); ++i) {
+    if (label[i] >= 0) r.parts[label[i]].points.push_back(i);
+    else r.unassigned.push_back(i);
+  }
+  for (size_t k = 0; k < tri.triangles.size(); ++k) {
+    const auto& t = tri.triangles[k];
+    if (label[t[0]] >= 0 && label[t[0]] == label[t[1]] && label[t[1]] == label[t[2]]) {
+      r.parts[label[t[0]]].triangles.push_back(static_cast<int>(k));
+    }
+  }
+  for (Part& p : r.parts) {
+    p.object = 0;
+    p.frame_points = p.points;
+    p.centroid = mean_track(tracks, p.points);
+    p.orientation = Eigen::VectorXd::Zero(tracks.num_frames);
+  }
+  return r;
+}
+
+struct Case {
+  synth::Scene scene;
+  Triangulation tri;
+};
+
+Case chain_case(int links, double sigma) {
+  synth::ChainSceneOptions o = synth::chain_options(links, 100, sigma);
+  Case c{synth::make_chain(o), {}};
+  c.tri = triangulate(first_frame(c.scene.tracks));
+  return c;
+}
+
+// Labels of a result's points, by true link: for each true link, the set of found labels.
+std::map<int, std::set<int>> found_labels(const Case& c, const PartsResult& r) {
+  std::map<int, std::set<int>> out;
+  for (size_t i = 0; i < r.part_of_point.size(); ++i) out[c.scene.part_of_point[i]].insert(r.part_of_point[i]);
+  return out;
+}
+
+TEST(Motion, FragmentsOfOneLinkMergeAndLinksAcrossAHingeDoNot) {
+  const Case c = chain_case(3, 0.5);
+  // Each link cut in two along its length: six parts for three bodies.
+  std::vector<int> label(c.scene.part_of_point.size());
+  for (size_t i = 0; i < label.size(); ++i) {
+    const int link = c.scene.part_of_point[i];
+    const Eigen::Vector2d local = Eigen::Rotation2Dd(-c.scene.angle[link][0]) *
+                                  (c.scene.tracks.at(0, static_cast<int>(i)) - c.scene.hinge[link][0]);
+    label[i] = 2 * link + (local.x() > 80 ? 1 : 0);
+  }
+  PartsResult r = given_parts(c.scene.tracks, c.tri, label);
+  const MotionResult m = group_by_motion(c.scene.tracks, c.tri, MotionOptions{}, 1, &r);
+  EXPECT_EQ(m.merges, 3);
+  ASSERT_EQ(r.parts.size(), 3u);
+  for (const auto& [link, labels] : found_labels(c, r)) {
+    ASSERT_EQ(labels.size(), 1u) << "link " << link;
+    EXPECT_EQ(*labels.begin(), link);  // ids in the order of the lowest former id
+  }
+  EXPECT_TRUE(r.unassigned.empty());
+}
+
+TEST(Motion, NoiseScaleIsTheResidualOfIndependentTrackerNoise) {
+  // One rigid link with noise σ per coordinate in every frame, frame 0's too: a point's residual
+  // under the exact motion is the distance between two independent 2D Gaussian errors, RMS 2σ.
+  for (double sigma : {0.25, 1.0, 3.0}) {
+    const Case c = chain_case(1, sigma);
+    PartsResult r = given_parts(c.scene.tracks, c.tri, c.scene.part_of_point);
+    const MotionResult m = group_by_motion(c.scene.tracks, c.tri, MotionOptions{}, 1, &r);
+    EXPECT_NEAR(m.noise, 2 * sigma, 0.1 * 2 * sigma) << sigma;
+  }
+}
+
+TEST(Motion, PointsGoToThePartWhoseMotionFitsThemAndOutliersToNone) {
+  Case c = chain_case(2, 0.5);
+  std::vector<int> label = c.scene.part_of_point;
+  // Five points of link 1 labelled as link 0, five points in no part, and one point that
+  // wanders (a tracker that slipped) labelled as link 0.
+  std::vector<int> wrong, loose;
+  for (size_t i = 0; i < label.size() && (wrong.size() < 5 || loose.size() < 5); ++i) {
+    if (label[i] == 1 && wrong.size() < 5 && i % 3 == 0) {
+      label[i] = 0;
+      wrong.push_back(static_cast<int>(i));
+    } else if (label[i] == 0 && loose.size() < 5 && i % 3 == 1) {
+      label[i] = -1;
+      loose.push_back(static_cast<int>(i));
+    }
+  }
+  int slipped = -1;
+  for (size_t i = 0; i < label.size(); ++i) {
+    if (label[i] == 0 && i % 3 == 2) {
+      slipped = static_cast<int>(i);
+      break;
+    }
+  }
+  ASSERT_GE(slipped, 0);
+  synth::Random random(5, 0);
+  Eigen::Vector2d walk = c.scene.tracks.at(0, slipped);
+  for (int t = 1; t < c.scene.tracks.num_frames; ++t) {
+    walk += Eigen::Vector2d(3 * random.normal(), 3 * random.normal());
+    c.scene.tracks.at(t, slipped) = walk;
+  }
+  PartsResult r = given_parts(c.scene.tracks, c.tri, label);
+  group_by_motion(c.scene.tracks, c.tri, MotionOptions{}, 1, &r);
+  ASSERT_EQ(r.parts.size(), 2u);
+  for (int i : wrong) EXPECT_EQ(r.part_of_point[i], 1) << i;
+  for (int i : loose) EXPECT_EQ(r.part_of_point[i], 0) << i;
+  EXPECT_EQ(r.part_of_point[slipped], -1);
+  EXPECT_EQ(r.unassigned, std::vector<int>{slipped});
+  for (size_t i = 0; i < label.size(); ++i) {
+    if (static_cast<int>(i) != slipped) EXPECT_EQ(r.part_of_point[i], c.scene.part_of_point[i]) << i;
+  }
+}
+
+TEST(Motion, SameResultAtAnyThreadCountAndNothingWhenOff) {
+  const Case c = chain_case(4, 1.0);
+  std::vector<int> label(c.scene.part_of_point.size());
+  for (size_t i = 0; i < label.size(); ++i) label[i] = 3 * c.scene.part_of_point[i] + static_cast<int>(i % 3);
+  PartsResult one = given_parts(c.scene.tracks, c.tri, label), two = one, off = one;
+  const MotionResult m1 = group_by_motion(c.scene.tracks, c.tri, MotionOptions{}, 1, &one, 1);
+  const MotionResult m2 = group_by_motion(c.scene.tracks, c.tri, MotionOptions{}, 1, &two, 2);
+  EXPECT_EQ(m1.noise, m2.noise);
+  EXPECT_EQ(m1.merges, m2.merges);
+  EXPECT_EQ(one.part_of_point, two.part_of_point);
+  ASSERT_EQ(one.parts.size(), two.parts.size());
+  for (size_t p = 0; p < one.parts.size(); ++p) {
+    EXPECT_EQ(one.parts[p].triangles, two.parts[p].triangles);
+    EXPECT_EQ(one.parts[p].orientation, two.parts[p].orientation);
+  }
+  MotionOptions disabled;
+  disabled.enabled = false;
+  const std::vector<int> before = off.part_of_point;
+  group_by_motion(c.scene.tracks, c.tri, disabled, 1, &off);
+  EXPECT_EQ(off.part_of_point, before);
+}
+
+TEST(Motion, SettingsAreCheckedByName) {
+  MotionOptions o;
+  o.merge_scale = 0;
+  EXPECT_NE(o.validate().find("merge_scale"), std::string::npos) << o.validate();
+  o = MotionOptions{};
+  o.assign_scale = 101;
+  EXPECT_NE(o.validate().find("assign_scale"), std::string::npos) << o.validate();
+  EXPECT_EQ(MotionOptions{}.validate(), "");
+}
+
+}  // namespace
+}  // namespace armature
