@@ -125,7 +125,8 @@ Model extract(const Trajectories& tracks, const ExtractOptions& options) {
   // With stage 5b, min_triangles applies to its merged parts, not to the pyramid's.
   PartsOptions pyramid_parts = options.parts;
   if (options.motion.enabled) pyramid_parts.min_triangles = 1;
-  PartsResult parts = extract_parts(tracks, tri, filter, pyramid, pyramid_parts, threads);
+  PartsResult parts =
+      extract_parts(tracks, tri, filter, pyramid, pyramid_parts, threads, !options.motion.enabled);
   const MotionResult motion =
       group_by_motion(tracks, tri, options.motion, options.parts.min_triangles, &parts, threads);
   model.motion_noise = motion.noise;

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <complex>
 #include <limits>
 #include <map>
 #include <set>
@@ -11,7 +10,26 @@
 namespace armature {
 namespace {
 
-using Complex = std::complex<double>;
+// Plane vectors as complex numbers, with the arithmetic written out: std::complex's operators
+// guard against infinities through library calls (__muldc3, hypot) that cost more than the
+// sums themselves here.
+struct Complex {
+  double re = 0, im = 0;
+  Complex() = default;
+  Complex(double r, double i) : re(r), im(i) {}
+  Complex& operator+=(Complex o) {
+    re += o.re;
+    im += o.im;
+    return *this;
+  }
+  friend Complex operator+(Complex a, Complex b) { return {a.re + b.re, a.im + b.im}; }
+  friend Complex operator-(Complex a, Complex b) { return {a.re - b.re, a.im - b.im}; }
+  friend Complex operator*(Complex a, Complex b) { return {a.re * b.re - a.im * b.im, a.re * b.im + a.im * b.re}; }
+  friend Complex operator/(Complex a, double d) { return {a.re / d, a.im / d}; }
+};
+Complex conj(Complex a) { return {a.re, -a.im}; }
+double norm(Complex a) { return a.re * a.re + a.im * a.im; }
+double abs(Complex a) { return std::sqrt(norm(a)); }
 
 Complex complex_of(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
 
@@ -32,12 +50,12 @@ struct RigidSums {
     const Complex x = complex_of(track[0]) - origin;
     n += 1;
     sx += x;
-    qx += std::norm(x);
-    const Complex cx = std::conj(x);
+    qx += norm(x);
+    const Complex cx = conj(x);
     for (int t = 0; t < tracks.num_frames; ++t) {
       const Complex y = complex_of(track[t]) - origin;
       sy[t] += y;
-      qy[t] += std::norm(y);
+      qy[t] += norm(y);
       z[t] += cx * y;
     }
   }
@@ -52,12 +70,12 @@ struct RigidSums {
     }
   }
   // The centred cross sum at frame t, whose argument is the fit's rotation.
-  Complex centred_z(size_t t) const { return z[t] - std::conj(sx) * sy[t] / n; }
+  Complex centred_z(size_t t) const { return z[t] - conj(sx) * sy[t] / n; }
   // Σ_t SSR_t: the least sum of squared residuals of a rigid motion per frame.
   double residual() const {
     double sum = 0;
-    const double cx = qx - std::norm(sx) / n;
-    for (size_t t = 0; t < sy.size(); ++t) sum += cx + qy[t] - std::norm(sy[t]) / n - 2 * std::abs(centred_z(t));
+    const double cx = qx - norm(sx) / n;
+    for (size_t t = 0; t < sy.size(); ++t) sum += cx + qy[t] - norm(sy[t]) / n - 2 * abs(centred_z(t));
     return sum;
   }
 };
@@ -66,12 +84,12 @@ struct RigidSums {
 double union_residual(const RigidSums& a, const RigidSums& b) {
   const double n = a.n + b.n;
   const Complex sx = a.sx + b.sx;
-  const double cx = a.qx + b.qx - std::norm(sx) / n;
+  const double cx = a.qx + b.qx - norm(sx) / n;
   double sum = 0;
   for (size_t t = 0; t < a.sy.size(); ++t) {
     const Complex sy = a.sy[t] + b.sy[t];
-    const Complex z = a.z[t] + b.z[t] - std::conj(sx) * sy / n;
-    sum += cx + a.qy[t] + b.qy[t] - std::norm(sy) / n - 2 * std::abs(z);
+    const Complex z = a.z[t] + b.z[t] - conj(sx) * sy / n;
+    sum += cx + a.qy[t] + b.qy[t] - norm(sy) / n - 2 * abs(z);
   }
   return sum;
 }
@@ -91,7 +109,7 @@ Motion motion_of(const RigidSums& s) {
   for (size_t t = 0; t < frames; ++t) {
     m.mean_y[t] = s.sy[t] / s.n;
     const Complex c = s.centred_z(t);
-    const double r = std::abs(c);
+    const double r = abs(c);
     m.rotation[t] = r > 0 ? c / r : Complex(1, 0);
   }
   return m;
@@ -103,7 +121,7 @@ double point_residual(const Trajectories& tracks, int i, const Motion& m, Comple
   const Complex x = complex_of(track[0]) - origin - m.mean_x;
   double sum = 0;
   for (int t = 0; t < tracks.num_frames; ++t) {
-    sum += std::norm(m.mean_y[t] + m.rotation[t] * x - (complex_of(track[t]) - origin));
+    sum += norm(m.mean_y[t] + m.rotation[t] * x - (complex_of(track[t]) - origin));
   }
   return std::sqrt(sum / tracks.num_frames);
 }
@@ -183,7 +201,7 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     if (e >= 0) labelled.push_back(e);
   }
   // A floor far below any tracker's noise, so that exact data still has a scale.
-  out.noise = std::max(median(labelled), 1e-9 * (1 + std::abs(origin)));
+  out.noise = std::max(median(labelled), 1e-9 * (1 + abs(origin)));
 
   // Parts that share a triangulation edge.
   std::set<std::pair<int, int>> adjacent;
@@ -231,11 +249,8 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
         ++it;
       }
     }
-    const std::vector<int> list(neighbours.begin(), neighbours.end());
-    std::vector<double> d(list.size());
-#pragma omp parallel for num_threads(threads) schedule(dynamic)
-    for (size_t k = 0; k < list.size(); ++k) d[k] = excess(sums[a], sums[list[k]], residual[a], residual[list[k]]);
-    for (size_t k = 0; k < list.size(); ++k) cost[{std::min(a, list[k]), std::max(a, list[k])}] = d[k];
+    // A few neighbours: one thread (a parallel region per merge would cost more than it saves).
+    for (int o : neighbours) cost[{std::min(a, o), std::max(a, o)}] = excess(sums[a], sums[o], residual[a], residual[o]);
   }
   auto find = [&root](int p) {
     while (root[p] != p) p = root[p];
@@ -245,11 +260,13 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   // The merged parts, in the order of their lowest former id (a root is its set's lowest id).
   std::vector<int> new_id(num_parts, -1);
   std::vector<Part> merged;
+  std::vector<size_t> frame_count;  // a root's own frame points: unchanged means not merged into
   for (int p = 0; p < num_parts; ++p) {
     const int r = find(p);
     if (r == p) {
       new_id[p] = static_cast<int>(merged.size());
       merged.push_back(std::move(parts[p]));
+      frame_count.push_back(merged.back().frame_points.size());
       merged.back().orientation *= static_cast<double>(merged.back().triangles.size());
     } else {
       Part& into = merged[new_id[r]];
@@ -274,6 +291,7 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
       if (kept != p) {
         merged[kept] = std::move(merged[p]);
         merged_sums[kept] = std::move(merged_sums[p]);
+        frame_count[kept] = frame_count[p];
       }
       ++kept;
     }
@@ -290,7 +308,9 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     std::sort(part.triangles.begin(), part.triangles.end());
     std::sort(part.frame_points.begin(), part.frame_points.end());
     part.frame_points.erase(std::unique(part.frame_points.begin(), part.frame_points.end()), part.frame_points.end());
-    part.centroid = mean_track(tracks, part.frame_points);
+    if (part.centroid.empty() || part.frame_points.size() != frame_count[p]) {
+      part.centroid = mean_track(tracks, part.frame_points);
+    }
     motions[p] = motion_of(merged_sums[p]);
   }
 

@@ -39,7 +39,7 @@ std::string PartsOptions::validate() const { return validate_settings(parts_sett
 
 PartsResult extract_parts(const Trajectories& tracks, const Triangulation& tri,
                           const FilterResult& filter, const Pyramid& pyramid,
-                          const PartsOptions& options, int threads) {
+                          const PartsOptions& options, int threads, bool with_frames) {
   const int n = tracks.num_points();
   std::vector<int> top;  // the top-level vertices that are parts
   for (int v = 0; v < static_cast<int>(pyramid.top().vertices.size()); ++v) {
@@ -70,7 +70,9 @@ PartsResult extract_parts(const Trajectories& tracks, const Triangulation& tri,
   }
   const int num_parts = static_cast<int>(out.parts.size());
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
-  for (int id = 0; id < num_parts; ++id) out.parts[id].centroid = mean_track(tracks, out.parts[id].frame_points);
+  for (int id = 0; id < num_parts; ++id) {
+    if (with_frames) out.parts[id].centroid = mean_track(tracks, out.parts[id].frame_points);
+  }
 
   out.part_of_point.assign(n, -1);
   for (int i = 0; i < n; ++i) {

@@ -64,8 +64,10 @@ struct PartsResult {
 // empty and ascending.
 std::vector<Eigen::Vector2d> mean_track(const Trajectories& tracks, const std::vector<int>& points);
 
+// with_frames = false leaves the centroids empty, for a caller that regroups the parts first
+// (group_by_motion, which computes them for the parts it keeps).
 PartsResult extract_parts(const Trajectories& tracks, const Triangulation& tri,
                           const FilterResult& filter, const Pyramid& pyramid,
-                          const PartsOptions& options, int threads = 1);
+                          const PartsOptions& options, int threads = 1, bool with_frames = true);
 
 }  // namespace armature
