@@ -59,6 +59,21 @@ struct RigidSums {
       z[t] += cx * y;
     }
   }
+  // Takes out a point added before (up to rounding).
+  void remove_point(const Trajectories& tracks, int i, Complex origin) {
+    const Eigen::Vector2d* track = tracks.track(i);
+    const Complex x = complex_of(track[0]) - origin;
+    n -= 1;
+    sx = sx - x;
+    qx -= norm(x);
+    const Complex cx = conj(x);
+    for (int t = 0; t < tracks.num_frames; ++t) {
+      const Complex y = complex_of(track[t]) - origin;
+      sy[t] = sy[t] - y;
+      qy[t] -= norm(y);
+      z[t] = z[t] - cx * y;
+    }
+  }
   void add(const RigidSums& o) {
     n += o.n;
     sx += o.sx;
@@ -153,6 +168,10 @@ const SettingsTable<MotionOptions>& motion_settings() {
       member_setting("assign_scale", &MotionOptions::assign_scale, "x noise", {0, 100, true, false},
                      "A point farther than this many times the measured noise from every nearby "
                      "part's motion is unassigned"),
+      member_setting("rigid_frames", &MotionOptions::rigid_frames, "", {},
+                     "Part frames from the least-squares rigid motion of the part's points in each "
+                     "frame (false: centroid of its triangles' vertices and mean triangle orientation, "
+                     "as the paper)"),
   };
   return table;
 }
@@ -308,7 +327,8 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     std::sort(part.triangles.begin(), part.triangles.end());
     std::sort(part.frame_points.begin(), part.frame_points.end());
     part.frame_points.erase(std::unique(part.frame_points.begin(), part.frame_points.end()), part.frame_points.end());
-    if (part.centroid.empty() || part.frame_points.size() != frame_count[p]) {
+    // (With rigid_frames, step 3 replaces the frames.)
+    if (!options.rigid_frames && (part.centroid.empty() || part.frame_points.size() != frame_count[p])) {
       part.centroid = mean_track(tracks, part.frame_points);
     }
     motions[p] = motion_of(merged_sums[p]);
@@ -328,6 +348,7 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     const int p = result->part_of_point[i];
     label[i] = p >= 0 ? new_id[p] : -1;
   }
+  const std::vector<int> merged_label = label;
   const double assign_limit = options.assign_scale * out.noise;
   // Motions do not change while points are assigned: each (point, part) residual is computed once.
   std::vector<std::vector<std::pair<int, double>>> known(n);
@@ -361,23 +382,57 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     label.swap(next);
   }
 
-  // Parts left without points go; ids follow the merged order.
+  // Parts left without points go; ids follow the merged order. With rigid_frames, each kept
+  // part's sums follow its points: the moved points are taken out and put in.
   std::vector<std::vector<int>> points(num_merged);
   for (int i = 0; i < n; ++i) {
     if (label[i] >= 0) points[label[i]].push_back(i);
   }
+  if (options.rigid_frames) {
+    for (int i = 0; i < n; ++i) {
+      if (label[i] == merged_label[i]) continue;
+      if (merged_label[i] >= 0) merged_sums[merged_label[i]].remove_point(tracks, i, origin);
+      if (label[i] >= 0) merged_sums[label[i]].add_point(tracks, i, origin);
+    }
+  }
   parts.clear();
+  std::vector<RigidSums> final_sums;
   std::vector<int> final_id(num_merged, -1);
   for (int p = 0; p < num_merged; ++p) {
     if (points[p].empty()) continue;
     final_id[p] = static_cast<int>(parts.size());
     merged[p].points = std::move(points[p]);
     parts.push_back(std::move(merged[p]));
+    final_sums.push_back(std::move(merged_sums[p]));
   }
   result->unassigned.clear();
   for (int i = 0; i < n; ++i) {
     result->part_of_point[i] = label[i] >= 0 ? final_id[label[i]] : -1;
     if (label[i] < 0) result->unassigned.push_back(i);
+  }
+
+  // 3. Frames: each part's least-squares rigid motion of its own points (which are those within
+  // assign_scale · s of it: a point that fits badly is no longer there to drag it).
+  if (!options.rigid_frames) return out;
+  const int num_final = static_cast<int>(parts.size());
+#pragma omp parallel for num_threads(threads) schedule(dynamic)
+  for (int p = 0; p < num_final; ++p) {
+    Part& part = parts[p];
+    const Motion m = motion_of(final_sums[p]);
+    part.frame_points = part.points;
+    part.centroid.resize(frames);
+    for (int t = 0; t < frames; ++t) {
+      part.centroid[t] = Eigen::Vector2d(m.mean_y[t].re + origin.re, m.mean_y[t].im + origin.im);
+    }
+    // The angle unwrapped from frame to frame, 0 at frame 0.
+    double angle = 0;
+    Complex previous(1, 0);
+    for (int t = 0; t < frames; ++t) {
+      const Complex step = m.rotation[t] * conj(previous);
+      angle += std::atan2(step.im, step.re);
+      previous = m.rotation[t];
+      part.orientation[t] = angle;
+    }
   }
   return out;
 }

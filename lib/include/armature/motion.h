@@ -27,6 +27,11 @@
 //    unassigned (an outlier, or a point no nearby part moves like). This is repeated with the
 //    labels found until none changes, so that assigned points carry their parts' candidacy to
 //    their neighbours. A part left without points is dropped.
+// 3. Frames (rigid_frames). Each part's frame at t becomes its points' least-squares rigid
+//    motion: origin at their centroid x̄(t), angle the rotation's, unwrapped from frame to frame
+//    (0 at frame 0), instead of stage 5's centroid of triangle vertices and mean triangle
+//    orientation. Points beyond assign_scale · s are not in the part, so none drags the fit.
+//    The joints' local positions are in these frames.
 #pragma once
 
 #include "armature/parts.h"
@@ -45,11 +50,13 @@ struct MotionOptions {
   // from every nearby part's motion is unassigned. Range (0, 100].
   double merge_scale = 3;
   double assign_scale = 4;
+  // Part frames from the rigid fits (step 3); false keeps stage 5's frames of the merged parts.
+  bool rigid_frames = true;
 
   std::string validate() const;
 };
 
-// motion_groups, merge_scale, assign_scale.
+// motion_groups, merge_scale, assign_scale, rigid_frames.
 const SettingsTable<MotionOptions>& motion_settings();
 
 struct MotionResult {
