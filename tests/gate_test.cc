@@ -47,8 +47,10 @@ TEST_F(Gate, PassesOnItsBaselineAndFailsOnDegradedOptions) {
   EXPECT_NE(degraded.status, 0) << degraded.output;
   EXPECT_NE(degraded.output.find("REGRESSION"), std::string::npos) << degraded.output;
   EXPECT_NE(degraded.output.find("regressed beyond tolerance"), std::string::npos) << degraded.output;
-  // The paper's MST pyramid for every method moves the default method's metrics.
-  const CliRun what_if = run("gate " + baseline_ + " --set criterion=mst --set alpha=1 --set min_triangles=1");
+  // The paper's grouping (MST pyramid, no stage 5b) for every method moves the default method's
+  // metrics.
+  const CliRun what_if = run("gate " + baseline_ +
+                             " --set criterion=mst --set alpha=1 --set min_triangles=1 --set motion_groups=false");
   EXPECT_NE(what_if.output.find("default/"), std::string::npos) << what_if.output;
   EXPECT_NE(run("gate " + baseline_ + " --set eps_r=0.01 --update").status, 0) << "no what-if baselines";
 }
