@@ -44,12 +44,14 @@ PartsResult given_parts(const Trajectories& tracks, const Triangulation& tri, co
 struct Case {
   synth::Scene scene;
   Triangulation tri;
+  FilterResult filter;
 };
 
 Case chain_case(int links, double sigma) {
   synth::ChainSceneOptions o = synth::chain_options(links, 100, sigma);
-  Case c{synth::make_chain(o), {}};
+  Case c{synth::make_chain(o), {}, {}};
   c.tri = triangulate(first_frame(c.scene.tracks));
+  c.filter = filter_triangles(c.scene.tracks, c.tri, FilterOptions{});
   return c;
 }
 
@@ -71,7 +73,7 @@ TEST(Motion, FragmentsOfOneLinkMergeAndLinksAcrossAHingeDoNot) {
     label[i] = 2 * link + (local.x() > 80 ? 1 : 0);
   }
   PartsResult r = given_parts(c.scene.tracks, c.tri, label);
-  const MotionResult m = group_by_motion(c.scene.tracks, c.tri, MotionOptions{}, 1, &r);
+  const MotionResult m = group_by_motion(c.scene.tracks, c.tri, c.filter, MotionOptions{}, 1, &r);
   EXPECT_EQ(m.merges, 3);
   ASSERT_EQ(r.parts.size(), 3u);
   for (const auto& [link, labels] : found_labels(c, r)) {
@@ -87,7 +89,7 @@ TEST(Motion, NoiseScaleIsTheResidualOfIndependentTrackerNoise) {
   for (double sigma : {0.25, 1.0, 3.0}) {
     const Case c = chain_case(1, sigma);
     PartsResult r = given_parts(c.scene.tracks, c.tri, c.scene.part_of_point);
-    const MotionResult m = group_by_motion(c.scene.tracks, c.tri, MotionOptions{}, 1, &r);
+    const MotionResult m = group_by_motion(c.scene.tracks, c.tri, c.filter, MotionOptions{}, 1, &r);
     EXPECT_NEAR(m.noise, 2 * sigma, 0.1 * 2 * sigma) << sigma;
   }
 }
@@ -122,7 +124,7 @@ TEST(Motion, PointsGoToThePartWhoseMotionFitsThemAndOutliersToNone) {
     c.scene.tracks.at(t, slipped) = walk;
   }
   PartsResult r = given_parts(c.scene.tracks, c.tri, label);
-  group_by_motion(c.scene.tracks, c.tri, MotionOptions{}, 1, &r);
+  group_by_motion(c.scene.tracks, c.tri, c.filter, MotionOptions{}, 1, &r);
   ASSERT_EQ(r.parts.size(), 2u);
   for (int i : wrong) EXPECT_EQ(r.part_of_point[i], 1) << i;
   for (int i : loose) EXPECT_EQ(r.part_of_point[i], 0) << i;
@@ -138,8 +140,8 @@ TEST(Motion, SameResultAtAnyThreadCountAndNothingWhenOff) {
   std::vector<int> label(c.scene.part_of_point.size());
   for (size_t i = 0; i < label.size(); ++i) label[i] = 3 * c.scene.part_of_point[i] + static_cast<int>(i % 3);
   PartsResult one = given_parts(c.scene.tracks, c.tri, label), two = one, off = one;
-  const MotionResult m1 = group_by_motion(c.scene.tracks, c.tri, MotionOptions{}, 1, &one, 1);
-  const MotionResult m2 = group_by_motion(c.scene.tracks, c.tri, MotionOptions{}, 1, &two, 2);
+  const MotionResult m1 = group_by_motion(c.scene.tracks, c.tri, c.filter, MotionOptions{}, 1, &one, 1);
+  const MotionResult m2 = group_by_motion(c.scene.tracks, c.tri, c.filter, MotionOptions{}, 1, &two, 2);
   EXPECT_EQ(m1.noise, m2.noise);
   EXPECT_EQ(m1.merges, m2.merges);
   EXPECT_EQ(one.part_of_point, two.part_of_point);
@@ -151,7 +153,7 @@ TEST(Motion, SameResultAtAnyThreadCountAndNothingWhenOff) {
   MotionOptions disabled;
   disabled.enabled = false;
   const std::vector<int> before = off.part_of_point;
-  group_by_motion(c.scene.tracks, c.tri, disabled, 1, &off);
+  group_by_motion(c.scene.tracks, c.tri, c.filter, disabled, 1, &off);
   EXPECT_EQ(off.part_of_point, before);
 }
 

@@ -128,7 +128,8 @@ Model extract(const Trajectories& tracks, const ExtractOptions& options) {
   PartsResult parts =
       extract_parts(tracks, tri, filter, pyramid, pyramid_parts, threads, !options.motion.enabled);
   const MotionResult motion =
-      group_by_motion(tracks, tri, options.motion, options.parts.min_triangles, &parts, threads);
+      group_by_motion(tracks, tri, filter, options.motion, options.parts.min_triangles, &parts, threads);
+  for (const Part& p : parts.parts) model.num_objects = std::max(model.num_objects, p.object + 1);  // seeds' objects
   model.motion_noise = motion.noise;
   model.motion_merges = motion.merges;
   model.timings.parts = clock.lap();

@@ -1,10 +1,15 @@
 // Stage 5b — merging parts that one rigid motion explains, and assigning points by motion.
 #include "armature/motion.h"
 
+#include "disjoint_sets.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numeric>
+#include <queue>
+#include <tuple>
 #include <set>
 
 namespace armature {
@@ -43,37 +48,24 @@ struct RigidSums {
   std::vector<Complex> sy, z;
   std::vector<double> qy;
 
-  explicit RigidSums(int frames = 0) : sy(frames), z(frames), qy(frames) {}
+  // The sums at frames[k] are the k-th entries.
+  explicit RigidSums(size_t frames = 0) : sy(frames), z(frames), qy(frames) {}
 
-  void add_point(const Trajectories& tracks, int i, Complex origin) {
+  void add_point(const Trajectories& tracks, const std::vector<int>& frames, int i, Complex origin) {
     const Eigen::Vector2d* track = tracks.track(i);
     const Complex x = complex_of(track[0]) - origin;
     n += 1;
     sx += x;
     qx += norm(x);
     const Complex cx = conj(x);
-    for (int t = 0; t < tracks.num_frames; ++t) {
-      const Complex y = complex_of(track[t]) - origin;
-      sy[t] += y;
-      qy[t] += norm(y);
-      z[t] += cx * y;
+    for (size_t k = 0; k < frames.size(); ++k) {
+      const Complex y = complex_of(track[frames[k]]) - origin;
+      sy[k] += y;
+      qy[k] += norm(y);
+      z[k] += cx * y;
     }
   }
   // Takes out a point added before (up to rounding).
-  void remove_point(const Trajectories& tracks, int i, Complex origin) {
-    const Eigen::Vector2d* track = tracks.track(i);
-    const Complex x = complex_of(track[0]) - origin;
-    n -= 1;
-    sx = sx - x;
-    qx -= norm(x);
-    const Complex cx = conj(x);
-    for (int t = 0; t < tracks.num_frames; ++t) {
-      const Complex y = complex_of(track[t]) - origin;
-      sy[t] = sy[t] - y;
-      qy[t] -= norm(y);
-      z[t] = z[t] - cx * y;
-    }
-  }
   void add(const RigidSums& o) {
     n += o.n;
     sx += o.sx;
@@ -130,15 +122,34 @@ Motion motion_of(const RigidSums& s) {
   return m;
 }
 
-// e_i(P): the RMS distance over frames between point i and P's motion of its frame-0 position.
-double point_residual(const Trajectories& tracks, int i, const Motion& m, Complex origin) {
+// e_i(P): the RMS distance over the frames between point i and P's motion of its frame-0
+// position (m's entries are at `frames`).
+double point_residual(const Trajectories& tracks, const std::vector<int>& frames, int i, const Motion& m,
+                      Complex origin) {
   const Eigen::Vector2d* track = tracks.track(i);
   const Complex x = complex_of(track[0]) - origin - m.mean_x;
   double sum = 0;
-  for (int t = 0; t < tracks.num_frames; ++t) {
-    sum += norm(m.mean_y[t] + m.rotation[t] * x - (complex_of(track[t]) - origin));
+  for (size_t k = 0; k < frames.size(); ++k) {
+    sum += norm(m.mean_y[k] + m.rotation[k] * x - (complex_of(track[frames[k]]) - origin));
   }
-  return std::sqrt(sum / tracks.num_frames);
+  return std::sqrt(sum / static_cast<double>(frames.size()));
+}
+
+// The frames the grouping decisions read: every frame up to kDecisionFrames, else that many
+// evenly spaced from the first to the last. Every statistic they feed is a mean over frames,
+// which an even sample estimates whatever the length; this keeps merging and assignment from
+// growing with it.
+constexpr int kDecisionFrames = 128;
+std::vector<int> decision_frames(int frames) {
+  std::vector<int> out;
+  if (frames <= kDecisionFrames) {
+    for (int t = 0; t < frames; ++t) out.push_back(t);
+  } else {
+    for (int k = 0; k < kDecisionFrames; ++k) {
+      out.push_back(static_cast<int>((static_cast<int64_t>(k) * (frames - 1)) / (kDecisionFrames - 1)));
+    }
+  }
+  return out;
 }
 
 double excess(const RigidSums& a, const RigidSums& b, double ra, double rb) {
@@ -179,22 +190,52 @@ const SettingsTable<MotionOptions>& motion_settings() {
 std::string MotionOptions::validate() const { return validate_settings(motion_settings(), *this); }
 
 MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tri,
-                             const MotionOptions& options, int min_triangles, PartsResult* result,
-                             int threads) {
+                             const FilterResult& filter, const MotionOptions& options,
+                             int min_triangles, PartsResult* result, int threads) {
   MotionResult out;
   std::vector<Part>& parts = result->parts;
   if (!options.enabled || parts.empty()) return out;
   const int n = tracks.num_points();
   const int frames = tracks.num_frames;
-  const int num_parts = static_cast<int>(parts.size());
   const Complex origin = complex_of(tracks.at(0, 0));
+  const std::vector<int> sample = decision_frames(frames);
+
+  // 0. Seeds (with rigid_frames, which gives them frames): the points in no relevant triangle,
+  // joined by the triangulation's rigid edges (Δ(e) below the filter's threshold), make new
+  // parts of at least three points, with no triangles, so that a thin link whose triangles all
+  // reach across to another body still has a part to be assigned to.
+  const int num_pyramid_parts = static_cast<int>(parts.size());
+  if (options.rigid_frames) {
+    DisjointSets sets(n);
+    for (size_t e = 0; e < tri.edges.size(); ++e) {
+      const auto [a, b] = tri.edges[e];
+      if (result->part_of_point[a] < 0 && result->part_of_point[b] < 0 && filter.length_variation[e] < filter.threshold) {
+        sets.unite(a, b);
+      }
+    }
+    std::map<int, std::vector<int>> components;  // by lowest point
+    for (int i = 0; i < n; ++i) {
+      if (result->part_of_point[i] < 0) components[sets.find(i)].push_back(i);
+    }
+    for (auto& [lowest, points] : components) {
+      if (points.size() < 3) continue;
+      Part seed;
+      seed.points = std::move(points);
+      seed.frame_points = seed.points;
+      seed.orientation = Eigen::VectorXd::Zero(frames);
+      seed.object = filter.num_objects + static_cast<int>(parts.size()) - num_pyramid_parts;  // an object of its own
+      for (int i : seed.points) result->part_of_point[i] = static_cast<int>(parts.size());
+      parts.push_back(std::move(seed));
+    }
+  }
+  const int num_parts = static_cast<int>(parts.size());
 
   std::vector<RigidSums> sums(num_parts);
   std::vector<double> residual(num_parts);
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
   for (int p = 0; p < num_parts; ++p) {
-    sums[p] = RigidSums(frames);
-    for (int i : parts[p].points) sums[p].add_point(tracks, i, origin);
+    sums[p] = RigidSums(sample.size());
+    for (int i : parts[p].points) sums[p].add_point(tracks, sample, i, origin);
     residual[p] = parts[p].points.empty() ? 0 : sums[p].residual();
   }
 
@@ -212,7 +253,7 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
       // A fit to n points leaves 2n − 3 of their 2n coordinates' freedom per frame: without the
       // correction, small parts' fits would take in their noise and understate it.
       const double n_p = sums[p].n;
-      if (n_p >= 2) own[i] = point_residual(tracks, i, motions[p], origin) * std::sqrt(2 * n_p / (2 * n_p - 3));
+      if (n_p >= 2) own[i] = point_residual(tracks, sample, i, motions[p], origin) * std::sqrt(2 * n_p / (2 * n_p - 3));
     }
   }
   std::vector<double> labelled;
@@ -231,10 +272,24 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     }
   }
 
-  // 1. Merging, the least excess first.
+  // 1. Merging, the least excess first (ties: the lower ids). The heap holds each pair's cost as
+  // computed at its parts' versions; a merge bumps the surviving part's version, which makes
+  // its older entries stale, and pushes its new costs.
   std::vector<int> root(num_parts);
   for (int p = 0; p < num_parts; ++p) root[p] = p;
-  std::map<std::pair<int, int>, double> cost;  // between current roots, a < b
+  std::vector<std::set<int>> adjacent_parts(num_parts);
+  for (const auto& [a, b] : adjacent) {
+    adjacent_parts[a].insert(b);
+    adjacent_parts[b].insert(a);
+  }
+  struct Candidate {
+    double cost;
+    int a, b;          // a < b, current roots when pushed
+    int version_a, version_b;
+    bool operator>(const Candidate& o) const { return std::tie(cost, a, b) > std::tie(o.cost, o.a, o.b); }
+  };
+  std::vector<int> version(num_parts, 0);
+  std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>> heap;
   {
     const std::vector<std::pair<int, int>> pairs(adjacent.begin(), adjacent.end());
     std::vector<double> d(pairs.size());
@@ -243,33 +298,33 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
       const auto [a, b] = pairs[k];
       d[k] = excess(sums[a], sums[b], residual[a], residual[b]);
     }
-    for (size_t k = 0; k < pairs.size(); ++k) cost[pairs[k]] = d[k];
+    for (size_t k = 0; k < pairs.size(); ++k) heap.push({d[k], pairs[k].first, pairs[k].second, 0, 0});
   }
   const double merge_limit = options.merge_scale * out.noise;
-  for (;;) {
-    auto best = cost.end();
-    for (auto it = cost.begin(); it != cost.end(); ++it) {
-      if (best == cost.end() || it->second < best->second) best = it;
-    }
-    if (best == cost.end() || best->second > merge_limit) break;
-    const auto [a, b] = best->first;  // b joins a
+  while (!heap.empty() && heap.top().cost <= merge_limit) {
+    const Candidate c = heap.top();
+    heap.pop();
+    if (root[c.a] != c.a || root[c.b] != c.b || version[c.a] != c.version_a || version[c.b] != c.version_b) continue;
+    const int a = c.a, b = c.b;  // b joins a
     sums[a].add(sums[b]);
+    sums[b] = RigidSums();
     residual[a] = sums[a].residual();
     root[b] = a;
+    ++version[a];
     ++out.merges;
-    std::set<int> neighbours;
-    for (auto it = cost.begin(); it != cost.end();) {
-      const auto [u, v] = it->first;
-      if (u == a || v == a || u == b || v == b) {
-        const int other = (u == a || u == b) ? v : u;
-        if (other != a && other != b) neighbours.insert(other);
-        it = cost.erase(it);
-      } else {
-        ++it;
-      }
+    adjacent_parts[a].erase(b);
+    for (int o : adjacent_parts[b]) {
+      if (o == a) continue;
+      adjacent_parts[o].erase(b);
+      adjacent_parts[o].insert(a);
+      adjacent_parts[a].insert(o);
     }
-    // A few neighbours: one thread (a parallel region per merge would cost more than it saves).
-    for (int o : neighbours) cost[{std::min(a, o), std::max(a, o)}] = excess(sums[a], sums[o], residual[a], residual[o]);
+    adjacent_parts[b].clear();
+    // A few adjacent_parts: one thread (a parallel region per merge would cost more than it saves).
+    for (int o : adjacent_parts[a]) {
+      const double d = excess(sums[a], sums[o], residual[a], residual[o]);
+      heap.push({d, std::min(a, o), std::max(a, o), version[std::min(a, o)], version[std::max(a, o)]});
+    }
   }
   auto find = [&root](int p) {
     while (root[p] != p) p = root[p];
@@ -280,6 +335,7 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   std::vector<int> new_id(num_parts, -1);
   std::vector<Part> merged;
   std::vector<size_t> frame_count;  // a root's own frame points: unchanged means not merged into
+  std::vector<bool> seed;           // a root that is a seed (step 0)
   for (int p = 0; p < num_parts; ++p) {
     const int r = find(p);
     if (r == p) {
@@ -287,6 +343,7 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
       merged.push_back(std::move(parts[p]));
       frame_count.push_back(merged.back().frame_points.size());
       merged.back().orientation *= static_cast<double>(merged.back().triangles.size());
+      seed.push_back(p >= num_pyramid_parts);
     } else {
       Part& into = merged[new_id[r]];
       into.orientation += static_cast<double>(parts[p].triangles.size()) * parts[p].orientation;
@@ -305,12 +362,14 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     std::vector<int> kept_id(merged.size(), -1);
     size_t kept = 0;
     for (size_t p = 0; p < merged.size(); ++p) {
-      if (static_cast<int>(merged[p].triangles.size()) < min_triangles || merged_sums[p].n < 2) continue;
+      // Seeds have no triangles to count; assignment decides whether they keep points.
+      if ((!seed[p] && static_cast<int>(merged[p].triangles.size()) < min_triangles) || merged_sums[p].n < 2) continue;
       kept_id[p] = static_cast<int>(kept);
       if (kept != p) {
         merged[kept] = std::move(merged[p]);
         merged_sums[kept] = std::move(merged_sums[p]);
         frame_count[kept] = frame_count[p];
+        seed[kept] = seed[p];
       }
       ++kept;
     }
@@ -323,7 +382,7 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
   for (int p = 0; p < num_merged; ++p) {
     Part& part = merged[p];
-    part.orientation /= static_cast<double>(part.triangles.size());
+    if (!part.triangles.empty()) part.orientation /= static_cast<double>(part.triangles.size());
     std::sort(part.triangles.begin(), part.triangles.end());
     std::sort(part.frame_points.begin(), part.frame_points.end());
     part.frame_points.erase(std::unique(part.frame_points.begin(), part.frame_points.end()), part.frame_points.end());
@@ -348,7 +407,6 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     const int p = result->part_of_point[i];
     label[i] = p >= 0 ? new_id[p] : -1;
   }
-  const std::vector<int> merged_label = label;
   const double assign_limit = options.assign_scale * out.noise;
   // Motions do not change while points are assigned: each (point, part) residual is computed once.
   std::vector<std::vector<std::pair<int, double>>> known(n);
@@ -368,7 +426,7 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
       for (int p : c) {
         auto at = std::find_if(known[i].begin(), known[i].end(), [p](const auto& k) { return k.first == p; });
         if (at == known[i].end()) {
-          known[i].push_back({p, point_residual(tracks, i, motions[p], origin)});
+          known[i].push_back({p, point_residual(tracks, sample, i, motions[p], origin)});
           at = known[i].end() - 1;
         }
         if (at->second < best) {  // ties: the lower part id
@@ -382,28 +440,18 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     label.swap(next);
   }
 
-  // Parts left without points go; ids follow the merged order. With rigid_frames, each kept
-  // part's sums follow its points: the moved points are taken out and put in.
+  // Parts left without points go; ids follow the merged order.
   std::vector<std::vector<int>> points(num_merged);
   for (int i = 0; i < n; ++i) {
     if (label[i] >= 0) points[label[i]].push_back(i);
   }
-  if (options.rigid_frames) {
-    for (int i = 0; i < n; ++i) {
-      if (label[i] == merged_label[i]) continue;
-      if (merged_label[i] >= 0) merged_sums[merged_label[i]].remove_point(tracks, i, origin);
-      if (label[i] >= 0) merged_sums[label[i]].add_point(tracks, i, origin);
-    }
-  }
   parts.clear();
-  std::vector<RigidSums> final_sums;
   std::vector<int> final_id(num_merged, -1);
   for (int p = 0; p < num_merged; ++p) {
     if (points[p].empty()) continue;
     final_id[p] = static_cast<int>(parts.size());
     merged[p].points = std::move(points[p]);
     parts.push_back(std::move(merged[p]));
-    final_sums.push_back(std::move(merged_sums[p]));
   }
   result->unassigned.clear();
   for (int i = 0; i < n; ++i) {
@@ -414,11 +462,15 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   // 3. Frames: each part's least-squares rigid motion of its own points (which are those within
   // assign_scale · s of it: a point that fits badly is no longer there to drag it).
   if (!options.rigid_frames) return out;
+  std::vector<int> all_frames(frames);
+  std::iota(all_frames.begin(), all_frames.end(), 0);
   const int num_final = static_cast<int>(parts.size());
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
   for (int p = 0; p < num_final; ++p) {
     Part& part = parts[p];
-    const Motion m = motion_of(final_sums[p]);
+    RigidSums sums_all(frames);
+    for (int i : part.points) sums_all.add_point(tracks, all_frames, i, origin);
+    const Motion m = motion_of(sums_all);
     part.frame_points = part.points;
     part.centroid.resize(frames);
     for (int t = 0; t < frames; ++t) {

@@ -12,6 +12,9 @@
 // The noise scale s is the median of e_i(own part) over the labelled points: tracker and
 // elastic noise as the parts see it, in pixels, whatever the density, length or amplitude.
 //
+// 0. Seeds (with rigid_frames). The points in no relevant triangle that the triangulation's rigid
+//    edges (Δ(e) below the filter's threshold) join make new parts of at least three points and
+//    no triangles: a thin link whose triangles all reach across to another body gets a part.
 // 1. Merging. Two parts that share a triangulation edge are one rigid body when one motion
 //    explains both nearly as well as two: their excess
 //        d(A, B) = sqrt(Σ_t [SSR_t(A ∪ B) − SSR_t(A) − SSR_t(B)] / (F · n_A n_B / (n_A + n_B)))
@@ -34,6 +37,7 @@
 //    The joints' local positions are in these frames.
 #pragma once
 
+#include "armature/filter.h"
 #include "armature/parts.h"
 #include "armature/settings.h"
 #include "armature/triangulate.h"
@@ -68,7 +72,7 @@ struct MotionResult {
 // former id). Does nothing when !options.enabled. The result does not depend on `threads`.
 // Parts of fewer than `min_triangles` triangles after merging are dropped before assignment.
 MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tri,
-                             const MotionOptions& options, int min_triangles, PartsResult* parts,
-                             int threads = 1);
+                             const FilterResult& filter, const MotionOptions& options,
+                             int min_triangles, PartsResult* parts, int threads = 1);
 
 }  // namespace armature

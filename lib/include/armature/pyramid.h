@@ -50,9 +50,13 @@ struct PyramidOptions {
   // chaining through the triangles that bridge a joint.
   MergeCriterion criterion = MergeCriterion::kPartSignal;
   // α of the contrast test, radians × triangles: a component of |C| triangles accepts an edge up
-  // to α/|C| heavier than its internal weight Int(C). Not given by the paper; 2 with
-  // kPartSignal, 1 with kMstContrast (paper()). Range (0, ∞).
-  double alpha = 0.5;
+  // to α/|C| heavier than its internal weight Int(C). Not given by the paper; 1 with
+  // kMstContrast (paper()). The default is small because stage 5b (motion.h) merges what the
+  // pyramid splits by rigid motion, on a scale from the data: the pyramid only has to keep
+  // bodies apart, and a larger α chains links whose relative turn is small (amplitude 0.5 in
+  // results/sweep_robustness.md: 8.0 % misclassified at α = 0.5, 4.8 % at 0.35, 3.4 % at 0.3),
+  // while a smaller one makes many more levels (BM_Extract 2.3x at 0.2). Range (0, ∞).
+  double alpha = 0.35;
 
   std::string validate() const;
 };
