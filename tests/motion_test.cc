@@ -135,6 +135,33 @@ TEST(Motion, PointsGoToThePartWhoseMotionFitsThemAndOutliersToNone) {
   }
 }
 
+TEST(Motion, PointsInNoPartThatMoveAsOneBecomeAPartOfTheirOwn) {
+  // Link 1's points in no part (as when all of its triangles reach across to another body): the
+  // rigid edges among them make a seed, which takes them all, and its frame is their rigid fit
+  // (exact data: exactly the link's turn).
+  const Case c = chain_case(2, 0);
+  std::vector<int> label = c.scene.part_of_point;
+  for (int& l : label) {
+    if (l == 1) l = -1;
+  }
+  PartsResult r = given_parts(c.scene.tracks, c.tri, label);
+  ASSERT_EQ(r.parts.size(), 1u);
+  group_by_motion(c.scene.tracks, c.tri, c.filter, MotionOptions{}, 4, &r);
+  ASSERT_EQ(r.parts.size(), 2u);
+  EXPECT_TRUE(r.parts[1].triangles.empty());
+  EXPECT_EQ(r.part_of_point, c.scene.part_of_point);
+  const Part& seed = r.parts[1];
+  for (int t = 0; t < c.scene.tracks.num_frames; ++t) {
+    EXPECT_NEAR(seed.orientation[t], c.scene.angle[1][t] - c.scene.angle[1][0], 1e-9) << t;
+  }
+  // Without rigid frames there are no seeds: those points stay out.
+  MotionOptions no_frames;
+  no_frames.rigid_frames = false;
+  PartsResult without = given_parts(c.scene.tracks, c.tri, label);
+  group_by_motion(c.scene.tracks, c.tri, c.filter, no_frames, 4, &without);
+  EXPECT_EQ(without.parts.size(), 1u);
+}
+
 TEST(Motion, SameResultAtAnyThreadCountAndNothingWhenOff) {
   const Case c = chain_case(4, 1.0);
   std::vector<int> label(c.scene.part_of_point.size());
