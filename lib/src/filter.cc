@@ -3,6 +3,7 @@
 
 #include "kernels/simd.h"
 #include "kernels/spatial_order.h"
+#include "median.h"
 
 #include <algorithm>
 #include <cmath>
@@ -83,8 +84,7 @@ FilterResult filter_triangles(const Trajectories& tracks, const Triangulation& t
   }
   out.threshold = options.max_length_variation;
   if (options.adaptive && !mean_change.empty()) {
-    std::nth_element(mean_change.begin(), mean_change.begin() + mean_change.size() / 2, mean_change.end());
-    out.length_noise = mean_change[mean_change.size() / 2] * std::sqrt(M_PI / 2) / std::sqrt(2.0);
+    out.length_noise = upper_median(std::move(mean_change)) * std::sqrt(M_PI / 2) / std::sqrt(2.0);
     const double range = 2 * std::sqrt(2 * std::log(static_cast<double>(frames)));
     out.threshold = std::max(out.threshold, 1.25 * out.length_noise * range);
   }

@@ -2,6 +2,7 @@
 #include "armature/motion.h"
 
 #include "disjoint_sets.h"
+#include "median.h"
 
 #include <algorithm>
 #include <cmath>
@@ -159,13 +160,6 @@ double excess(const RigidSums& a, const RigidSums& b, double ra, double rb) {
   return std::sqrt(std::max(0.0, union_residual(a, b) - ra - rb) / (frames * h));
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const size_t k = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + k, v.end());
-  return v[k];
-}
-
 }  // namespace
 
 const SettingsTable<MotionOptions>& motion_settings() {
@@ -261,7 +255,7 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     if (e >= 0) labelled.push_back(e);
   }
   // A floor far below any tracker's noise, so that exact data still has a scale.
-  out.noise = std::max(median(labelled), 1e-9 * (1 + abs(origin)));
+  out.noise = std::max(upper_median(std::move(labelled)), 1e-9 * (1 + abs(origin)));
 
   // Parts that share a triangulation edge.
   std::set<std::pair<int, int>> adjacent;

@@ -2,6 +2,7 @@
 #include "armature/verify.h"
 
 #include "kernels/joint_selection.h"
+#include "median.h"
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
@@ -53,9 +54,7 @@ std::pair<Eigen::Vector2d, Eigen::Vector2d> refine_joint(const Part& a, const Pa
     if (pass > 0) {
       // Huber weights from the current estimate's distances.
       for (int t = 0; t < frames; ++t) r[t] = (jacobian[t] * c + a.centroid[t] - b.centroid[t]).norm();
-      std::vector<double> sorted = r;
-      std::nth_element(sorted.begin(), sorted.begin() + frames / 2, sorted.end());
-      const double k = 1.345 * 1.4826 * sorted[frames / 2];
+      const double k = 1.345 * 1.4826 * upper_median(r);
       if (!(k > 0)) break;  // an exact fit: nothing to reweight
       for (int t = 0; t < frames; ++t) weight[t] = r[t] <= k ? 1.0 : k / r[t];
     }
