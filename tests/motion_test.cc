@@ -131,7 +131,9 @@ TEST(Motion, PointsGoToThePartWhoseMotionFitsThemAndOutliersToNone) {
   EXPECT_EQ(r.part_of_point[slipped], -1);
   EXPECT_EQ(r.unassigned, std::vector<int>{slipped});
   for (size_t i = 0; i < label.size(); ++i) {
-    if (static_cast<int>(i) != slipped) EXPECT_EQ(r.part_of_point[i], c.scene.part_of_point[i]) << i;
+    if (static_cast<int>(i) != slipped) {
+      EXPECT_EQ(r.part_of_point[i], c.scene.part_of_point[i]) << i;
+    }
   }
 }
 

@@ -269,8 +269,7 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   // 1. Merging, the least excess first (ties: the lower ids). The heap holds each pair's cost as
   // computed at its parts' versions; a merge bumps the surviving part's version, which makes
   // its older entries stale, and pushes its new costs.
-  std::vector<int> root(num_parts);
-  for (int p = 0; p < num_parts; ++p) root[p] = p;
+  DisjointSets merged_into(num_parts);  // a set's representative is its lowest id, the survivor
   std::vector<std::set<int>> adjacent_parts(num_parts);
   for (const auto& [a, b] : adjacent) {
     adjacent_parts[a].insert(b);
@@ -298,12 +297,15 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   while (!heap.empty() && heap.top().cost <= merge_limit) {
     const Candidate c = heap.top();
     heap.pop();
-    if (root[c.a] != c.a || root[c.b] != c.b || version[c.a] != c.version_a || version[c.b] != c.version_b) continue;
+    if (merged_into.find(c.a) != c.a || merged_into.find(c.b) != c.b || version[c.a] != c.version_a ||
+        version[c.b] != c.version_b) {
+      continue;
+    }
     const int a = c.a, b = c.b;  // b joins a
     sums[a].add(sums[b]);
     sums[b] = RigidSums();
     residual[a] = sums[a].residual();
-    root[b] = a;
+    merged_into.unite(a, b);
     ++version[a];
     ++out.merges;
     adjacent_parts[a].erase(b);
@@ -314,28 +316,24 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
       adjacent_parts[a].insert(o);
     }
     adjacent_parts[b].clear();
-    // A few adjacent_parts: one thread (a parallel region per merge would cost more than it saves).
+    // A few neighbours: one thread (a parallel region per merge would cost more than it saves).
     for (int o : adjacent_parts[a]) {
       const double d = excess(sums[a], sums[o], residual[a], residual[o]);
       heap.push({d, std::min(a, o), std::max(a, o), version[std::min(a, o)], version[std::max(a, o)]});
     }
   }
-  auto find = [&root](int p) {
-    while (root[p] != p) p = root[p];
-    return p;
-  };
 
   // The merged parts, in the order of their lowest former id (a root is its set's lowest id).
   std::vector<int> new_id(num_parts, -1);
   std::vector<Part> merged;
-  std::vector<size_t> frame_count;  // a root's own frame points: unchanged means not merged into
-  std::vector<bool> seed;           // a root that is a seed (step 0)
+  std::vector<RigidSums> merged_sums;
+  std::vector<bool> seed;  // a set of seeds only (step 0): its survivor, its lowest id, is one
   for (int p = 0; p < num_parts; ++p) {
-    const int r = find(p);
+    const int r = merged_into.find(p);
     if (r == p) {
       new_id[p] = static_cast<int>(merged.size());
       merged.push_back(std::move(parts[p]));
-      frame_count.push_back(merged.back().frame_points.size());
+      merged_sums.push_back(std::move(sums[p]));
       merged.back().orientation *= static_cast<double>(merged.back().triangles.size());
       seed.push_back(p >= num_pyramid_parts);
     } else {
@@ -346,10 +344,6 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
       into.object = std::min(into.object, parts[p].object);
       new_id[p] = new_id[r];
     }
-  }
-  std::vector<RigidSums> merged_sums;
-  for (int p = 0; p < num_parts; ++p) {
-    if (find(p) == p) merged_sums.push_back(std::move(sums[p]));
   }
   // Parts still smaller than min_triangles go; their points are assigned below like the rest.
   {
@@ -362,7 +356,6 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
       if (kept != p) {
         merged[kept] = std::move(merged[p]);
         merged_sums[kept] = std::move(merged_sums[p]);
-        frame_count[kept] = frame_count[p];
         seed[kept] = seed[p];
       }
       ++kept;
@@ -380,10 +373,8 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     std::sort(part.triangles.begin(), part.triangles.end());
     std::sort(part.frame_points.begin(), part.frame_points.end());
     part.frame_points.erase(std::unique(part.frame_points.begin(), part.frame_points.end()), part.frame_points.end());
-    // (With rigid_frames, step 3 replaces the frames.)
-    if (!options.rigid_frames && (part.centroid.empty() || part.frame_points.size() != frame_count[p])) {
-      part.centroid = mean_track(tracks, part.frame_points);
-    }
+    // With rigid_frames, step 3 gives the frames.
+    if (!options.rigid_frames) part.centroid = mean_track(tracks, part.frame_points);
     motions[p] = motion_of(merged_sums[p]);
   }
 

@@ -69,9 +69,9 @@ PartsResult extract_parts(const Trajectories& tracks, const Triangulation& tri,
                             part.frame_points.end());
   }
   const int num_parts = static_cast<int>(out.parts.size());
+  if (with_frames) {
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
-  for (int id = 0; id < num_parts; ++id) {
-    if (with_frames) out.parts[id].centroid = mean_track(tracks, out.parts[id].frame_points);
+    for (int id = 0; id < num_parts; ++id) out.parts[id].centroid = mean_track(tracks, out.parts[id].frame_points);
   }
 
   out.part_of_point.assign(n, -1);
