@@ -1,41 +1,17 @@
 // The oracle's part frames and joints.
 #include "armature/eval/oracle.h"
 
+#include "armature/motion.h"
 #include "armature/verify.h"
 
-#include <Eigen/Geometry>
 
 #include <chrono>
-#include <cmath>
 #include <map>
 #include <set>
 #include <tuple>
 
 namespace armature::eval {
 namespace {
-
-// A part's frame at every frame: the centroid of its points, and their least-squares rotation
-// from frame 0.
-Part fit_rigid_frames(const Trajectories& tracks, const std::vector<int>& points) {
-  Part part;
-  const int frames = tracks.num_frames;
-  for (int t = 0; t < frames; ++t) {
-    Eigen::Vector2d m = Eigen::Vector2d::Zero();
-    for (int i : points) m += tracks.at(t, i);
-    part.centroid.push_back(m / static_cast<double>(points.size()));
-  }
-  part.orientation.resize(frames);
-  for (int t = 0; t < frames; ++t) {
-    double cross = 0, dot = 0;
-    for (int i : points) {
-      const Eigen::Vector2d p = tracks.at(0, i) - part.centroid[0], q = tracks.at(t, i) - part.centroid[t];
-      cross += p.x() * q.y() - p.y() * q.x();
-      dot += p.dot(q);
-    }
-    part.orientation[t] = points.size() > 1 ? std::atan2(cross, dot) : 0.0;
-  }
-  return part;
-}
 
 // The least-squares joint of two parts (refine_joint without reweighting).
 ModelJoint fit_joint(const Part& a, const Part& b, std::array<int, 2> parts) {
@@ -81,7 +57,8 @@ Model oracle_model(const Trajectories& tracks, const synth::Truth& truth) {
     objects.insert(mp.object);
     for (int i : points) mp.points.push_back(tracks.point_ids[i]);
     model.parts.push_back(std::move(mp));
-    frames.push_back(fit_rigid_frames(tracks, points));
+    frames.emplace_back();
+    fit_rigid_frames(tracks, points, &frames.back());
   }
   model.num_objects = static_cast<int>(objects.size());
   for (const synth::TruthJoint& tj : truth.joints) {

@@ -447,31 +447,37 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   // 3. Frames: each part's least-squares rigid motion of its own points (which are those within
   // assign_scale · s of it: a point that fits badly is no longer there to drag it).
   if (!options.rigid_frames) return out;
-  std::vector<int> all_frames(frames);
-  std::iota(all_frames.begin(), all_frames.end(), 0);
   const int num_final = static_cast<int>(parts.size());
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
   for (int p = 0; p < num_final; ++p) {
-    Part& part = parts[p];
-    RigidSums sums_all(frames);
-    for (int i : part.points) sums_all.add_point(tracks, all_frames, i, origin);
-    const Motion m = motion_of(sums_all);
-    part.frame_points = part.points;
-    part.centroid.resize(frames);
-    for (int t = 0; t < frames; ++t) {
-      part.centroid[t] = Eigen::Vector2d(m.mean_y[t].re + origin.re, m.mean_y[t].im + origin.im);
-    }
-    // The angle unwrapped from frame to frame, 0 at frame 0.
-    double angle = 0;
-    Complex previous(1, 0);
-    for (int t = 0; t < frames; ++t) {
-      const Complex step = m.rotation[t] * conj(previous);
-      angle += std::atan2(step.im, step.re);
-      previous = m.rotation[t];
-      part.orientation[t] = angle;
-    }
+    parts[p].frame_points = parts[p].points;
+    fit_rigid_frames(tracks, parts[p].points, &parts[p]);
   }
   return out;
+}
+
+void fit_rigid_frames(const Trajectories& tracks, const std::vector<int>& points, Part* part) {
+  const int frames = tracks.num_frames;
+  const Complex origin = complex_of(tracks.at(0, 0));
+  std::vector<int> all_frames(frames);
+  std::iota(all_frames.begin(), all_frames.end(), 0);
+  RigidSums sums(frames);
+  for (int i : points) sums.add_point(tracks, all_frames, i, origin);
+  const Motion m = motion_of(sums);
+  part->centroid.resize(frames);
+  for (int t = 0; t < frames; ++t) {
+    part->centroid[t] = Eigen::Vector2d(m.mean_y[t].re + origin.re, m.mean_y[t].im + origin.im);
+  }
+  // The angle unwrapped from frame to frame, 0 at frame 0.
+  part->orientation.resize(frames);
+  double angle = 0;
+  Complex previous(1, 0);
+  for (int t = 0; t < frames; ++t) {
+    const Complex step = m.rotation[t] * conj(previous);
+    angle += std::atan2(step.im, step.re);
+    previous = m.rotation[t];
+    part->orientation[t] = angle;
+  }
 }
 
 }  // namespace armature

@@ -75,4 +75,9 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
                              const FilterResult& filter, const MotionOptions& options,
                              int min_triangles, PartsResult* parts, int threads = 1);
 
+// A part's frames from its points' least-squares rigid motion from frame 0 (step 3): the
+// centroid of `points` at every frame, and the rotation's angle unwrapped from frame to frame, 0
+// at frame 0 (0 throughout for a single point). `points` is not empty.
+void fit_rigid_frames(const Trajectories& tracks, const std::vector<int>& points, Part* part);
+
 }  // namespace armature
