@@ -105,10 +105,9 @@ void run_hopkins(const HopkinsArgs& args) {
         const Outcome o = evaluate(seq, options);
         md << " | " << o.num_parts << " | " << pct(o.parts) << " | " << pct(o.trees);
         if (official) {
-          for (const char* by : {"parts", "trees"}) {
-            means[category + "/" + name + "/" + by + "/" + std::to_string(seq.groups)].push_back(
-                by[0] == 'p' ? o.parts : o.trees);
-          }
+          const std::string key = category + "/" + name + "/";
+          means[key + "parts/" + std::to_string(seq.groups)].push_back(o.parts);
+          means[key + "trees/" + std::to_string(seq.groups)].push_back(o.trees);
         }
       }
       md << " |\n";

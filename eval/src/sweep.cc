@@ -41,11 +41,15 @@ const SettingsTable<ExtractOptions>& method_settings() {
   return table;
 }
 
+bool is_synth_axis(const std::string& key) {
+  return std::count(synth_axes().begin(), synth_axes().end(), key) > 0;
+}
+
 // The values of one axis of a grid, each checked as the setting it is.
 std::vector<Json> axis_values(const std::string& key, const Json& values, const std::string& where) {
   if (!values.is_array() || values.empty()) throw Error(where + "." + key + ": expected an array of at least one value");
   for (const Json& v : values) {
-    if (std::count(synth_axes().begin(), synth_axes().end(), key)) {
+    if (is_synth_axis(key)) {
       synth::SynthOptions check;
       apply_setting(synth::synth_settings(), key, v, where, &check);
     } else {
@@ -64,7 +68,7 @@ NoisePoint grid_point(const std::vector<std::pair<std::string, Json>>& values, i
   so.features.sliding = 0;
   NoisePoint n;
   for (const auto& [key, value] : values) {
-    if (std::count(synth_axes().begin(), synth_axes().end(), key)) {
+    if (is_synth_axis(key)) {
       apply_setting(synth::synth_settings(), key, value, where, &so);
     } else {
       n.settings[key] = value;
@@ -167,7 +171,7 @@ SweepConfig parse_sweep_config(const Json& j, const std::string& source) {
     if (!grids[g].is_object()) throw Error(where + ": expected an object of axes");
     std::vector<std::pair<std::string, std::vector<Json>>> axes;
     for (const auto& [key, values] : grids[g].items()) {
-      if (!std::count(synth_axes().begin(), synth_axes().end(), key) && !find_setting(method_settings(), key)) {
+      if (!is_synth_axis(key) && !find_setting(method_settings(), key)) {
         std::string list;
         for (const std::string& a : synth_axes()) list += a + ", ";
         for (const std::string& k : result_keys(method_settings())) list += k + ", ";
