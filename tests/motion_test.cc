@@ -164,6 +164,69 @@ TEST(Motion, PointsInNoPartThatMoveAsOneBecomeAPartOfTheirOwn) {
   EXPECT_EQ(without.parts.size(), 1u);
 }
 
+TEST(Motion, APartAcrossTwoLinksSplitsIntoThem) {
+  // The pyramid's mistake that merging cannot undo: one part over the last two links of a
+  // chain. No motion fits both: their points are turned away, the rigid edges among them seed
+  // a part per link (step 2b), and the refitted motions take every point back to its link.
+  const Case c = chain_case(5, 0.5);
+  std::vector<int> label = c.scene.part_of_point;
+  for (int& l : label) l = std::min(l, 3);
+  PartsResult r = given_parts(c.scene.tracks, c.tri, label);
+  ASSERT_EQ(r.parts.size(), 4u);
+  group_by_motion(c.scene.tracks, c.tri, c.filter, MotionOptions{}, 1, &r);
+  ASSERT_EQ(r.parts.size(), 5u);
+  const std::map<int, std::set<int>> labels = found_labels(c, r);
+  std::set<int> distinct;
+  for (const auto& [link, found] : labels) {
+    ASSERT_EQ(found.size(), 1u) << "link " << link;
+    distinct.insert(*found.begin());
+  }
+  EXPECT_EQ(distinct.size(), 5u);
+  EXPECT_TRUE(r.unassigned.empty());
+}
+
+TEST(Motion, BodiesTurningInDepthAreOneAffinePartEachAndNotPlanarOnes) {
+  // Two rigid 3D point clouds side by side under an orthographic camera, each turning about its
+  // own axis in depth: no planar rigid motion explains either, an affine subspace of dimension 3
+  // explains each exactly. Given in fragments, the affine model merges each body's and keeps
+  // the bodies apart. The planar model cannot: the turn it does not explain inflates its noise
+  // scale, and on that scale the two bodies are one.
+  const int frames = 40, per_body = 60;
+  synth::Random random(11, 0);
+  std::vector<Eigen::Vector3d> cloud;
+  for (int i = 0; i < 2 * per_body; ++i) {
+    cloud.emplace_back(80 * random.uniform() - 40, 80 * random.uniform() - 40, 80 * random.uniform() - 40);
+  }
+  std::vector<std::vector<Eigen::Vector2d>> at(frames);
+  for (int t = 0; t < frames; ++t) {
+    for (int i = 0; i < 2 * per_body; ++i) {
+      const int body = i / per_body;
+      const Eigen::Matrix3d turn =
+          Eigen::AngleAxisd((body ? -0.02 : 0.015) * t, body ? Eigen::Vector3d(1, 0.3, 0).normalized()
+                                                             : Eigen::Vector3d(0.2, 1, 0).normalized())
+              .toRotationMatrix();
+      const Eigen::Vector3d p = turn * cloud[i];
+      at[t].emplace_back(p.x() + 100 + 120 * body + 0.5 * t * body, p.y() + 100);
+    }
+  }
+  const Trajectories tracks = Trajectories::from_frames(at);
+  const Triangulation tri = triangulate(first_frame(tracks));
+  const FilterResult filter = filter_triangles(tracks, tri, FilterOptions{});
+  std::vector<int> label(2 * per_body);
+  for (int i = 0; i < 2 * per_body; ++i) label[i] = 3 * (i / per_body) + i % 3;  // three fragments a body
+  MotionOptions affine;
+  affine.model = MotionModel::kAffine;
+  PartsResult r = given_parts(tracks, tri, label);
+  const MotionResult m = group_by_motion(tracks, tri, filter, affine, 1, &r);
+  EXPECT_LT(m.noise, 1e-6);
+  ASSERT_EQ(r.parts.size(), 2u);
+  for (int i = 0; i < 2 * per_body; ++i) EXPECT_EQ(r.part_of_point[i], i / per_body) << i;
+  PartsResult planar = given_parts(tracks, tri, label);
+  const MotionResult p = group_by_motion(tracks, tri, filter, MotionOptions{}, 1, &planar);
+  EXPECT_GT(p.noise, 0.1);
+  EXPECT_EQ(planar.parts.size(), 1u);
+}
+
 TEST(Motion, SameResultAtAnyThreadCountAndNothingWhenOff) {
   const Case c = chain_case(4, 1.0);
   std::vector<int> label(c.scene.part_of_point.size());

@@ -132,6 +132,7 @@ Model extract(const Trajectories& tracks, const ExtractOptions& options) {
   for (const Part& p : parts.parts) model.num_objects = std::max(model.num_objects, p.object + 1);  // seeds' objects
   model.motion_noise = motion.noise;
   model.motion_merges = motion.merges;
+  if (options.motion.enabled) model.motion_model = motion_model_names()[static_cast<size_t>(options.motion.model)];
   model.timings.parts = clock.lap();
   const std::vector<Joint> joints =
       find_joints(parts.parts, tracks.num_frames, options.hypotheses, options.verify, threads);

@@ -17,7 +17,7 @@ nlohmann::ordered_json model_to_json(const Model& model, bool with_timings) {
   j["objects"] = model.num_objects;
   j["options"] = settings_to_json(extract_settings(), model.options);
   j["filter"] = {{"length_noise", model.length_noise}, {"threshold", model.relevance_threshold}};
-  j["motion"] = {{"noise", model.motion_noise}, {"merges", model.motion_merges}};
+  j["motion"] = {{"model", model.motion_model}, {"noise", model.motion_noise}, {"merges", model.motion_merges}};
   j["parts"] = nlohmann::ordered_json::array();
   for (const ModelPart& p : model.parts) {
     j["parts"].push_back(
@@ -74,6 +74,7 @@ Model parse_model_json(const std::string& text, const std::string& source) {
   if (j.contains("motion")) {
     m.motion_noise = json_field<double>(j["motion"], "noise", source + ".motion");
     m.motion_merges = json_field<int>(j["motion"], "merges", source + ".motion");
+    if (j["motion"].contains("model")) m.motion_model = json_field<std::string>(j["motion"], "model", source + ".motion");
   }
   const auto& parts = json_array(j, "parts", source);
   for (size_t i = 0; i < parts.size(); ++i) {

@@ -4,14 +4,16 @@
 #include "disjoint_sets.h"
 #include "median.h"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <numeric>
 #include <queue>
-#include <tuple>
 #include <set>
+#include <tuple>
 
 namespace armature {
 namespace {
@@ -77,6 +79,7 @@ struct RigidSums {
       z[t] += o.z[t];
     }
   }
+  size_t frames() const { return sy.size(); }
   // The centred cross sum at frame t, whose argument is the fit's rotation.
   Complex centred_z(size_t t) const { return z[t] - conj(sx) * sy[t] / n; }
   // Σ_t SSR_t: the least sum of squared residuals of a rigid motion per frame.
@@ -136,140 +139,224 @@ double point_residual(const Trajectories& tracks, const std::vector<int>& frames
   return std::sqrt(sum / static_cast<double>(frames.size()));
 }
 
-// The frames the grouping decisions read: every frame up to kDecisionFrames, else that many
-// evenly spaced from the first to the last. Every statistic they feed is a mean over frames,
-// which an even sample estimates whatever the length; this keeps merging and assignment from
-// growing with it.
+// A fit to n points leaves 2n − 3 of their 2n coordinates' freedom per frame: the factor that
+// corrects a point's residual for it, so that small parts' fits, which take in some of their
+// noise, do not understate it; 0 when the fit leaves none.
+double freedom(const RigidSums& s) { return s.n >= 2 ? std::sqrt(2 * s.n / (2 * s.n - 3)) : 0; }
+
+// The frames the grouping decisions read: every frame up to `most`, else that many evenly
+// spaced from the first to the last. Every statistic they feed is a mean over frames, which an
+// even sample estimates whatever the length; this keeps merging and assignment from growing
+// with it.
 constexpr int kDecisionFrames = 128;
-std::vector<int> decision_frames(int frames) {
+std::vector<int> decision_frames(int frames, int most) {
   std::vector<int> out;
-  if (frames <= kDecisionFrames) {
+  if (frames <= most) {
     for (int t = 0; t < frames; ++t) out.push_back(t);
   } else {
-    for (int k = 0; k < kDecisionFrames; ++k) {
-      out.push_back(static_cast<int>((static_cast<int64_t>(k) * (frames - 1)) / (kDecisionFrames - 1)));
+    for (int k = 0; k < most; ++k) {
+      out.push_back(static_cast<int>((static_cast<int64_t>(k) * (frames - 1)) / (most - 1)));
     }
   }
   return out;
 }
 
-double excess(const RigidSums& a, const RigidSums& b, double ra, double rb) {
+// The affine model. Under an affine camera the trajectory of a point of a rigid body, as the
+// vector of its 2F coordinates, lies in an affine subspace of dimension 3 that the body's
+// motion spans (Tomasi & Kanade 1992; Costeira & Kanade 1998): a body that turns in depth,
+// whose image motion no planar rigid motion explains, is still one subspace. A part's fit is
+// the least-squares subspace of its points' trajectories: their mean and the principal
+// directions of their scatter, whose other eigenvalues sum to its residual.
+constexpr int kSubspaceDim = 3;
+// Its fits are eigendecompositions of 2F × 2F scatters: at most this many frames, far more
+// coordinates than the dimension fitted, keep them cheap.
+constexpr int kSubspaceFrames = 32;
+
+// Point i's coordinates at `frames`, relative to `origin`: x at 2k, y at 2k + 1.
+Eigen::VectorXd coordinates(const Trajectories& tracks, const std::vector<int>& frames, int i, Complex origin) {
+  const Eigen::Vector2d* track = tracks.track(i);
+  Eigen::VectorXd y(2 * frames.size());
+  for (size_t k = 0; k < frames.size(); ++k) {
+    y[2 * k] = track[frames[k]].x() - origin.re;
+    y[2 * k + 1] = track[frames[k]].y() - origin.im;
+  }
+  return y;
+}
+
+// n, Σy and Σyyᵀ (its lower triangle) of the points' coordinate vectors y.
+struct SubspaceSums {
+  double n = 0;
+  Eigen::VectorXd sy;
+  Eigen::MatrixXd qy;
+
+  explicit SubspaceSums(size_t frames = 0)
+      : sy(Eigen::VectorXd::Zero(2 * frames)), qy(Eigen::MatrixXd::Zero(2 * frames, 2 * frames)) {}
+  void add_point(const Trajectories& tracks, const std::vector<int>& frames, int i, Complex origin) {
+    const Eigen::VectorXd y = coordinates(tracks, frames, i, origin);
+    n += 1;
+    sy += y;
+    qy.selfadjointView<Eigen::Lower>().rankUpdate(y);
+  }
+  void add(const SubspaceSums& o) {
+    n += o.n;
+    sy += o.sy;
+    qy += o.qy;
+  }
+  size_t frames() const { return sy.size() / 2; }
+  Eigen::MatrixXd scatter() const {
+    Eigen::MatrixXd c = qy;
+    c.noalias() -= sy * (sy.transpose() / n);
+    return c;
+  }
+  double residual() const;
+};
+
+// The sum of the centred scatter's eigenvalues below its kSubspaceDim largest.
+double subspace_residual(const SubspaceSums& s) {
+  if (s.n <= kSubspaceDim + 1) return 0;  // a subspace of that dimension holds any d + 1 points
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(s.scatter(), Eigen::EigenvaluesOnly);
+  const Eigen::VectorXd& values = solver.eigenvalues();  // ascending
+  double sum = 0;
+  for (Eigen::Index k = 0; k + kSubspaceDim < values.size(); ++k) sum += std::max(0.0, values[k]);
+  return sum;
+}
+double SubspaceSums::residual() const { return subspace_residual(*this); }
+
+double union_residual(const SubspaceSums& a, const SubspaceSums& b) {
+  SubspaceSums u = a;
+  u.add(b);
+  return u.residual();
+}
+
+struct Subspace {
+  Eigen::VectorXd mean;
+  Eigen::MatrixXd basis;  // 2F × kSubspaceDim, orthonormal
+};
+
+Subspace motion_of(const SubspaceSums& s) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(s.scatter());
+  return {s.sy / s.n, solver.eigenvectors().rightCols(kSubspaceDim)};
+}
+
+// The RMS over the frames of the distance between point i and its projection on the subspace.
+double point_residual(const Trajectories& tracks, const std::vector<int>& frames, int i, const Subspace& m,
+                      Complex origin) {
+  const Eigen::VectorXd v = coordinates(tracks, frames, i, origin) - m.mean;
+  const Eigen::VectorXd r = v - m.basis * (m.basis.transpose() * v);
+  return std::sqrt(r.squaredNorm() / static_cast<double>(frames.size()));
+}
+
+// A subspace of dimension d fitted with its mean to n points in D coordinates leaves them
+// (n − 1 − d)(D − d) of their nD freedoms.
+double freedom(const SubspaceSums& s) {
+  const double d = kSubspaceDim, dims = 2.0 * static_cast<double>(s.frames());
+  return s.n > d + 1 ? std::sqrt(s.n * dims / ((s.n - 1 - d) * (dims - d))) : 0;
+}
+
+template <class Sums>
+double excess(const Sums& a, const Sums& b, double ra, double rb) {
   if (a.n == 0 || b.n == 0) return std::numeric_limits<double>::infinity();  // no motion to compare
   const double h = a.n * b.n / (a.n + b.n);
-  const double frames = static_cast<double>(a.sy.size());
+  const double frames = static_cast<double>(a.frames());
   return std::sqrt(std::max(0.0, union_residual(a, b) - ra - rb) / (frames * h));
 }
 
-}  // namespace
+// The parts' fits under one model, at the frames `sample`: per part its sums and residual, per
+// point its residual under its own part's fit corrected for the fit's freedom (−1 for a point in
+// no part, or in a part too small to leave any).
+template <class Sums>
+struct Fits {
+  std::vector<int> sample;
+  std::vector<Sums> sums;
+  std::vector<double> residual, own;
+};
 
-const SettingsTable<MotionOptions>& motion_settings() {
-  static const SettingsTable<MotionOptions> table = {
-      member_setting("motion_groups", &MotionOptions::enabled, "", {},
-                     "Merge parts that one rigid motion explains and assign each point to the "
-                     "nearby part whose motion fits it (false: the pyramid's parts, as the paper)"),
-      member_setting("merge_scale", &MotionOptions::merge_scale, "x noise", {0, 100, true, false},
-                     "Two parts merge while their rigid motions differ by at most this many times "
-                     "the measured noise (RMS px)"),
-      member_setting("assign_scale", &MotionOptions::assign_scale, "x noise", {0, 100, true, false},
-                     "A point farther than this many times the measured noise from every nearby "
-                     "part's motion is unassigned"),
-      member_setting("rigid_frames", &MotionOptions::rigid_frames, "", {},
-                     "Part frames from the least-squares rigid motion of the part's points in each "
-                     "frame (false: centroid of its triangles' vertices and mean triangle orientation, "
-                     "as the paper)"),
-  };
-  return table;
-}
-
-std::string MotionOptions::validate() const { return validate_settings(motion_settings(), *this); }
-
-MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tri,
-                             const FilterResult& filter, const MotionOptions& options,
-                             int min_triangles, PartsResult* result, int threads) {
-  MotionResult out;
-  std::vector<Part>& parts = result->parts;
-  if (!options.enabled || parts.empty()) return out;
-  const int n = tracks.num_points();
-  const int frames = tracks.num_frames;
-  const Complex origin = complex_of(tracks.at(0, 0));
-  const std::vector<int> sample = decision_frames(frames);
-
-  // 0. Seeds (with rigid_frames, which gives them frames): the points in no relevant triangle,
-  // joined by the triangulation's rigid edges (Δ(e) below the filter's threshold), make new
-  // parts of at least three points, with no triangles, so that a thin link whose triangles all
-  // reach across to another body still has a part to be assigned to.
-  const int num_pyramid_parts = static_cast<int>(parts.size());
-  if (options.rigid_frames) {
-    DisjointSets sets(n);
-    for (size_t e = 0; e < tri.edges.size(); ++e) {
-      const auto [a, b] = tri.edges[e];
-      if (result->part_of_point[a] < 0 && result->part_of_point[b] < 0 && filter.length_variation[e] < filter.threshold) {
-        sets.unite(a, b);
-      }
-    }
-    std::map<int, std::vector<int>> components;  // by lowest point
-    for (int i = 0; i < n; ++i) {
-      if (result->part_of_point[i] < 0) components[sets.find(i)].push_back(i);
-    }
-    for (auto& [lowest, points] : components) {
-      if (points.size() < 3) continue;
-      Part seed;
-      seed.points = std::move(points);
-      seed.frame_points = seed.points;
-      seed.orientation = Eigen::VectorXd::Zero(frames);
-      seed.object = filter.num_objects + static_cast<int>(parts.size()) - num_pyramid_parts;  // an object of its own
-      for (int i : seed.points) result->part_of_point[i] = static_cast<int>(parts.size());
-      parts.push_back(std::move(seed));
-    }
-  }
-  const int num_parts = static_cast<int>(parts.size());
-
-  std::vector<RigidSums> sums(num_parts);
-  std::vector<double> residual(num_parts);
+template <class Sums>
+Fits<Sums> fit_parts(const Trajectories& tracks, const PartsResult& parts, std::vector<int> sample, Complex origin,
+                     int threads) {
+  Fits<Sums> f;
+  f.sample = std::move(sample);
+  const int num_parts = static_cast<int>(parts.parts.size());
+  f.sums.resize(num_parts);
+  f.residual.resize(num_parts);
+  std::vector<bool> fitted(num_parts);
+  std::vector<decltype(motion_of(Sums()))> motions(num_parts);
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
   for (int p = 0; p < num_parts; ++p) {
-    sums[p] = RigidSums(sample.size());
-    for (int i : parts[p].points) sums[p].add_point(tracks, sample, i, origin);
-    residual[p] = parts[p].points.empty() ? 0 : sums[p].residual();
+    f.sums[p] = Sums(f.sample.size());
+    for (int i : parts.parts[p].points) f.sums[p].add_point(tracks, f.sample, i, origin);
+    fitted[p] = freedom(f.sums[p]) > 0;
+    f.residual[p] = fitted[p] ? f.sums[p].residual() : 0;
+    if (fitted[p]) motions[p] = motion_of(f.sums[p]);
   }
-
-  // The noise scale: the median residual of the labelled points under their own part's motion.
-  std::vector<double> own(n, -1);
-  {
-    std::vector<Motion> motions(num_parts);
-    for (int p = 0; p < num_parts; ++p) {
-      if (sums[p].n > 0) motions[p] = motion_of(sums[p]);
-    }
+  const int n = tracks.num_points();
+  f.own.assign(n, -1);
 #pragma omp parallel for num_threads(threads) schedule(static)
-    for (int i = 0; i < n; ++i) {
-      const int p = result->part_of_point[i];
-      if (p < 0) continue;
-      // A fit to n points leaves 2n − 3 of their 2n coordinates' freedom per frame: without the
-      // correction, small parts' fits would take in their noise and understate it.
-      const double n_p = sums[p].n;
-      if (n_p >= 2) own[i] = point_residual(tracks, sample, i, motions[p], origin) * std::sqrt(2 * n_p / (2 * n_p - 3));
+  for (int i = 0; i < n; ++i) {
+    const int p = parts.part_of_point[i];
+    if (p >= 0 && fitted[p]) {
+      f.own[i] = point_residual(tracks, f.sample, i, motions[p], origin) * freedom(f.sums[p]);
     }
   }
-  std::vector<double> labelled;
-  for (double e : own) {
-    if (e >= 0) labelled.push_back(e);
-  }
-  // A floor far below any tracker's noise, so that exact data still has a scale.
-  out.noise = std::max(upper_median(std::move(labelled)), 1e-9 * (1 + abs(origin)));
+  return f;
+}
 
-  // Parts that share a triangulation edge.
+// The median of the residuals ≥ 0, or −1 when there are none.
+double noise_of(const std::vector<double>& own) {
+  std::vector<double> v;
+  for (double e : own) {
+    if (e >= 0) v.push_back(e);
+  }
+  return v.empty() ? -1 : upper_median(std::move(v));
+}
+
+
+
+// New parts of the points in no part (label −1) that the triangulation's rigid edges (Δ(e)
+// below the filter's threshold) join, wherever a component has at least `least` points; each
+// has no triangles, an object of its own and ids from parts->size() on.
+void add_seeds(const Triangulation& tri, const FilterResult& filter, int frames, int least, std::vector<int>* label,
+              std::vector<Part>* parts) {
+  const int n = static_cast<int>(label->size());
+  DisjointSets sets(n);
+  for (size_t e = 0; e < tri.edges.size(); ++e) {
+    const auto [a, b] = tri.edges[e];
+    if ((*label)[a] < 0 && (*label)[b] < 0 && filter.length_variation[e] < filter.threshold) sets.unite(a, b);
+  }
+  std::map<int, std::vector<int>> components;  // by lowest point
+  for (int i = 0; i < n; ++i) {
+    if ((*label)[i] < 0) components[sets.find(i)].push_back(i);
+  }
+  int next_object = filter.num_objects;
+  for (const Part& q : *parts) next_object = std::max(next_object, q.object + 1);
+  for (auto& [lowest, points] : components) {
+    if (static_cast<int>(points.size()) < least) continue;
+    Part seed;
+    seed.points = std::move(points);
+    seed.frame_points = seed.points;
+    seed.orientation = Eigen::VectorXd::Zero(frames);
+    seed.object = next_object++;
+    for (int i : seed.points) (*label)[i] = static_cast<int>(parts->size());
+    parts->push_back(std::move(seed));
+  }
+}
+
+// The merging of step 1 over the parts that share a triangulation edge under `label`, the least
+// excess first (ties: the lower ids). The heap holds each pair's cost as computed at its parts'
+// versions; a merge bumps the surviving part's version, which makes its older entries stale,
+// and pushes its new costs. Merged sums and residuals are left at the survivors, each set's
+// lowest id.
+template <class Sums>
+int merge_parts(const Triangulation& tri, const std::vector<int>& label, double limit, std::vector<Sums>* sums,
+                std::vector<double>* residual, DisjointSets* merged_into, int threads) {
+  const int num_parts = static_cast<int>(sums->size());
   std::set<std::pair<int, int>> adjacent;
   for (const auto& t : tri.triangles) {
     for (int k = 0; k < 3; ++k) {
-      const int a = result->part_of_point[t[k]], b = result->part_of_point[t[(k + 1) % 3]];
+      const int a = label[t[k]], b = label[t[(k + 1) % 3]];
       if (a >= 0 && b >= 0 && a != b) adjacent.insert({std::min(a, b), std::max(a, b)});
     }
   }
-
-  // 1. Merging, the least excess first (ties: the lower ids). The heap holds each pair's cost as
-  // computed at its parts' versions; a merge bumps the surviving part's version, which makes
-  // its older entries stale, and pushes its new costs.
-  DisjointSets merged_into(num_parts);  // a set's representative is its lowest id, the survivor
   std::vector<std::set<int>> adjacent_parts(num_parts);
   for (const auto& [a, b] : adjacent) {
     adjacent_parts[a].insert(b);
@@ -289,25 +376,25 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
     for (size_t k = 0; k < pairs.size(); ++k) {
       const auto [a, b] = pairs[k];
-      d[k] = excess(sums[a], sums[b], residual[a], residual[b]);
+      d[k] = excess((*sums)[a], (*sums)[b], (*residual)[a], (*residual)[b]);
     }
     for (size_t k = 0; k < pairs.size(); ++k) heap.push({d[k], pairs[k].first, pairs[k].second, 0, 0});
   }
-  const double merge_limit = options.merge_scale * out.noise;
-  while (!heap.empty() && heap.top().cost <= merge_limit) {
+  int merges = 0;
+  while (!heap.empty() && heap.top().cost <= limit) {
     const Candidate c = heap.top();
     heap.pop();
-    if (merged_into.find(c.a) != c.a || merged_into.find(c.b) != c.b || version[c.a] != c.version_a ||
+    if (merged_into->find(c.a) != c.a || merged_into->find(c.b) != c.b || version[c.a] != c.version_a ||
         version[c.b] != c.version_b) {
       continue;
     }
     const int a = c.a, b = c.b;  // b joins a
-    sums[a].add(sums[b]);
-    sums[b] = RigidSums();
-    residual[a] = sums[a].residual();
-    merged_into.unite(a, b);
+    (*sums)[a].add((*sums)[b]);
+    (*sums)[b] = Sums();
+    (*residual)[a] = (*sums)[a].residual();
+    merged_into->unite(a, b);
     ++version[a];
-    ++out.merges;
+    ++merges;
     adjacent_parts[a].erase(b);
     for (int o : adjacent_parts[b]) {
       if (o == a) continue;
@@ -318,130 +405,249 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     adjacent_parts[b].clear();
     // A few neighbours: one thread (a parallel region per merge would cost more than it saves).
     for (int o : adjacent_parts[a]) {
-      const double d = excess(sums[a], sums[o], residual[a], residual[o]);
+      const double d = excess((*sums)[a], (*sums)[o], (*residual)[a], (*residual)[o]);
       heap.push({d, std::min(a, o), std::max(a, o), version[std::min(a, o)], version[std::max(a, o)]});
     }
   }
+  return merges;
+}
 
-  // The merged parts, in the order of their lowest former id (a root is its set's lowest id).
-  std::vector<int> new_id(num_parts, -1);
-  std::vector<Part> merged;
-  std::vector<RigidSums> merged_sums;
-  std::vector<bool> seed;  // a set of seeds only (step 0): its survivor, its lowest id, is one
-  for (int p = 0; p < num_parts; ++p) {
-    const int r = merged_into.find(p);
-    if (r == p) {
-      new_id[p] = static_cast<int>(merged.size());
-      merged.push_back(std::move(parts[p]));
-      merged_sums.push_back(std::move(sums[p]));
-      merged.back().orientation *= static_cast<double>(merged.back().triangles.size());
-      seed.push_back(p >= num_pyramid_parts);
-    } else {
-      Part& into = merged[new_id[r]];
-      into.orientation += static_cast<double>(parts[p].triangles.size()) * parts[p].orientation;
-      into.triangles.insert(into.triangles.end(), parts[p].triangles.begin(), parts[p].triangles.end());
-      into.frame_points.insert(into.frame_points.end(), parts[p].frame_points.begin(), parts[p].frame_points.end());
-      into.object = std::min(into.object, parts[p].object);
-      new_id[p] = new_id[r];
-    }
-  }
-  // Parts still smaller than min_triangles go; their points are assigned below like the rest.
-  {
-    std::vector<int> kept_id(merged.size(), -1);
-    size_t kept = 0;
-    for (size_t p = 0; p < merged.size(); ++p) {
-      // Seeds have no triangles to count; assignment decides whether they keep points.
-      if ((!seed[p] && static_cast<int>(merged[p].triangles.size()) < min_triangles) || merged_sums[p].n < 2) continue;
-      kept_id[p] = static_cast<int>(kept);
-      if (kept != p) {
-        merged[kept] = std::move(merged[p]);
-        merged_sums[kept] = std::move(merged_sums[p]);
-        seed[kept] = seed[p];
-      }
-      ++kept;
-    }
-    merged.resize(kept);
-    merged_sums.resize(kept);
-    for (int& id : new_id) id = id >= 0 ? kept_id[id] : -1;
-  }
-  const int num_merged = static_cast<int>(merged.size());
-  std::vector<Motion> motions(num_merged);
-#pragma omp parallel for num_threads(threads) schedule(dynamic)
-  for (int p = 0; p < num_merged; ++p) {
-    Part& part = merged[p];
-    if (!part.triangles.empty()) part.orientation /= static_cast<double>(part.triangles.size());
-    std::sort(part.triangles.begin(), part.triangles.end());
-    std::sort(part.frame_points.begin(), part.frame_points.end());
-    part.frame_points.erase(std::unique(part.frame_points.begin(), part.frame_points.end()), part.frame_points.end());
-    // With rigid_frames, step 3 gives the frames.
-    if (!options.rigid_frames) part.centroid = mean_track(tracks, part.frame_points);
-    motions[p] = motion_of(merged_sums[p]);
-  }
-
-  // 2. Assignment: the best-fitting part among the point's own and its Delaunay neighbours',
-  // repeated from the points assigned so far until no point changes, so that a point whose
-  // neighbours had no part (their triangles were too few) is still reached.
+// Rounds of steps 1, 2 and 2b under one model; returns the number of merges. The rounds end
+// when one leaves the parts as it found them, or after kRounds, a bound.
+constexpr int kRounds = 8;
+template <class Sums>
+int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const FilterResult& filter,
+                     const MotionOptions& options,
+                     int min_triangles, Fits<Sums> fits, double noise, Complex origin,
+                     PartsResult* result, int threads) {
+  std::vector<Part>& parts = result->parts;
+  const int n = tracks.num_points();
+  const std::vector<int>& sample = fits.sample;
+  std::vector<Sums> sums = std::move(fits.sums);
+  std::vector<double> residual = std::move(fits.residual);
+  std::vector<int> label = result->part_of_point;
   std::vector<std::vector<int>> neighbours(n);
   for (const auto& t : tri.triangles) {
     for (int k = 0; k < 3; ++k) {
       for (int m = 1; m < 3; ++m) neighbours[t[k]].push_back(t[(k + m) % 3]);
     }
   }
-  std::vector<int> label(n, -1);
-  for (int i = 0; i < n; ++i) {
-    const int p = result->part_of_point[i];
-    label[i] = p >= 0 ? new_id[p] : -1;
-  }
-  const double assign_limit = options.assign_scale * out.noise;
-  // Motions do not change while points are assigned: each (point, part) residual is computed once.
-  std::vector<std::vector<std::pair<int, double>>> known(n);
-  for (int pass = 0; pass < 64; ++pass) {  // a bound, should labels ever cycle
-    std::vector<int> next = label;
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 64)
-    for (int i = 0; i < n; ++i) {
-      std::vector<int> c;
-      if (label[i] >= 0) c.push_back(label[i]);
-      for (int j : neighbours[i]) {
-        if (label[j] >= 0) c.push_back(label[j]);
-      }
-      std::sort(c.begin(), c.end());
-      c.erase(std::unique(c.begin(), c.end()), c.end());
-      int best_part = -1;
-      double best = std::numeric_limits<double>::infinity();
-      for (int p : c) {
-        auto at = std::find_if(known[i].begin(), known[i].end(), [p](const auto& k) { return k.first == p; });
-        if (at == known[i].end()) {
-          known[i].push_back({p, point_residual(tracks, sample, i, motions[p], origin)});
-          at = known[i].end() - 1;
-        }
-        if (at->second < best) {  // ties: the lower part id
-          best = at->second;
-          best_part = p;
-        }
-      }
-      next[i] = best <= assign_limit ? best_part : -1;
-    }
-    if (next == label) break;
-    label.swap(next);
-  }
+  const double assign_limit = options.assign_scale * noise;
+  int merges = 0;
+  for (int round = 0;; ++round) {
+    // 1. Merging.
+    const int num_parts = static_cast<int>(parts.size());
+    DisjointSets merged_into(num_parts);  // a set's representative is its lowest id, the survivor
+    merges += merge_parts(tri, label, options.merge_scale * noise, &sums, &residual, &merged_into, threads);
 
-  // Parts left without points go; ids follow the merged order.
-  std::vector<std::vector<int>> points(num_merged);
-  for (int i = 0; i < n; ++i) {
-    if (label[i] >= 0) points[label[i]].push_back(i);
+    // The merged parts, in the order of their lowest former id (a root is its set's lowest id).
+    std::vector<int> new_id(num_parts, -1);
+    std::vector<Part> merged;
+    std::vector<Sums> merged_sums;
+    for (int p = 0; p < num_parts; ++p) {
+      const int r = merged_into.find(p);
+      if (r == p) {
+        new_id[p] = static_cast<int>(merged.size());
+        merged.push_back(std::move(parts[p]));
+        merged_sums.push_back(std::move(sums[p]));
+        merged.back().orientation *= static_cast<double>(merged.back().triangles.size());
+      } else {
+        Part& into = merged[new_id[r]];
+        into.orientation += static_cast<double>(parts[p].triangles.size()) * parts[p].orientation;
+        into.triangles.insert(into.triangles.end(), parts[p].triangles.begin(), parts[p].triangles.end());
+        into.frame_points.insert(into.frame_points.end(), parts[p].frame_points.begin(), parts[p].frame_points.end());
+        into.object = std::min(into.object, parts[p].object);
+        new_id[p] = new_id[r];
+      }
+    }
+    // Parts still smaller than min_triangles go; their points are assigned below like the rest.
+    {
+      std::vector<int> kept_id(merged.size(), -1);
+      size_t kept = 0;
+      for (size_t p = 0; p < merged.size(); ++p) {
+        // Seeds (steps 0 and 2b) have no triangles to count; assignment decides whether they
+        // keep points.
+        const int triangles = static_cast<int>(merged[p].triangles.size());
+        if ((triangles > 0 && triangles < min_triangles) ||
+            freedom(merged_sums[p]) == 0) {
+          continue;
+        }
+        kept_id[p] = static_cast<int>(kept);
+        if (kept != p) {
+          merged[kept] = std::move(merged[p]);
+          merged_sums[kept] = std::move(merged_sums[p]);
+        }
+        ++kept;
+      }
+      merged.resize(kept);
+      merged_sums.resize(kept);
+      for (int& id : new_id) id = id >= 0 ? kept_id[id] : -1;
+    }
+    const int num_merged = static_cast<int>(merged.size());
+    std::vector<decltype(motion_of(Sums()))> motions(num_merged);
+#pragma omp parallel for num_threads(threads) schedule(dynamic)
+    for (int p = 0; p < num_merged; ++p) {
+      Part& part = merged[p];
+      if (!part.triangles.empty()) part.orientation /= static_cast<double>(part.triangles.size());
+      std::sort(part.triangles.begin(), part.triangles.end());
+      std::sort(part.frame_points.begin(), part.frame_points.end());
+      part.frame_points.erase(std::unique(part.frame_points.begin(), part.frame_points.end()), part.frame_points.end());
+      motions[p] = motion_of(merged_sums[p]);
+    }
+
+    // 2. Assignment: the best-fitting part among the point's own and its Delaunay neighbours',
+    // repeated from the points assigned so far until no point changes, so that a point whose
+    // neighbours had no part (their triangles were too few) is still reached.
+    const std::vector<int> before = label;  // in this round's ids before merging
+    for (int& l : label) l = l >= 0 ? new_id[l] : -1;
+    // Motions do not change while points are assigned: each (point, part) residual is computed once.
+    std::vector<std::vector<std::pair<int, double>>> known(n);
+    for (int pass = 0; pass < 64; ++pass) {  // a bound, should labels ever cycle
+      std::vector<int> next = label;
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 64)
+      for (int i = 0; i < n; ++i) {
+        std::vector<int> c;
+        if (label[i] >= 0) c.push_back(label[i]);
+        for (int j : neighbours[i]) {
+          if (label[j] >= 0) c.push_back(label[j]);
+        }
+        std::sort(c.begin(), c.end());
+        c.erase(std::unique(c.begin(), c.end()), c.end());
+        int best_part = -1;
+        double best = std::numeric_limits<double>::infinity();
+        for (int p : c) {
+          auto at = std::find_if(known[i].begin(), known[i].end(), [p](const auto& k) { return k.first == p; });
+          if (at == known[i].end()) {
+            known[i].push_back({p, point_residual(tracks, sample, i, motions[p], origin)});
+            at = known[i].end() - 1;
+          }
+          if (at->second < best) {  // ties: the lower part id
+            best = at->second;
+            best_part = p;
+          }
+        }
+        next[i] = best <= assign_limit ? best_part : -1;
+      }
+      if (next == label) break;
+      label.swap(next);
+    }
+
+    // Parts left without points go; ids follow the merged order.
+    std::vector<std::vector<int>> points(num_merged);
+    for (int i = 0; i < n; ++i) {
+      if (label[i] >= 0) points[label[i]].push_back(i);
+    }
+    parts.clear();
+    std::vector<int> final_id(num_merged, -1);
+    for (int p = 0; p < num_merged; ++p) {
+      if (points[p].empty()) continue;
+      final_id[p] = static_cast<int>(parts.size());
+      merged[p].points = std::move(points[p]);
+      parts.push_back(std::move(merged[p]));
+    }
+    for (int& l : label) l = l >= 0 ? final_id[l] : -1;
+    bool settled = num_merged == num_parts && static_cast<int>(parts.size()) == num_parts;
+    for (int i = 0; settled && i < n; ++i) settled = label[i] == (before[i] >= 0 ? final_id[new_id[before[i]]] : -1);
+
+    // 2b. Re-seeding. The unassigned points that Delaunay edges join make new parts, wherever
+    // the model's fit leaves them at least half their freedom: a part that the pyramid took
+    // across two bodies keeps the one its fit follows and loses the other's points, which
+    // become a part of their own here. Then every part's motion is refitted to its points,
+    // and the rounds go on until one leaves the parts as it found them.
+    if (settled || round + 1 == kRounds) break;
+    // The least component whose fit leaves its points half their freedom or more, and no
+    // smaller than a part of min_triangles triangles: these points were turned away by every
+    // nearby part's motion, and a handful of them is more likely noise than a body.
+    if (options.rigid_frames) {  // which gives seeds their frames, as in step 0
+      Sums probe(sample.size());
+      probe.n = min_triangles + 2;
+      while (freedom(probe) == 0 || freedom(probe) > std::sqrt(2.0)) probe.n += 1;
+      add_seeds(tri, filter, tracks.num_frames, static_cast<int>(probe.n), &label, &parts);
+    }
+    const int num_next = static_cast<int>(parts.size());
+    sums.assign(num_next, Sums());
+    residual.assign(num_next, 0);
+#pragma omp parallel for num_threads(threads) schedule(dynamic)
+    for (int p = 0; p < num_next; ++p) {
+      sums[p] = Sums(sample.size());
+      for (int i : parts[p].points) sums[p].add_point(tracks, sample, i, origin);
+      residual[p] = sums[p].residual();
+    }
   }
-  parts.clear();
-  std::vector<int> final_id(num_merged, -1);
-  for (int p = 0; p < num_merged; ++p) {
-    if (points[p].empty()) continue;
-    final_id[p] = static_cast<int>(parts.size());
-    merged[p].points = std::move(points[p]);
-    parts.push_back(std::move(merged[p]));
+  if (!options.rigid_frames) {
+    for (Part& part : parts) part.centroid = mean_track(tracks, part.frame_points);
   }
+  result->part_of_point = label;
   result->unassigned.clear();
   for (int i = 0; i < n; ++i) {
-    result->part_of_point[i] = label[i] >= 0 ? final_id[label[i]] : -1;
     if (label[i] < 0) result->unassigned.push_back(i);
+  }
+  return merges;
+}
+
+}  // namespace
+
+const std::vector<std::string>& motion_model_names() {
+  static const std::vector<std::string> names = {"planar", "affine"};
+  return names;
+}
+
+const SettingsTable<MotionOptions>& motion_settings() {
+  static const SettingsTable<MotionOptions> table = {
+      member_setting("motion_groups", &MotionOptions::enabled, "", {},
+                     "Merge parts that one rigid motion explains and assign each point to the "
+                     "nearby part whose motion fits it (false: the pyramid's parts, as the paper)"),
+      member_setting("merge_scale", &MotionOptions::merge_scale, "x noise", {0, 100, true, false},
+                     "Two parts merge while their rigid motions differ by at most this many times "
+                     "the measured noise (RMS px)"),
+      member_setting("assign_scale", &MotionOptions::assign_scale, "x noise", {0, 100, true, false},
+                     "A point farther than this many times the measured noise from every nearby "
+                     "part's motion is unassigned"),
+      choice_setting("motion_model", &MotionOptions::model, motion_model_names(),
+                     "What one body's motion is: planar (a rigid motion in the image plane) or "
+                     "affine (a rigid body under an affine camera, which may turn in depth: its "
+                     "trajectories span a 3D affine subspace)"),
+      member_setting("rigid_frames", &MotionOptions::rigid_frames, "", {},
+                     "Part frames from the least-squares rigid motion of the part's points in each "
+                     "frame (false: centroid of its triangles' vertices and mean triangle orientation, "
+                     "as the paper)"),
+  };
+  return table;
+}
+
+std::string MotionOptions::validate() const { return validate_settings(motion_settings(), *this); }
+
+MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tri,
+                             const FilterResult& filter, const MotionOptions& options,
+                             int min_triangles, PartsResult* result, int threads) {
+  MotionResult out;
+  std::vector<Part>& parts = result->parts;
+  if (!options.enabled) return out;
+  const int frames = tracks.num_frames;
+  const Complex origin = complex_of(tracks.at(0, 0));
+
+  // 0. Seeds (with rigid_frames, which gives them frames): the points in no relevant triangle,
+  // joined by the triangulation's rigid edges (Δ(e) below the filter's threshold), make new
+  // parts of at least three points, with no triangles, so that a thin link whose triangles all
+  // reach across to another body still has a part to be assigned to.
+  if (options.rigid_frames) add_seeds(tri, filter, frames, 3, &result->part_of_point, &parts);
+  if (parts.empty()) return out;
+
+  // The noise scale s: the median residual of the labelled points under their own part's fit,
+  // with a floor far below any tracker's noise, so that exact data still has a scale.
+  const double floor = 1e-9 * (1 + abs(origin));
+  if (options.model == MotionModel::kAffine) {
+    Fits<SubspaceSums> fits =
+        fit_parts<SubspaceSums>(tracks, *result, decision_frames(frames, kSubspaceFrames), origin, threads);
+    out.noise = std::max(noise_of(fits.own), floor);
+    out.merges = merge_and_assign(tracks, tri, filter, options, min_triangles, std::move(fits),
+                                  out.noise, origin, result, threads);
+  } else {
+    Fits<RigidSums> fits =
+        fit_parts<RigidSums>(tracks, *result, decision_frames(frames, kDecisionFrames), origin, threads);
+    out.noise = std::max(noise_of(fits.own), floor);
+    out.merges = merge_and_assign(tracks, tri, filter, options, min_triangles, std::move(fits),
+                                  out.noise, origin, result, threads);
   }
 
   // 3. Frames: each part's least-squares rigid motion of its own points (which are those within

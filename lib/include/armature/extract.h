@@ -75,6 +75,7 @@ struct Model {
   double relevance_threshold = 0;  // the ε_r the filter used, px
   double motion_noise = 0;         // the noise scale s of stage 5b (motion.h), px; 0 when off
   int motion_merges = 0;           // parts merged by stage 5b
+  std::string motion_model;        // the model stage 5b used, "planar" or "affine"; empty when off
   std::vector<ModelPart> parts;
   std::vector<ModelJoint> joints;
   std::vector<std::array<int, 2>> tree;  // [parent, child] part ids

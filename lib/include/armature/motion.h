@@ -12,6 +12,17 @@
 // The noise scale s is the median of e_i(own part) over the labelled points: tracker and
 // elastic noise as the parts see it, in pixels, whatever the density, length or amplitude.
 //
+// That is the planar model (motion_model planar, the default). The affine model (motion_model
+// affine) is for bodies that turn in depth: under an affine camera a rigid body's trajectories,
+// as vectors of their 2F coordinates, span an affine subspace of dimension 3 (Tomasi & Kanade),
+// and a part's fit is the least-squares such subspace of its points' trajectories (mean and
+// principal directions, on at most 32 evenly spaced frames); e_i is the RMS per frame of the
+// distance to it, corrected for the fit leaving (n − 4)(2F − 3) of the 2nF coordinates free, and every step
+// below reads it in place of the rigid fit's. It is not the default: elastic deformation of
+// planar links fits it better than a rigid motion too, and one subspace of dimension 3 holds
+// two hinged planar links nearly as well as one, so it merges across hinges. The part frames
+// (step 3) are rigid fits under either model.
+//
 // 0. Seeds (with rigid_frames). The points in no relevant triangle that the triangulation's rigid
 //    edges (Δ(e) below the filter's threshold) join make new parts of at least three points and
 //    no triangles: a thin link whose triangles all reach across to another body gets a part.
@@ -30,6 +41,13 @@
 //    unassigned (an outlier, or a point no nearby part moves like). This is repeated with the
 //    labels found until none changes, so that assigned points carry their parts' candidacy to
 //    their neighbours. A part left without points is dropped.
+// 2b. Re-seeding (with rigid_frames). A part that the pyramid took across two bodies keeps the
+//    one its motion follows and turns the other's points away. The unassigned points that
+//    rigid edges join become parts as in step 0, where a component has at least min_triangles + 2
+//    points and enough for its fit to leave them half their freedom or more (a few points that
+//    every nearby part turned away are likelier noise than a body). Then every part's motion is
+//    refitted to its points and steps 1, 2 and 2b run again, until a round leaves the parts as it
+//    found them (at most 8 rounds). s is not re-measured.
 // 3. Frames (rigid_frames). Each part's frame at t becomes its points' least-squares rigid
 //    motion: origin at their centroid x̄(t), angle the rotation's, unwrapped from frame to frame
 //    (0 at frame 0), instead of stage 5's centroid of triangle vertices and mean triangle
@@ -44,11 +62,16 @@
 #include "armature/types.h"
 
 #include <string>
+#include <vector>
 
 namespace armature {
 
+// What one rigid body's motion is in the image (see motion.cc's models).
+enum class MotionModel { kPlanar, kAffine };
+
 struct MotionOptions {
   bool enabled = true;       // false: the pyramid's parts as they are (the paper)
+  MotionModel model = MotionModel::kPlanar;
   // Multiples of the noise scale s. A relative motion of merge_scale · s between two parts'
   // rigid fits is the most that still counts as one body; a point farther than assign_scale · s
   // from every nearby part's motion is unassigned. Range (0, 100].
@@ -60,7 +83,10 @@ struct MotionOptions {
   std::string validate() const;
 };
 
-// motion_groups, merge_scale, assign_scale, rigid_frames.
+// The names of MotionModel's values, in its order: "planar", "affine".
+const std::vector<std::string>& motion_model_names();
+
+// motion_groups, merge_scale, assign_scale, motion_model, rigid_frames.
 const SettingsTable<MotionOptions>& motion_settings();
 
 struct MotionResult {
