@@ -310,8 +310,6 @@ double noise_of(const std::vector<double>& own) {
   return v.empty() ? -1 : upper_median(std::move(v));
 }
 
-
-
 // New parts of the points in no part (label −1) that the triangulation's rigid edges (Δ(e)
 // below the filter's threshold) join, wherever a component has at least `least` points; each
 // has no triangles, an object of its own and ids from parts->size() on.
@@ -417,8 +415,7 @@ int merge_parts(const Triangulation& tri, const std::vector<int>& label, double 
 constexpr int kRounds = 8;
 template <class Sums>
 int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const FilterResult& filter,
-                     const MotionOptions& options,
-                     int min_triangles, Fits<Sums> fits, double noise, Complex origin,
+                     const MotionOptions& options, int min_triangles, Fits<Sums> fits, double noise, Complex origin,
                      PartsResult* result, int threads) {
   std::vector<Part>& parts = result->parts;
   const int n = tracks.num_points();
