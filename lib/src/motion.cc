@@ -561,15 +561,11 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
       while (freedom(probe) == 0 || freedom(probe) > std::sqrt(2.0)) probe.n += 1;
       add_seeds(tri, filter, tracks.num_frames, static_cast<int>(probe.n), &label, &parts);
     }
-    const int num_next = static_cast<int>(parts.size());
-    sums.assign(num_next, Sums());
-    residual.assign(num_next, 0);
-#pragma omp parallel for num_threads(threads) schedule(dynamic)
-    for (int p = 0; p < num_next; ++p) {
-      sums[p] = Sums(sample.size());
-      for (int i : parts[p].points) sums[p].add_point(tracks, sample, i, origin);
-      residual[p] = sums[p].residual();
-    }
+    // The refit (fit_parts reads the labels from the result).
+    result->part_of_point = label;
+    Fits<Sums> refit = fit_parts<Sums>(tracks, *result, sample, origin, threads);
+    sums = std::move(refit.sums);
+    residual = std::move(refit.residual);
   }
   if (!options.rigid_frames) {
     for (Part& part : parts) part.centroid = mean_track(tracks, part.frame_points);
