@@ -48,6 +48,18 @@ TEST_F(Cli, ExtractWritesTheModelAndSummarises) {
   EXPECT_EQ(model["tree"].size(), 2u);
 }
 
+TEST_F(Cli, SscIsAMethodToldTheNumberOfGroups) {
+  const std::string csv = chain_csv();
+  ASSERT_EQ(run("extract " + csv + " --method ssc --groups 3 -o " + path("model.json")).status, 0);
+  const auto model = nlohmann::json::parse(read_text_file(path("model.json")));
+  EXPECT_EQ(model["parts"].size(), 3u);
+  EXPECT_EQ(model["joints"].size(), 2u);
+  fs::remove(path("model.json"));
+  expect_failure("extract " + csv + " --method ssc", "--method ssc needs --groups K");
+  expect_failure("extract " + csv + " --groups 3", "is not told it");
+  expect_failure("extract " + csv + " --method ssc --groups 1000", "groups must be in [1, ");
+}
+
 TEST_F(Cli, RerunWithoutTimingsIsByteIdentical) {
   const std::string csv = chain_csv();
   ASSERT_EQ(run("extract " + csv + " --no-timings -o " + path("a.json")).status, 0);

@@ -3,6 +3,7 @@
 
 #include "armature/eval/score.h"
 #include "armature/json.h"
+#include "armature/ssc.h"
 #include "armature/trajectories_io.h"
 
 #include <gtest/gtest.h>
@@ -32,6 +33,24 @@ TEST(Hopkins, ReadsTheArticulatedSubset) {
     }
   }
   EXPECT_EQ(three, 2);  // articulated, two_cranes
+}
+
+TEST(Hopkins, SscMatchesItsReferenceFiguresOnTheArticulatedSubset) {
+  // The bar: within 1 point of the independent implementation's means (PROVENANCE.md:
+  // 1.38 % on the 11 two-group and 1.59 % on the 2 three-group sequences; dancing is not one of
+  // the 155).
+  double sum[4] = {0, 0, 0, 0};
+  int count[4] = {0, 0, 0, 0};
+  for (const HopkinsSequence& s : read_hopkins_dir(kDir)) {
+    if (s.name == "dancing") continue;
+    const std::vector<int> labels = ssc_labels(s.tracks, s.groups);
+    sum[s.groups] += compare_labels(s.labels, labels).misclassification;
+    ++count[s.groups];
+  }
+  ASSERT_EQ(count[2], 11);
+  ASSERT_EQ(count[3], 2);
+  EXPECT_LE(sum[2] / count[2], 0.0138 + 0.01);
+  EXPECT_LE(sum[3] / count[3], 0.0159 + 0.01);
 }
 
 TEST(Hopkins, BadFilesAreNamed) {

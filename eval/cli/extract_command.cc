@@ -4,6 +4,7 @@
 
 #include "armature/extract.h"
 #include "armature/model_json.h"
+#include "armature/ssc.h"
 #include "armature/trajectories_io.h"
 
 #include <iomanip>
@@ -16,13 +17,29 @@ namespace {
 struct ExtractArgs {
   std::string tracks, model;
   bool no_timings = false;
+  std::string method = "armature";
+  int groups = 0;
+  uint64_t seed = 1;
   ExtractOptions options;
 };
 
 void run_extract(const ExtractArgs& args) {
   const ExtractOptions& options = args.options;
+  if (args.method == "ssc" && args.groups < 1) {
+    throw Error("--method ssc needs --groups K, the number of groups (it cannot find it)");
+  }
+  if (args.method == "armature" && args.groups != 0) {
+    throw Error("--groups: --method armature finds the number of parts itself and is not told it");
+  }
   const Trajectories tracks = read_trajectories(args.tracks, options.num_threads);
-  const Model model = extract(tracks, options);
+  Model model;
+  if (args.method == "ssc") {
+    SscOptions ssc;
+    ssc.seed = args.seed;
+    model = model_of_partition(tracks, ssc_labels(tracks, args.groups, ssc, options.num_threads), options);
+  } else {
+    model = extract(tracks, options);
+  }
   write_model_json(model, args.model, !args.no_timings);
 
   std::cout << args.tracks << ": " << model.num_points << " points, " << model.frames
@@ -73,6 +90,15 @@ void add_extract_command(CLI::App& app) {
       "--paper", [o = &args->options](std::int64_t) { *o = ExtractOptions::paper(); },
       "Start from exactly the paper's method (" + paper + "); settings given beside it change it");
   add_setting_flags(cmd, extract_settings(), &args->options);
+  cmd->add_option("--method", args->method,
+                  "armature (this method, as the settings make it) or ssc (Sparse Subspace "
+                  "Clustering, Elhamifar & Vidal 2013, told --groups; its parts get joints from "
+                  "the same joint stages)")
+      ->check(CLI::IsMember({"armature", "ssc"}))
+      ->capture_default_str();
+  cmd->add_option("--groups", args->groups, "The number of groups, for --method ssc")
+      ->check(CLI::Range(1, 1000000));
+  cmd->add_option("--seed", args->seed, "Seed of ssc's k-means")->capture_default_str();
   cmd->add_flag("--no-timings", args->no_timings,
                 "Leave the per-stage timings out of the model, so reruns are byte-identical");
 }

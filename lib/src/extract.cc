@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <exception>
+#include <map>
 
 namespace armature {
 namespace {
@@ -95,6 +96,45 @@ const SettingsTable<ExtractOptions>& extract_settings() {
   return table;
 }
 
+namespace {
+
+// Stages 6–8 on `parts` and the model's parts, joints, tree and unassigned points (ids as in
+// the input); triangles from `tri` when given.
+void add_joints_and_parts(const Trajectories& tracks, const Triangulation* tri, const PartsResult& parts,
+                          const ExtractOptions& options, int threads, StageClock* clock, Model* model) {
+  const std::vector<Joint> joints =
+      find_joints(parts.parts, tracks.num_frames, options.hypotheses, options.verify, threads);
+  model->timings.joints = clock->lap();
+  const KinematicTree tree = kinematic_tree(parts.parts, joints);
+  model->timings.tree = clock->lap();
+
+  const auto& id = tracks.point_ids;
+  for (size_t p = 0; p < parts.parts.size(); ++p) {
+    const Part& part = parts.parts[p];
+    ModelPart out;
+    out.id = static_cast<int>(p);
+    out.object = part.object;
+    for (int i : part.points) out.points.push_back(id[i]);
+    for (int r : part.triangles) {
+      const auto& t = tri->triangles[r];
+      out.triangles.push_back({id[t[0]], id[t[1]], id[t[2]]});
+    }
+    model->parts.push_back(std::move(out));
+  }
+  std::vector<bool> reported(joints.size(), !options.tree.tree_joints);
+  for (int k : tree.joint_of_edge) reported[k] = true;
+  for (size_t k = 0; k < joints.size(); ++k) {
+    const Joint& j = joints[k];
+    if (reported[k]) model->joints.push_back({{j.part_a, j.part_b}, j.inaccuracy, j.c_part_a, j.c_part_b, j.track});
+  }
+  model->tree = tree.edges;
+  for (int i : parts.unassigned) model->unassigned.push_back(id[i]);
+  const StageTimings& t = model->timings;
+  model->timings.total = t.triangulate + t.filter + t.orientation + t.pyramid + t.parts + t.joints + t.tree;
+}
+
+}  // namespace
+
 std::string ExtractOptions::validate() const { return validate_settings(extract_settings(), *this); }
 
 Model extract(const Trajectories& tracks, const ExtractOptions& options) {
@@ -134,36 +174,46 @@ Model extract(const Trajectories& tracks, const ExtractOptions& options) {
   model.motion_merges = motion.merges;
   if (options.motion.enabled) model.motion_model = motion_model_names()[static_cast<size_t>(options.motion.model)];
   model.timings.parts = clock.lap();
-  const std::vector<Joint> joints =
-      find_joints(parts.parts, tracks.num_frames, options.hypotheses, options.verify, threads);
-  model.timings.joints = clock.lap();
-  const KinematicTree tree = kinematic_tree(parts.parts, joints);
-  model.timings.tree = clock.lap();
+  add_joints_and_parts(tracks, &tri, parts, options, threads, &clock, &model);
+  return model;
+}
 
-  const auto& id = tracks.point_ids;
-  for (size_t p = 0; p < parts.parts.size(); ++p) {
-    const Part& part = parts.parts[p];
-    ModelPart out;
-    out.id = static_cast<int>(p);
-    out.object = part.object;
-    for (int i : part.points) out.points.push_back(id[i]);
-    for (int r : part.triangles) {
-      const auto& t = tri.triangles[r];
-      out.triangles.push_back({id[t[0]], id[t[1]], id[t[2]]});
+Model model_of_partition(const Trajectories& tracks, const std::vector<int>& labels, const ExtractOptions& options) {
+  if (const std::string error = options.validate(); !error.empty()) throw Error(error);
+  validate_trajectories(tracks, "trajectories");
+  const int n = tracks.num_points();
+  if (static_cast<int>(labels.size()) != n) {
+    throw Error("model_of_partition: " + std::to_string(labels.size()) + " labels for " + std::to_string(n) +
+                " points");
+  }
+  const int threads = thread_count(options.num_threads);
+  StageClock clock;
+  Model model;
+  model.frames = tracks.num_frames;
+  model.num_points = n;
+  model.num_objects = 1;
+  model.options = options;
+  std::map<int, std::vector<int>> members;  // by label, ascending
+  PartsResult parts;
+  for (int i = 0; i < n; ++i) {
+    if (labels[i] >= 0) {
+      members[labels[i]].push_back(i);
+    } else {
+      parts.unassigned.push_back(i);
     }
-    model.parts.push_back(std::move(out));
   }
-  std::vector<bool> reported(joints.size(), !options.tree.tree_joints);
-  for (int k : tree.joint_of_edge) reported[k] = true;
-  for (size_t k = 0; k < joints.size(); ++k) {
-    const Joint& j = joints[k];
-    if (reported[k]) model.joints.push_back({{j.part_a, j.part_b}, j.inaccuracy, j.c_part_a, j.c_part_b, j.track});
+  parts.part_of_point.assign(n, -1);
+  for (auto& [label, points] : members) {
+    Part part;
+    part.object = 0;
+    for (int i : points) parts.part_of_point[i] = static_cast<int>(parts.parts.size());
+    part.points = std::move(points);
+    part.frame_points = part.points;
+    fit_rigid_frames(tracks, part.points, &part);
+    parts.parts.push_back(std::move(part));
   }
-  model.tree = tree.edges;
-  for (int i : parts.unassigned) model.unassigned.push_back(id[i]);
-  model.timings.total = model.timings.triangulate + model.timings.filter +
-                        model.timings.orientation + model.timings.pyramid + model.timings.parts +
-                        model.timings.joints + model.timings.tree;
+  model.timings.parts = clock.lap();
+  add_joints_and_parts(tracks, nullptr, parts, options, threads, &clock, &model);
   return model;
 }
 

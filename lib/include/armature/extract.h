@@ -86,4 +86,10 @@ struct Model {
 // Throws Error on invalid options or trajectories that cannot be extracted from.
 Model extract(const Trajectories& tracks, const ExtractOptions& options);
 
+// The model of a given partition, such as a peer method's labels (ssc.h): each label's points
+// (per point index; −1: none) a part framed by their least-squares rigid motion
+// (fit_rigid_frames), then the joint stages (hypotheses, verification, tree) with `options`.
+// The parts have no triangles and all one object. Throws Error on bad tracks or labels.
+Model model_of_partition(const Trajectories& tracks, const std::vector<int>& labels, const ExtractOptions& options);
+
 }  // namespace armature
