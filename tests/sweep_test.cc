@@ -148,6 +148,22 @@ std::vector<std::string> without_timings(const std::string& csv) {
   return out;
 }
 
+TEST(Sweep, SscIsAMethodToldTheNumberOfParts) {
+  auto j = small_config();
+  j["methods"] = {{"ssc", {{"method", "ssc"}}}, {"oracle", {{"method", "oracle"}}}};
+  const SweepConfig c = parse_sweep_config(j, "c.json");
+  ASSERT_EQ(c.methods[0].kind, MethodKind::kSsc);
+  const std::vector<eval::Run> runs = plan_runs(c);
+  for (const eval::Run& run : {runs.front(), runs.back()}) {  // the 2-link chain, the finger
+    const std::vector<RunResult> r = execute_run(c, run);
+    ASSERT_TRUE(r[0].error.empty()) << r[0].error;
+    EXPECT_EQ(r[0].metrics.grouping.parts_found, r[0].metrics.grouping.parts_true);  // told how many
+    EXPECT_GT(r[0].metrics.joints.error_vs_oracle, 0);
+  }
+  j["methods"] = {{"x", {{"method", "kmeans"}}}};
+  expect_config_error(j, "methods.x.method: expected \"extract\", \"oracle\" or \"ssc\", got \"kmeans\"");
+}
+
 TEST(Sweep, ResultsDoNotDependOnTheNumberOfThreads) {
   const SweepConfig c = parse_sweep_config(small_config(), "c.json");
   const std::vector<eval::Run> runs = plan_runs(c);

@@ -3,6 +3,7 @@
 
 #include "armature/eval/oracle.h"
 #include "armature/json.h"
+#include "armature/ssc.h"
 #include "armature/synth/generate.h"
 
 #include <atomic>
@@ -210,11 +211,12 @@ SweepConfig parse_sweep_config(const Json& j, const std::string& source) {
     const std::string where = source + ": methods." + name;
     if (settings.is_object() && settings.contains("method")) {
       const std::string kind = json_field<std::string>(settings, "method", where);
-      if (kind != "oracle" && kind != "extract") {
-        throw Error(where + ".method: expected \"extract\" or \"oracle\", got \"" + kind + "\"");
+      if (kind != "oracle" && kind != "extract" && kind != "ssc") {
+        throw Error(where + ".method: expected \"extract\", \"oracle\" or \"ssc\", got \"" + kind + "\"");
       }
       if (kind == "oracle" && settings.size() != 1) throw Error(where + ": the oracle takes no settings");
       if (kind == "oracle") m.kind = MethodKind::kOracle;
+      if (kind == "ssc") m.kind = MethodKind::kSsc;
     }
     apply_method_settings(settings, where, &m.options);
     c.methods.push_back(std::move(m));
@@ -245,6 +247,26 @@ ExtractOptions method_options(const MethodSpec& m, const Run& run) {
   return o;
 }
 
+namespace {
+
+// SSC told the truth's number of parts (those with points), its groups given joints by the joint
+// stages with `options`.
+Model ssc_model(const synth::SynthOutput& data, const ExtractOptions& options, uint64_t seed) {
+  std::set<int> parts;
+  for (const synth::TruthPoint& p : data.truth.points) {
+    if (p.part >= 0) parts.insert(p.part);
+  }
+  SscOptions ssc;
+  ssc.seed = seed;
+  const auto start = std::chrono::steady_clock::now();
+  Model model = model_of_partition(
+      data.tracks, ssc_labels(data.tracks, static_cast<int>(parts.size()), ssc, options.num_threads), options);
+  model.timings.total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return model;
+}
+
+}  // namespace
+
 std::vector<RunResult> execute_run(const SweepConfig& c, const Run& run) {
   synth::SynthOptions so;
   so.scene = c.scenes[run.scene].scene;
@@ -269,8 +291,9 @@ std::vector<RunResult> execute_run(const SweepConfig& c, const Run& run) {
     r.synth_seconds = synth_seconds;
     try {
       const ExtractOptions options = method_options(m, run);  // runs, not stages, share the cores
-      const Model model =
-          m.kind == MethodKind::kOracle ? oracle_model(data.tracks, data.truth) : extract(data.tracks, options);
+      const Model model = m.kind == MethodKind::kOracle ? oracle_model(data.tracks, data.truth)
+                          : m.kind == MethodKind::kSsc  ? ssc_model(data, options, run.seed)
+                                                        : extract(data.tracks, options);
       r.metrics = score(data.truth, model);
       r.timings = model.timings;
     } catch (const Error& e) {

@@ -15,6 +15,8 @@
 // alpha, min_triangles, eps_a, windows, eps_v, refine_joints). Unknown keys are errors.
 // {"method": "oracle"} is the oracle (oracle.h), with no other key; when a config has one, every
 // method's joints.error_vs_oracle is its joint error over the oracle's on the same run.
+// {"method": "ssc"} is Sparse Subspace Clustering (armature/ssc.h) told the truth's number of parts,
+// seeded with the run's seed; its other settings are the joint stages' (model_of_partition).
 //
 // A run is one (scene, noise point, seed): its data are synthesised once and extracted with
 // every method. Run indices follow the order scenes × noise points × seeds.
@@ -55,9 +57,9 @@ struct NoisePoint {
 // The axes that are synth's settings, in the CSV's order.
 const std::vector<std::string>& synth_axes();
 
-// What a method is: the extraction with its settings, or the oracle (oracle.h), which reads the
-// truth and takes no settings.
-enum class MethodKind { kExtract, kOracle };
+// What a method is: the extraction with its settings, the oracle (oracle.h), which reads the
+// truth and takes no settings, or SSC told the number of parts.
+enum class MethodKind { kExtract, kOracle, kSsc };
 
 struct MethodSpec {
   std::string name;
