@@ -7,6 +7,7 @@ add_library(armature_eval
   src/sweep_files.cc
   src/gate.cc
   src/hopkins.cc
+  src/process.cc
 )
 add_library(armature::eval ALIAS armature_eval)
 target_include_directories(armature_eval PUBLIC include)

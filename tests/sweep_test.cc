@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 
 namespace armature::eval {
@@ -161,7 +163,37 @@ TEST(Sweep, SscIsAMethodToldTheNumberOfParts) {
     EXPECT_GT(r[0].metrics.joints.error_vs_oracle, 0);
   }
   j["methods"] = {{"x", {{"method", "kmeans"}}}};
-  expect_config_error(j, "methods.x.method: expected \"extract\", \"oracle\" or \"ssc\", got \"kmeans\"");
+  expect_config_error(j, "methods.x.method: expected \"extract\", \"oracle\", \"ssc\" or \"command\", got \"kmeans\"");
+}
+
+TEST(Sweep, AUsersProgramIsAMethodAndItsFailuresAreFailedRuns) {
+  const std::string dir = std::string(ARMATURE_SOURCE_DIR) + "/tests/data/methods/";
+  auto j = small_config();
+  auto command = [&](const std::string& script) {
+    return nlohmann::ordered_json{{"method", "command"}, {"command", {"python3", dir + script, "{tracks}", "{model}"}}};
+  };
+  j["methods"] = {{"mine", command("one_part.py")}, {"fails", command("fails.py")}, {"bad", command("bad_model.py")},
+                  {"missing", {{"method", "command"}, {"command", {"/nonexistent/program", "{tracks}", "{model}"}}}}};
+  const SweepConfig c = parse_sweep_config(j, "c.json");
+  ASSERT_EQ(c.methods[0].kind, MethodKind::kCommand);
+  const std::vector<RunResult> r = execute_run(c, plan_runs(c).front());
+  ASSERT_TRUE(r[0].error.empty()) << r[0].error;
+  EXPECT_EQ(r[0].metrics.grouping.parts_found, 1);
+  EXPECT_GT(r[0].metrics.grouping.misclassification, 0.3);  // two links as one part
+  EXPECT_NE(r[1].error.find("command python3 exited with status 3: no luck with "), std::string::npos) << r[1].error;
+  EXPECT_NE(r[2].error.find("command python3 wrote a bad model: {model}"), std::string::npos) << r[2].error;
+  EXPECT_NE(r[2].error.find("parts"), std::string::npos) << r[2].error;
+  EXPECT_NE(r[3].error.find("cannot start /nonexistent/program"), std::string::npos) << r[3].error;
+  // Nothing is left behind in the temporary directory.
+  for (const auto& entry : fs::directory_iterator(fs::temp_directory_path())) {
+    EXPECT_EQ(entry.path().filename().string().find("armature-" + std::to_string(getpid()) + "-"), std::string::npos);
+  }
+  j["methods"] = {{"x", {{"method", "command"}, {"command", {"python3", "mine.py", "{tracks}"}}}}};
+  expect_config_error(j, "methods.x.command: needs {model} in an argument");
+  j["methods"] = {{"x", {{"method", "command"}, {"command", "python3 mine.py"}}}};
+  expect_config_error(j, "methods.x.command: expected an array of strings");
+  j["methods"] = {{"x", {{"method", "command"}, {"command", {"a", "{tracks}", "{model}"}}, {"eps_r", 3}}}};
+  expect_config_error(j, "methods.x: a command method takes the key \"command\" and no other");
 }
 
 TEST(Sweep, ResultsDoNotDependOnTheNumberOfThreads) {

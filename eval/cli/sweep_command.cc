@@ -3,14 +3,12 @@
 #include "commands.h"
 #include "settings_flags.h"
 
+#include "armature/eval/process.h"
 #include "armature/eval/sweep_files.h"
 
 
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -18,7 +16,6 @@
 #include <iostream>
 #include <memory>
 
-extern char** environ;
 
 namespace armature::cli {
 namespace {
@@ -57,22 +54,12 @@ class Progress {
 
 // The report script, run with an argument vector (no shell: names and paths are never parsed).
 void write_report(const std::string& csv, const std::string& dir, const std::string& name) {
-  std::vector<std::string> args = {"/usr/bin/python3", ARMATURE_SWEEP_REPORT, csv,
-                                   eval::columns_path(csv), dir, name};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
+  const std::vector<std::string> args = {"/usr/bin/python3", ARMATURE_SWEEP_REPORT, csv,
+                                         eval::columns_path(csv), dir, name};
   std::cout.flush();
-  pid_t pid = 0;
-  if (const int e = posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ); e != 0) {
-    throw Error("sweep: cannot start the report script " + args[1] + ": " + std::strerror(e));
-  }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw Error("sweep: the report script " + args[1] + " failed on " + csv);
-  }
+  const eval::ProgramRun r = eval::run_program(args);
+  if (!r.error.empty()) throw Error("sweep: the report script " + args[1] + ": " + r.error);
+  if (r.status != 0) throw Error("sweep: the report script " + args[1] + " failed on " + csv);
 }
 
 void run_sweep(const SweepArgs& args) {

@@ -2,12 +2,19 @@
 #include "armature/eval/sweep.h"
 
 #include "armature/eval/oracle.h"
+#include "armature/eval/process.h"
 #include "armature/json.h"
+#include "armature/model_json.h"
 #include "armature/ssc.h"
 #include "armature/synth/generate.h"
+#include "armature/trajectories_io.h"
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <set>
@@ -211,8 +218,31 @@ SweepConfig parse_sweep_config(const Json& j, const std::string& source) {
     const std::string where = source + ": methods." + name;
     if (settings.is_object() && settings.contains("method")) {
       const std::string kind = json_field<std::string>(settings, "method", where);
-      if (kind != "oracle" && kind != "extract" && kind != "ssc") {
-        throw Error(where + ".method: expected \"extract\", \"oracle\" or \"ssc\", got \"" + kind + "\"");
+      if (kind != "oracle" && kind != "extract" && kind != "ssc" && kind != "command") {
+        throw Error(where + ".method: expected \"extract\", \"oracle\", \"ssc\" or \"command\", got \"" +
+                    kind + "\"");
+      }
+      if (kind == "command") {
+        m.kind = MethodKind::kCommand;
+        if (settings.size() != 2 || !settings.contains("command")) {
+          throw Error(where + ": a command method takes the key \"command\" and no other");
+        }
+        const auto& command = settings["command"];
+        if (!command.is_array() || command.empty()) {
+          throw Error(where + ".command: expected an array of strings, the program and its arguments");
+        }
+        for (const auto& a : command) {
+          if (!a.is_string()) throw Error(where + ".command: expected strings only, got " + a.dump());
+          m.command.push_back(a.get<std::string>());
+        }
+        for (const char* needed : {"{tracks}", "{model}"}) {
+          if (std::none_of(m.command.begin(), m.command.end(),
+                           [&](const std::string& a) { return a.find(needed) != std::string::npos; })) {
+            throw Error(where + ".command: needs " + needed + " in an argument");
+          }
+        }
+        c.methods.push_back(std::move(m));
+        continue;
       }
       if (kind == "oracle" && settings.size() != 1) throw Error(where + ": the oracle takes no settings");
       if (kind == "oracle") m.kind = MethodKind::kOracle;
@@ -249,20 +279,70 @@ ExtractOptions method_options(const MethodSpec& m, const Run& run) {
 
 namespace {
 
+int true_parts(const synth::Truth& truth) {
+  std::set<int> parts;
+  for (const synth::TruthPoint& p : truth.points) {
+    if (p.part >= 0) parts.insert(p.part);
+  }
+  return static_cast<int>(parts.size());
+}
+
 // SSC told the truth's number of parts (those with points), its groups given joints by the joint
 // stages with `options`.
 Model ssc_model(const synth::SynthOutput& data, const ExtractOptions& options, uint64_t seed) {
-  std::set<int> parts;
-  for (const synth::TruthPoint& p : data.truth.points) {
-    if (p.part >= 0) parts.insert(p.part);
-  }
   SscOptions ssc;
   ssc.seed = seed;
   const auto start = std::chrono::steady_clock::now();
   Model model = model_of_partition(
-      data.tracks, ssc_labels(data.tracks, static_cast<int>(parts.size()), ssc, options.num_threads), options);
+      data.tracks, ssc_labels(data.tracks, true_parts(data.truth), ssc, options.num_threads), options);
   model.timings.total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return model;
+}
+
+std::string replaced(std::string s, const std::string& from, const std::string& to) {
+  for (size_t at = 0; (at = s.find(from, at)) != std::string::npos; at += to.size()) s.replace(at, from.size(), to);
+  return s;
+}
+
+// The user's method: its program run on the run's tracks, in a directory of its own, removed after.
+Model command_model(const MethodSpec& m, const synth::SynthOutput& data, int run) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() /
+                       ("armature-" + std::to_string(getpid()) + "-run" + std::to_string(run) + "-" + m.name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  struct Cleanup {
+    fs::path dir;
+    ~Cleanup() {
+      std::error_code ignored;
+      fs::remove_all(dir, ignored);
+    }
+  } cleanup{dir};
+  const std::string tracks = (dir / "tracks.csv").string(), model = (dir / "model.json").string();
+  write_trajectories_csv(data.tracks, tracks);
+  std::vector<std::string> argv;
+  for (const std::string& a : m.command) {
+    argv.push_back(replaced(replaced(replaced(a, "{tracks}", tracks), "{model}", model), "{groups}",
+                            std::to_string(true_parts(data.truth))));
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const ProgramRun r = run_program(argv, (dir / "output.txt").string());
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::string who = "command " + m.command[0];
+  if (!r.error.empty()) throw Error(who + ": " + r.error);
+  if (r.status != 0) {
+    const std::string tail = r.output.size() > 400 ? "…" + r.output.substr(r.output.size() - 400) : r.output;
+    throw Error(who + " exited with status " + std::to_string(r.status) + (tail.empty() ? "" : ": " + tail));
+  }
+  if (!fs::exists(model)) throw Error(who + " exited 0 without writing its model ({model})");
+  try {
+    Model out = read_model_json(model);
+    out.timings = StageTimings{};
+    out.timings.total = seconds;
+    return out;
+  } catch (const Error& e) {
+    throw Error(who + " wrote a bad model: " + replaced(e.what(), model, "{model}"));
+  }
 }
 
 }  // namespace
@@ -293,7 +373,9 @@ std::vector<RunResult> execute_run(const SweepConfig& c, const Run& run) {
       const ExtractOptions options = method_options(m, run);  // runs, not stages, share the cores
       const Model model = m.kind == MethodKind::kOracle ? oracle_model(data.tracks, data.truth)
                           : m.kind == MethodKind::kSsc  ? ssc_model(data, options, run.seed)
-                                                        : extract(data.tracks, options);
+                          : m.kind == MethodKind::kCommand
+                              ? command_model(m, data, run.index)
+                              : extract(data.tracks, options);
       r.metrics = score(data.truth, model);
       r.timings = model.timings;
     } catch (const Error& e) {

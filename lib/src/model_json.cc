@@ -65,8 +65,8 @@ Model parse_model_json(const std::string& text, const std::string& source) {
   m.num_points = json_field<int>(j, "points", source);
   m.num_objects = json_field<int>(j, "objects", source);
   if (m.frames < 1) throw Error(source + ".frames: must be ≥ 1, got " + std::to_string(m.frames));
-  if (!j.contains("options")) throw Error(source + ": missing field \"options\"");
-  settings_from_json(extract_settings(), j["options"], source + ": options", true, &m.options);
+  // A model of another program (a sweep's command method) has no settings of this one.
+  if (j.contains("options")) settings_from_json(extract_settings(), j["options"], source + ": options", true, &m.options);
   if (j.contains("filter")) {
     m.length_noise = json_field<double>(j["filter"], "length_noise", source + ".filter");
     m.relevance_threshold = json_field<double>(j["filter"], "threshold", source + ".filter");

@@ -17,7 +17,8 @@ namespace armature {
 
 Json model_to_json(const Model& model, bool with_timings = true);
 void write_model_json(const Model& model, const std::string& path, bool with_timings = true);
-// Reads what model_to_json() writes (timings optional); throws Error naming `source` and field.
+// Reads what model_to_json() writes (timings optional; options optional, for the models of other
+// programs, but complete when given); throws Error naming `source` and field.
 Model parse_model_json(const std::string& text, const std::string& source);
 Model read_model_json(const std::string& path);
 

@@ -17,6 +17,12 @@
 // method's joints.error_vs_oracle is its joint error over the oracle's on the same run.
 // {"method": "ssc"} is Sparse Subspace Clustering (armature/ssc.h) told the truth's number of parts,
 // seeded with the run's seed; its other settings are the joint stages' (model_of_partition).
+// {"method": "command", "command": ["python3", "mine.py", "{tracks}", "{model}"]} is the user's
+// own method: a program run with that argument vector (no shell), where {tracks} becomes the path
+// of the run's trajectories CSV, {model} the path its model JSON must be written to and {groups}
+// the truth's number of parts, within any argument; it must exit 0 and write a valid model,
+// else the run fails with the reason (its exit status and the end of what it printed, or the
+// model's first error). {tracks} and {model} are required; no other key is allowed.
 //
 // A run is one (scene, noise point, seed): its data are synthesised once and extracted with
 // every method. Run indices follow the order scenes × noise points × seeds.
@@ -58,13 +64,14 @@ struct NoisePoint {
 const std::vector<std::string>& synth_axes();
 
 // What a method is: the extraction with its settings, the oracle (oracle.h), which reads the
-// truth and takes no settings, or SSC told the number of parts.
-enum class MethodKind { kExtract, kOracle, kSsc };
+// truth and takes no settings, SSC told the number of parts, or a program (the user's method).
+enum class MethodKind { kExtract, kOracle, kSsc, kCommand };
 
 struct MethodSpec {
   std::string name;
   MethodKind kind = MethodKind::kExtract;
-  ExtractOptions options;  // kExtract
+  ExtractOptions options;  // kExtract, and kSsc's joint stages
+  std::vector<std::string> command;  // kCommand: the argument vector, placeholders unreplaced
 };
 
 struct SweepConfig {
