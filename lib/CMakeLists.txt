@@ -10,6 +10,7 @@ set(ARMATURE_CORE_SOURCES
   src/motion.cc
   src/parts.cc
   src/pyramid.cc
+  src/ransac.cc
   src/ssc.cc
   src/settings.cc
   src/kernels/joint_selection.cc

@@ -163,7 +163,7 @@ TEST(Sweep, SscIsAMethodToldTheNumberOfParts) {
     EXPECT_GT(r[0].metrics.joints.error_vs_oracle, 0);
   }
   j["methods"] = {{"x", {{"method", "kmeans"}}}};
-  expect_config_error(j, "methods.x.method: expected \"extract\", \"oracle\", \"ssc\" or \"command\", got \"kmeans\"");
+  expect_config_error(j, "methods.x.method: expected \"extract\", \"oracle\", \"ssc\", \"ransac\" or \"command\", got \"kmeans\"");
 }
 
 TEST(Sweep, AUsersProgramIsAMethodAndItsFailuresAreFailedRuns) {

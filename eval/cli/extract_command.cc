@@ -4,6 +4,7 @@
 
 #include "armature/extract.h"
 #include "armature/model_json.h"
+#include "armature/ransac.h"
 #include "armature/ssc.h"
 #include "armature/trajectories_io.h"
 
@@ -37,6 +38,10 @@ void run_extract(const ExtractArgs& args) {
     SscOptions ssc;
     ssc.seed = args.seed;
     model = model_of_partition(tracks, ssc_labels(tracks, args.groups, ssc, options.num_threads), options);
+  } else if (args.method == "ransac") {
+    RansacOptions ransac;
+    ransac.seed = args.seed;
+    model = model_of_partition(tracks, ransac_labels(tracks, args.groups, ransac), options);
   } else {
     model = extract(tracks, options);
   }
@@ -91,14 +96,15 @@ void add_extract_command(CLI::App& app) {
       "Start from exactly the paper's method (" + paper + "); settings given beside it change it");
   add_setting_flags(cmd, extract_settings(), &args->options);
   cmd->add_option("--method", args->method,
-                  "armature (this method, as the settings make it) or ssc (Sparse Subspace "
-                  "Clustering, Elhamifar & Vidal 2013, told --groups; its parts get joints from "
-                  "the same joint stages)")
-      ->check(CLI::IsMember({"armature", "ssc"}))
+                  "armature (this method, as the settings make it), ssc (Sparse Subspace "
+                  "Clustering, Elhamifar & Vidal 2013, told --groups) or ransac (sequential RANSAC "
+                  "of planar rigid motions, told --groups or not); the peers' groups get joints "
+                  "from the same joint stages")
+      ->check(CLI::IsMember({"armature", "ssc", "ransac"}))
       ->capture_default_str();
-  cmd->add_option("--groups", args->groups, "The number of groups, for --method ssc")
+  cmd->add_option("--groups", args->groups, "The number of groups, for --method ssc or ransac")
       ->check(CLI::Range(1, 1000000));
-  cmd->add_option("--seed", args->seed, "Seed of ssc's k-means")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Seed of ssc's k-means and of ransac's draws")->capture_default_str();
   cmd->add_flag("--no-timings", args->no_timings,
                 "Leave the per-stage timings out of the model, so reruns are byte-identical");
 }

@@ -6,6 +6,7 @@
 #include "armature/eval/score.h"
 #include "armature/extract.h"
 #include "armature/json.h"
+#include "armature/ransac.h"
 #include "armature/ssc.h"
 
 #include <chrono>
@@ -47,18 +48,22 @@ struct Outcome {
 // given joints by the same joint stages, model_of_partition).
 struct Method {
   std::string name;
-  bool ssc = false;
+  enum Kind { kArmature, kSsc, kRansac } kind = kArmature;
   ExtractOptions options;
 };
 
 // Labels per point: the model's parts, and the trees of its kinematic forest.
 Outcome evaluate(const eval::HopkinsSequence& seq, const Method& method) {
   const auto start = std::chrono::steady_clock::now();
-  const Model model = method.ssc ? model_of_partition(seq.tracks,
-                                                      ssc_labels(seq.tracks, seq.groups, SscOptions{},
-                                                                 method.options.num_threads),
-                                                      method.options)
-                                 : extract(seq.tracks, method.options);
+  Model model;
+  if (method.kind == Method::kArmature) {
+    model = extract(seq.tracks, method.options);
+  } else {
+    const std::vector<int> labels = method.kind == Method::kSsc
+                                        ? ssc_labels(seq.tracks, seq.groups, SscOptions{}, method.options.num_threads)
+                                        : ransac_labels(seq.tracks, seq.groups);
+    model = model_of_partition(seq.tracks, labels, method.options);
+  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::vector<int> tree_of(model.parts.size());
   std::iota(tree_of.begin(), tree_of.end(), 0);
@@ -87,9 +92,10 @@ std::string pct(double v) {
 }
 
 void run_hopkins(const HopkinsArgs& args) {
-  std::vector<Method> methods = {{"paper", false, ExtractOptions::paper()},
-                                 {"default", false, args.options},
-                                 {"ssc", true, ExtractOptions{}}};
+  std::vector<Method> methods = {{"paper", Method::kArmature, ExtractOptions::paper()},
+                                 {"default", Method::kArmature, args.options},
+                                 {"ssc", Method::kSsc, ExtractOptions{}},
+                                 {"ransac", Method::kRansac, ExtractOptions{}}};
   for (Method& m : methods) m.options.num_threads = args.threads;
   std::vector<std::pair<std::string, std::vector<eval::HopkinsSequence>>> categories;
   for (const std::string& given : args.dirs) {
@@ -109,8 +115,9 @@ void run_hopkins(const HopkinsArgs& args) {
      << "loses all but one); *trees*: every tree of the kinematic forest is a label. `paper` "
      << "(`--paper`) and `default` (the defaults) are not told the number of groups and use one "
      << "setting for every sequence. `ssc` is Sparse Subspace Clustering (lib/include/armature/ssc.h, "
-     << "the authors' settings), run here in the same process and told the number of groups; its "
-     << "groups get joints from armature's joint stages, hence its trees. Hopkins labels motion "
+     << "the authors' settings) and `ransac` sequential RANSAC of planar rigid motions "
+     << "(lib/include/armature/ransac.h), run here in the same process and told the number of groups; "
+     << "their groups get joints from armature's joint stages, hence their trees. Hopkins labels motion "
      << "groups, not joints, so joints are not scored here.\n\n";
   // "<category>/<method>/<by>/<groups>" -> values, by parts or trees (fractions) or seconds.
   std::map<std::string, std::vector<double>> means;
@@ -155,7 +162,8 @@ void run_hopkins(const HopkinsArgs& args) {
   md << "\n";
   for (const Method& m : methods) {
     for (const char* by : {"parts", "trees"}) {
-      md << "| " << (m.ssc ? "ssc (told the number of groups)" : "armature " + m.name) << ", by " << by << " |";
+      md << "| " << (m.kind == Method::kArmature ? "armature " + m.name : m.name + " (told the number of groups)")
+         << ", by " << by << " |";
       for (const auto& [category, sequences] : categories) {
         for (int g : {2, 3}) md << " " << mean(category + "/" + m.name + "/" + by + "/" + std::to_string(g)) << " |";
       }
@@ -177,7 +185,7 @@ void run_hopkins(const HopkinsArgs& args) {
     }
     md << "\n";
   }
-  md << "\nThe rows below `ssc` are the literature's figures (PROVENANCE.md beside the data), measured "
+  md << "\nThe rows below `ransac` are the literature's figures (PROVENANCE.md beside the data), measured "
         "elsewhere, of motion segmentation methods told the number of groups; armature is not told it "
         "and segments into rigid parts.\n\n"
      << "## Seconds per sequence (mean, this run, " << (args.threads == 0 ? std::string("every core") : std::to_string(args.threads) + " thread(s)") << ")\n\n| method |";

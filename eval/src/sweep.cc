@@ -5,6 +5,7 @@
 #include "armature/eval/process.h"
 #include "armature/json.h"
 #include "armature/model_json.h"
+#include "armature/ransac.h"
 #include "armature/ssc.h"
 #include "armature/synth/generate.h"
 #include "armature/trajectories_io.h"
@@ -218,10 +219,11 @@ SweepConfig parse_sweep_config(const Json& j, const std::string& source) {
     const std::string where = source + ": methods." + name;
     if (settings.is_object() && settings.contains("method")) {
       const std::string kind = json_field<std::string>(settings, "method", where);
-      if (kind != "oracle" && kind != "extract" && kind != "ssc" && kind != "command") {
-        throw Error(where + ".method: expected \"extract\", \"oracle\", \"ssc\" or \"command\", got \"" +
+      if (kind != "oracle" && kind != "extract" && kind != "ssc" && kind != "ransac" && kind != "command") {
+        throw Error(where + ".method: expected \"extract\", \"oracle\", \"ssc\", \"ransac\" or \"command\", got \"" +
                     kind + "\"");
       }
+      if (kind == "ransac") m.kind = MethodKind::kRansac;
       if (kind == "command") {
         m.kind = MethodKind::kCommand;
         if (settings.size() != 2 || !settings.contains("command")) {
@@ -287,14 +289,21 @@ int true_parts(const synth::Truth& truth) {
   return static_cast<int>(parts.size());
 }
 
-// SSC told the truth's number of parts (those with points), its groups given joints by the joint
-// stages with `options`.
-Model ssc_model(const synth::SynthOutput& data, const ExtractOptions& options, uint64_t seed) {
-  SscOptions ssc;
-  ssc.seed = seed;
+// SSC or RANSAC told the truth's number of parts (those with points), its groups given joints by
+// the joint stages with `options`.
+Model peer_model(MethodKind kind, const synth::SynthOutput& data, const ExtractOptions& options, uint64_t seed) {
   const auto start = std::chrono::steady_clock::now();
-  Model model = model_of_partition(
-      data.tracks, ssc_labels(data.tracks, true_parts(data.truth), ssc, options.num_threads), options);
+  std::vector<int> labels;
+  if (kind == MethodKind::kSsc) {
+    SscOptions ssc;
+    ssc.seed = seed;
+    labels = ssc_labels(data.tracks, true_parts(data.truth), ssc, options.num_threads);
+  } else {
+    RansacOptions ransac;
+    ransac.seed = seed;
+    labels = ransac_labels(data.tracks, true_parts(data.truth), ransac);
+  }
+  Model model = model_of_partition(data.tracks, labels, options);
   model.timings.total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return model;
 }
@@ -372,7 +381,8 @@ std::vector<RunResult> execute_run(const SweepConfig& c, const Run& run) {
     try {
       const ExtractOptions options = method_options(m, run);  // runs, not stages, share the cores
       const Model model = m.kind == MethodKind::kOracle ? oracle_model(data.tracks, data.truth)
-                          : m.kind == MethodKind::kSsc  ? ssc_model(data, options, run.seed)
+                          : m.kind == MethodKind::kSsc || m.kind == MethodKind::kRansac
+                              ? peer_model(m.kind, data, options, run.seed)
                           : m.kind == MethodKind::kCommand
                               ? command_model(m, data, run.index)
                               : extract(data.tracks, options);

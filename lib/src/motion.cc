@@ -279,7 +279,7 @@ Fits<Sums> fit_parts(const Trajectories& tracks, const PartsResult& parts, std::
   const int num_parts = static_cast<int>(parts.parts.size());
   f.sums.resize(num_parts);
   f.residual.resize(num_parts);
-  std::vector<bool> fitted(num_parts);
+  std::vector<char> fitted(num_parts);  // not vector<bool>: threads write neighbouring entries
   std::vector<decltype(motion_of(Sums()))> motions(num_parts);
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
   for (int p = 0; p < num_parts; ++p) {

@@ -17,6 +17,7 @@
 // method's joints.error_vs_oracle is its joint error over the oracle's on the same run.
 // {"method": "ssc"} is Sparse Subspace Clustering (armature/ssc.h) told the truth's number of parts,
 // seeded with the run's seed; its other settings are the joint stages' (model_of_partition).
+// {"method": "ransac"} is sequential RANSAC (armature/ransac.h), likewise told and seeded.
 // {"method": "command", "command": ["python3", "mine.py", "{tracks}", "{model}"]} is the user's
 // own method: a program run with that argument vector (no shell), where {tracks} becomes the path
 // of the run's trajectories CSV, {model} the path its model JSON must be written to and {groups}
@@ -65,7 +66,7 @@ const std::vector<std::string>& synth_axes();
 
 // What a method is: the extraction with its settings, the oracle (oracle.h), which reads the
 // truth and takes no settings, SSC told the number of parts, or a program (the user's method).
-enum class MethodKind { kExtract, kOracle, kSsc, kCommand };
+enum class MethodKind { kExtract, kOracle, kSsc, kRansac, kCommand };
 
 struct MethodSpec {
   std::string name;
