@@ -131,6 +131,27 @@ TEST(Pyramid, TwoGroupsWithDifferentSignalsStayApart) {
   }
 }
 
+TEST(Pyramid, TheThresholdBaselineGivesTheComponentsOfEdgesAtMostTheThreshold) {
+  // Signals 0, 0.1, 0.2, …: neighbours differ by 0.1 except at v = 10 (by 0.5) and v = 20 (by
+  // 0.3). With threshold 0.35 the strip cuts only at v = 10; with 0.2, at 10 and 20; a chain of
+  // small steps is one part however far its ends drift apart, as a global threshold makes it.
+  const PyramidInput in = strip(30, [](int v) { return 0.1 * v + (v >= 10 ? 0.4 : 0) + (v >= 20 ? 0.2 : 0); });
+  for (const auto& [threshold, cuts] : std::vector<std::pair<double, std::vector<int>>>{{0.35, {10}}, {0.2, {10, 20}}}) {
+    PyramidOptions options;
+    options.criterion = MergeCriterion::kThreshold;
+    options.threshold = threshold;
+    const Pyramid pyramid = build_pyramid(in, options);
+    ASSERT_EQ(pyramid.top().vertices.size(), cuts.size() + 1) << threshold;
+    for (size_t k = 0; k <= cuts.size(); ++k) {
+      const int from = k == 0 ? 0 : cuts[k - 1], to = k == cuts.size() ? 30 : cuts[k];
+      std::vector<int> field(to - from);
+      std::iota(field.begin(), field.end(), 100 + from);
+      EXPECT_EQ(pyramid.top().vertices[k].receptive_field, field) << threshold << " part " << k;
+    }
+    expect_consistent(pyramid, in, *make_merge_rule(options));
+  }
+}
+
 TEST(Pyramid, ContrastTestUsesIntAndAlphaOverSize) {
   // Noise inside each group (weights up to 0.1) merges; a 0.5 step between groups does not once
   // the groups are larger than α / (0.5 − 0.1) triangles.

@@ -162,8 +162,13 @@ TEST(Sweep, SscIsAMethodToldTheNumberOfParts) {
     EXPECT_EQ(r[0].metrics.grouping.parts_found, r[0].metrics.grouping.parts_true);  // told how many
     EXPECT_GT(r[0].metrics.joints.error_vs_oracle, 0);
   }
+  j["methods"] = {{"b", {{"method", "baseline-threshold"}, {"threshold", 0.6}}}};
+  const SweepConfig b = parse_sweep_config(j, "c.json");
+  EXPECT_EQ(b.methods[0].options.pyramid.criterion, MergeCriterion::kThreshold);
+  EXPECT_EQ(b.methods[0].options.pyramid.threshold, 0.6);
+  EXPECT_FALSE(b.methods[0].options.motion.enabled);  // the paper's settings otherwise
   j["methods"] = {{"x", {{"method", "kmeans"}}}};
-  expect_config_error(j, "methods.x.method: expected \"extract\", \"oracle\", \"ssc\", \"ransac\" or \"command\", got \"kmeans\"");
+  expect_config_error(j, "methods.x.method: expected \"extract\", \"oracle\", \"ssc\", \"ransac\", \"command\" or \"baseline-threshold\", got \"kmeans\"");
 }
 
 TEST(Sweep, AUsersProgramIsAMethodAndItsFailuresAreFailedRuns) {

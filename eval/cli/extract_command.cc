@@ -29,8 +29,8 @@ void run_extract(const ExtractArgs& args) {
   if (args.method == "ssc" && args.groups < 1) {
     throw Error("--method ssc needs --groups K, the number of groups (it cannot find it)");
   }
-  if (args.method == "armature" && args.groups != 0) {
-    throw Error("--groups: --method armature finds the number of parts itself and is not told it");
+  if ((args.method == "armature" || args.method == "baseline-threshold") && args.groups != 0) {
+    throw Error("--groups: --method " + args.method + " finds the number of parts itself and is not told it");
   }
   const Trajectories tracks = read_trajectories(args.tracks, options.num_threads);
   Model model;
@@ -42,6 +42,10 @@ void run_extract(const ExtractArgs& args) {
     RansacOptions ransac;
     ransac.seed = args.seed;
     model = model_of_partition(tracks, ransac_labels(tracks, args.groups, ransac), options);
+  } else if (args.method == "baseline-threshold") {
+    ExtractOptions baseline = options;
+    baseline.pyramid.criterion = MergeCriterion::kThreshold;
+    model = extract(tracks, baseline);
   } else {
     model = extract(tracks, options);
   }
@@ -99,8 +103,9 @@ void add_extract_command(CLI::App& app) {
                   "armature (this method, as the settings make it), ssc (Sparse Subspace "
                   "Clustering, Elhamifar & Vidal 2013, told --groups) or ransac (sequential RANSAC "
                   "of planar rigid motions, told --groups or not); the peers' groups get joints "
-                  "from the same joint stages")
-      ->check(CLI::IsMember({"armature", "ssc", "ransac"}))
+                  "from the same joint stages; or baseline-threshold (the settings given, with "
+                  "--criterion threshold: with --paper, the paper's Fig. 4 grouping baseline)")
+      ->check(CLI::IsMember({"armature", "ssc", "ransac", "baseline-threshold"}))
       ->capture_default_str();
   cmd->add_option("--groups", args->groups, "The number of groups, for --method ssc or ransac")
       ->check(CLI::Range(1, 1000000));

@@ -219,9 +219,14 @@ SweepConfig parse_sweep_config(const Json& j, const std::string& source) {
     const std::string where = source + ": methods." + name;
     if (settings.is_object() && settings.contains("method")) {
       const std::string kind = json_field<std::string>(settings, "method", where);
-      if (kind != "oracle" && kind != "extract" && kind != "ssc" && kind != "ransac" && kind != "command") {
-        throw Error(where + ".method: expected \"extract\", \"oracle\", \"ssc\", \"ransac\" or \"command\", got \"" +
-                    kind + "\"");
+      if (kind != "oracle" && kind != "extract" && kind != "ssc" && kind != "ransac" && kind != "command" &&
+          kind != "baseline-threshold") {
+        throw Error(where + ".method: expected \"extract\", \"oracle\", \"ssc\", \"ransac\", \"command\" or "
+                    "\"baseline-threshold\", got \"" + kind + "\"");
+      }
+      if (kind == "baseline-threshold") {  // the paper's method with its Fig. 4 grouping baseline
+        m.options = ExtractOptions::paper();
+        m.options.pyramid.criterion = MergeCriterion::kThreshold;
       }
       if (kind == "ransac") m.kind = MethodKind::kRansac;
       if (kind == "command") {

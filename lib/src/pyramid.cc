@@ -36,6 +36,16 @@ class MstContrastRule : public MergeRule {
   double alpha_;
 };
 
+class ThresholdRule : public MergeRule {
+ public:
+  explicit ThresholdRule(double threshold) : threshold_(threshold) {}
+  double weight(const PyramidLevel&, int, int, double least_parallel) const override { return least_parallel; }
+  bool contract(const PyramidLevel&, int, int, double w) const override { return w <= threshold_; }
+
+ private:
+  double threshold_;
+};
+
 class PartSignalRule : public MergeRule {
  public:
   explicit PartSignalRule(double alpha) : alpha_(alpha) {}
@@ -136,19 +146,26 @@ std::vector<PyramidEdge> contract_edges(const std::vector<PyramidEdge>& edges,
 }  // namespace
 
 std::string to_string(MergeCriterion criterion) {
-  return criterion == MergeCriterion::kMstContrast ? "mst" : "part-signal";
+  return criterion == MergeCriterion::kMstContrast ? "mst"
+         : criterion == MergeCriterion::kPartSignal ? "part-signal"
+                                                    : "threshold";
 }
 
 const SettingsTable<PyramidOptions>& pyramid_settings() {
   static const SettingsTable<PyramidOptions> table = {
       choice_setting("criterion", &PyramidOptions::criterion,
-                     {to_string(MergeCriterion::kMstContrast), to_string(MergeCriterion::kPartSignal)},
+                     {to_string(MergeCriterion::kMstContrast), to_string(MergeCriterion::kPartSignal),
+                      to_string(MergeCriterion::kThreshold)},
                      "Pyramid merge criterion: mst (an edge weighs as the least triangle "
-                     "dissimilarity between two parts) or part-signal (max_t |O_P1 - O_P2| of "
-                     "the part signals)"),
+                     "dissimilarity between two parts), part-signal (max_t |O_P1 - O_P2| of "
+                     "the part signals) or threshold (the paper's baseline: parts are the "
+                     "components of triangle pairs whose dissimilarity is at most --threshold)"),
       member_setting("alpha", &PyramidOptions::alpha, "rad x triangles", {0, INFINITY, true, true},
                      "alpha: contrast term of the merge test w <= min(Int(C) + alpha/|C|) over "
                      "both parts"),
+      member_setting("threshold", &PyramidOptions::threshold, "rad", {0, M_PI, true, false},
+                     "The global threshold of criterion threshold on the triangles' orientation "
+                     "dissimilarity"),
   };
   return table;
 }
@@ -159,6 +176,7 @@ std::unique_ptr<MergeRule> make_merge_rule(const PyramidOptions& options) {
   if (options.criterion == MergeCriterion::kPartSignal) {
     return std::make_unique<PartSignalRule>(options.alpha);
   }
+  if (options.criterion == MergeCriterion::kThreshold) return std::make_unique<ThresholdRule>(options.threshold);
   return std::make_unique<MstContrastRule>(options.alpha);
 }
 

@@ -46,9 +46,9 @@ struct ExtractOptions {
 };
 
 // Every setting of the extraction, in the order of the stages, then `threads` (which does not
-// change the model): eps_r, adaptive_eps_r, criterion, alpha, min_triangles, motion_groups,
-// merge_scale, assign_scale, rigid_frames, eps_a, windows, eps_v, refine_joints, tree_joints,
-// threads.
+// change the model): eps_r, adaptive_eps_r, criterion, alpha, threshold, min_triangles,
+// motion_groups, merge_scale, assign_scale, motion_model, rigid_frames, eps_a, windows, eps_v,
+// refine_joints, tree_joints, threads.
 const SettingsTable<ExtractOptions>& extract_settings();
 
 // The model, with point ids as in the input (not indices).

@@ -24,7 +24,10 @@
 //                  (Ext(C1, C2), the lightest base edge between the two receptive fields);
 //   kPartSignal  — the weight of a new edge is max_t |O_P1(t) − O_P2(t)| of the two carried part
 //                  signals, so that parts compare as wholes rather than by their closest triangles.
-// Both contract with the test in step 2.
+// Both contract with the test in step 2. A third is the paper's first baseline (Fig. 4, "a global
+// threshold"), not a contrast test:
+//   kThreshold   — weights as kMstContrast, contracted iff w ≤ threshold: the top level is the
+//                  connected components of the base edges with Δ(r1, r2) ≤ threshold.
 #pragma once
 
 #include "armature/filter.h"
@@ -39,9 +42,9 @@
 
 namespace armature {
 
-enum class MergeCriterion { kMstContrast, kPartSignal };
+enum class MergeCriterion { kMstContrast, kPartSignal, kThreshold };
 
-// "mst" or "part-signal", the criterion's name in settings.
+// "mst", "part-signal" or "threshold", the criterion's name in settings.
 std::string to_string(MergeCriterion criterion);
 
 struct PyramidOptions {
@@ -57,11 +60,13 @@ struct PyramidOptions {
   // results/sweep_robustness.md: 8.0 % misclassified at α = 0.5, 4.8 % at 0.35, 3.4 % at 0.3),
   // while a smaller one makes many more levels (BM_Extract 2.3x at 0.2). Range (0, ∞).
   double alpha = 0.35;
+  // kThreshold's global threshold on Δ(r1, r2), radians; Fig. 4 shows 0.25 and 0.6. Range (0, π].
+  double threshold = 0.25;
 
   std::string validate() const;
 };
 
-// criterion, alpha.
+// criterion, alpha, threshold.
 const SettingsTable<PyramidOptions>& pyramid_settings();
 
 struct PyramidVertex {

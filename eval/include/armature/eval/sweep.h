@@ -12,12 +12,15 @@
 // extracting method on top of its own settings. Method settings: paper (true: start from
 // ExtractOptions::paper(), whatever its place), then any key of extract_settings() that changes
 // results (the flags of `armature extract` without dashes: eps_r, adaptive_eps_r, criterion,
-// alpha, min_triangles, eps_a, windows, eps_v, refine_joints). Unknown keys are errors.
+// alpha, threshold, min_triangles, motion_groups, …, tree_joints). Unknown keys are errors.
 // {"method": "oracle"} is the oracle (oracle.h), with no other key; when a config has one, every
 // method's joints.error_vs_oracle is its joint error over the oracle's on the same run.
 // {"method": "ssc"} is Sparse Subspace Clustering (armature/ssc.h) told the truth's number of parts,
 // seeded with the run's seed; its other settings are the joint stages' (model_of_partition).
 // {"method": "ransac"} is sequential RANSAC (armature/ransac.h), likewise told and seeded.
+// {"method": "baseline-threshold"} is the paper's first baseline (Fig. 4): the paper's settings
+// with the pyramid's criterion "threshold" (a global threshold, the setting threshold, 0.25 rad),
+// and whatever other settings the method gives.
 // {"method": "command", "command": ["python3", "mine.py", "{tracks}", "{model}"]} is the user's
 // own method: a program run with that argument vector (no shell), where {tracks} becomes the path
 // of the run's trajectories CSV, {model} the path its model JSON must be written to and {groups}
