@@ -1,12 +1,13 @@
 // The sequential RANSAC peer.
 #include "armature/ransac.h"
 
+#include "partition.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 
 #include <cmath>
-#include <set>
 
 namespace armature {
 namespace {
@@ -32,26 +33,12 @@ Trajectories three_bodies(std::vector<int>* truth) {
   return Trajectories::from_frames(at);
 }
 
-void expect_bodies(const std::vector<int>& labels, const std::vector<int>& truth) {
-  std::set<int> found;
-  for (int b = 0; b < 3; ++b) {
-    std::set<int> of_body;
-    for (size_t i = 0; i < truth.size(); ++i) {
-      if (truth[i] == b) of_body.insert(labels[i]);
-    }
-    ASSERT_EQ(of_body.size(), 1u) << "body " << b;
-    EXPECT_GE(*of_body.begin(), 0);
-    found.insert(*of_body.begin());
-  }
-  EXPECT_EQ(found.size(), 3u);
-}
-
 TEST(Ransac, FindsIndependentRigidBodiesToldOrNot) {
   std::vector<int> truth;
   const Trajectories tracks = three_bodies(&truth);
-  expect_bodies(ransac_labels(tracks, 3), truth);
+  EXPECT_TRUE(testing::same_partition(ransac_labels(tracks, 3), truth));
   const std::vector<int> untold = ransac_labels(tracks, 0);
-  expect_bodies(untold, truth);
+  EXPECT_TRUE(testing::same_partition(untold, truth));
   EXPECT_EQ(ransac_labels(tracks, 0), untold);  // seeded
 }
 

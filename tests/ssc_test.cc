@@ -5,12 +5,13 @@
 #include "armature/synth/analytic.h"
 #include "armature/synth/random.h"
 
+#include "partition.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 
 #include <cmath>
-#include <set>
 
 namespace armature {
 namespace {
@@ -44,18 +45,7 @@ TEST(Ssc, SeparatesBodiesThatSpanIndependentSubspacesExactly) {
   std::vector<int> truth;
   const Trajectories tracks = three_bodies(&truth);
   const std::vector<int> labels = ssc_labels(tracks, 3, SscOptions{}, 1);
-  ASSERT_EQ(labels.size(), truth.size());
-  // One found label per body, and a different one for each.
-  std::set<int> found;
-  for (int b = 0; b < 3; ++b) {
-    std::set<int> of_body;
-    for (size_t i = 0; i < truth.size(); ++i) {
-      if (truth[i] == b) of_body.insert(labels[i]);
-    }
-    ASSERT_EQ(of_body.size(), 1u) << "body " << b;
-    found.insert(*of_body.begin());
-  }
-  EXPECT_EQ(found.size(), 3u);
+  EXPECT_TRUE(testing::same_partition(labels, truth));
   EXPECT_EQ(ssc_labels(tracks, 3, SscOptions{}, 2), labels);  // any thread count
 }
 

@@ -1,6 +1,7 @@
 // Stage 5b — merging parts that one rigid motion explains, and assigning points by motion.
 #include "armature/motion.h"
 
+#include "decision_frames.h"
 #include "disjoint_sets.h"
 #include "median.h"
 
@@ -144,23 +145,6 @@ double point_residual(const Trajectories& tracks, const std::vector<int>& frames
 // noise, do not understate it; 0 when the fit leaves none.
 double freedom(const RigidSums& s) { return s.n >= 2 ? std::sqrt(2 * s.n / (2 * s.n - 3)) : 0; }
 
-// The frames the grouping decisions read: every frame up to `most`, else that many evenly
-// spaced from the first to the last. Every statistic they feed is a mean over frames, which an
-// even sample estimates whatever the length; this keeps merging and assignment from growing
-// with it.
-constexpr int kDecisionFrames = 128;
-std::vector<int> decision_frames(int frames, int most) {
-  std::vector<int> out;
-  if (frames <= most) {
-    for (int t = 0; t < frames; ++t) out.push_back(t);
-  } else {
-    for (int k = 0; k < most; ++k) {
-      out.push_back(static_cast<int>((static_cast<int64_t>(k) * (frames - 1)) / (most - 1)));
-    }
-  }
-  return out;
-}
-
 // The affine model. Under an affine camera the trajectory of a point of a rigid body, as the
 // vector of its 2F coordinates, lies in an affine subspace of dimension 3 that the body's
 // motion spans (Tomasi & Kanade 1992; Costeira & Kanade 1998): a body that turns in depth,
@@ -271,30 +255,41 @@ struct Fits {
   std::vector<double> residual, own;
 };
 
+// Each part's sums at `sample` and their residual (0 for a part too small to leave its fit any
+// freedom).
+template <class Sums>
+void sum_parts(const Trajectories& tracks, const std::vector<Part>& parts, const std::vector<int>& sample,
+               Complex origin, int threads, std::vector<Sums>* sums, std::vector<double>* residual) {
+  const int num_parts = static_cast<int>(parts.size());
+  sums->assign(num_parts, Sums());
+  residual->assign(num_parts, 0);
+#pragma omp parallel for num_threads(threads) schedule(dynamic)
+  for (int p = 0; p < num_parts; ++p) {
+    Sums& s = (*sums)[p];
+    s = Sums(sample.size());
+    for (int i : parts[p].points) s.add_point(tracks, sample, i, origin);
+    if (freedom(s) > 0) (*residual)[p] = s.residual();
+  }
+}
+
 template <class Sums>
 Fits<Sums> fit_parts(const Trajectories& tracks, const PartsResult& parts, std::vector<int> sample, Complex origin,
                      int threads) {
   Fits<Sums> f;
   f.sample = std::move(sample);
+  sum_parts(tracks, parts.parts, f.sample, origin, threads, &f.sums, &f.residual);
   const int num_parts = static_cast<int>(parts.parts.size());
-  f.sums.resize(num_parts);
-  f.residual.resize(num_parts);
-  std::vector<char> fitted(num_parts);  // not vector<bool>: threads write neighbouring entries
   std::vector<decltype(motion_of(Sums()))> motions(num_parts);
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
   for (int p = 0; p < num_parts; ++p) {
-    f.sums[p] = Sums(f.sample.size());
-    for (int i : parts.parts[p].points) f.sums[p].add_point(tracks, f.sample, i, origin);
-    fitted[p] = freedom(f.sums[p]) > 0;
-    f.residual[p] = fitted[p] ? f.sums[p].residual() : 0;
-    if (fitted[p]) motions[p] = motion_of(f.sums[p]);
+    if (freedom(f.sums[p]) > 0) motions[p] = motion_of(f.sums[p]);
   }
   const int n = tracks.num_points();
   f.own.assign(n, -1);
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (int i = 0; i < n; ++i) {
     const int p = parts.part_of_point[i];
-    if (p >= 0 && fitted[p]) {
+    if (p >= 0 && freedom(f.sums[p]) > 0) {
       f.own[i] = point_residual(tracks, f.sample, i, motions[p], origin) * freedom(f.sums[p]);
     }
   }
@@ -561,11 +556,7 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
       while (freedom(probe) == 0 || freedom(probe) > std::sqrt(2.0)) probe.n += 1;
       add_seeds(tri, filter, tracks.num_frames, static_cast<int>(probe.n), &label, &parts);
     }
-    // The refit (fit_parts reads the labels from the result).
-    result->part_of_point = label;
-    Fits<Sums> refit = fit_parts<Sums>(tracks, *result, sample, origin, threads);
-    sums = std::move(refit.sums);
-    residual = std::move(refit.residual);
+    sum_parts(tracks, parts, sample, origin, threads, &sums, &residual);  // the refit
   }
   if (!options.rigid_frames) {
     for (Part& part : parts) part.centroid = mean_track(tracks, part.frame_points);

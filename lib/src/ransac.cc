@@ -3,6 +3,8 @@
 
 #include "armature/motion.h"
 #include "armature/parts.h"
+
+#include "decision_frames.h"
 #include "median.h"
 
 #include <algorithm>
@@ -13,15 +15,6 @@
 
 namespace armature {
 namespace {
-
-constexpr int kFrames = 128;
-
-std::vector<int> sample_frames(int frames) {
-  std::vector<int> out;
-  const int n = std::min(frames, kFrames);
-  for (int k = 0; k < n; ++k) out.push_back(n == frames ? k : static_cast<int>(static_cast<int64_t>(k) * (frames - 1) / (n - 1)));
-  return out;
-}
 
 // A motion per sampled frame: x(t) ≈ R(t) (x(0) − a(0)) + a(t).
 struct Motion {
@@ -86,7 +79,7 @@ std::vector<int> ransac_labels(const Trajectories& tracks, int groups, const Ran
   if (groups < 0 || groups > n) {
     throw Error("ransac: groups must be in [0, " + std::to_string(n) + "] (0: not told), not " + std::to_string(groups));
   }
-  const std::vector<int> frames = sample_frames(tracks.num_frames);
+  const std::vector<int> frames = decision_frames(tracks.num_frames);
   const double limit = o.threshold_scale * std::max(local_noise(tracks, frames, o.neighbours), 1e-9);
   std::mt19937_64 engine(o.seed);
   std::vector<int> label(n, -1), pool(n);
