@@ -2,6 +2,7 @@
 # datasets. The `armature` command line tool is in cli/.
 add_library(armature_eval
   src/oracle.cc
+  src/peers.cc
   src/score.cc
   src/sweep.cc
   src/sweep_files.cc

@@ -2,10 +2,9 @@
 #include "commands.h"
 #include "settings_flags.h"
 
+#include "armature/eval/peers.h"
 #include "armature/extract.h"
 #include "armature/model_json.h"
-#include "armature/ransac.h"
-#include "armature/ssc.h"
 #include "armature/trajectories_io.h"
 
 #include <iomanip>
@@ -34,14 +33,9 @@ void run_extract(const ExtractArgs& args) {
   }
   const Trajectories tracks = read_trajectories(args.tracks, options.num_threads);
   Model model;
-  if (args.method == "ssc") {
-    SscOptions ssc;
-    ssc.seed = args.seed;
-    model = model_of_partition(tracks, ssc_labels(tracks, args.groups, ssc, options.num_threads), options);
-  } else if (args.method == "ransac") {
-    RansacOptions ransac;
-    ransac.seed = args.seed;
-    model = model_of_partition(tracks, ransac_labels(tracks, args.groups, ransac), options);
+  if (args.method == "ssc" || args.method == "ransac") {
+    model = eval::peer_model(args.method == "ssc" ? eval::Peer::kSsc : eval::Peer::kRansac, tracks, args.groups,
+                             args.seed, options);
   } else if (args.method == "baseline-threshold") {
     ExtractOptions baseline = options;
     baseline.pyramid.criterion = MergeCriterion::kThreshold;

@@ -3,11 +3,10 @@
 #include "settings_flags.h"
 
 #include "armature/eval/hopkins.h"
+#include "armature/eval/peers.h"
 #include "armature/eval/score.h"
 #include "armature/extract.h"
 #include "armature/json.h"
-#include "armature/ransac.h"
-#include "armature/ssc.h"
 
 #include <chrono>
 #include <cstdio>
@@ -59,10 +58,8 @@ Outcome evaluate(const eval::HopkinsSequence& seq, const Method& method) {
   if (method.kind == Method::kArmature) {
     model = extract(seq.tracks, method.options);
   } else {
-    const std::vector<int> labels = method.kind == Method::kSsc
-                                        ? ssc_labels(seq.tracks, seq.groups, SscOptions{}, method.options.num_threads)
-                                        : ransac_labels(seq.tracks, seq.groups);
-    model = model_of_partition(seq.tracks, labels, method.options);
+    model = eval::peer_model(method.kind == Method::kSsc ? eval::Peer::kSsc : eval::Peer::kRansac, seq.tracks,
+                             seq.groups, 1, method.options);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::vector<int> tree_of(model.parts.size());

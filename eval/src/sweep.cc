@@ -2,11 +2,10 @@
 #include "armature/eval/sweep.h"
 
 #include "armature/eval/oracle.h"
+#include "armature/eval/peers.h"
 #include "armature/eval/process.h"
 #include "armature/json.h"
 #include "armature/model_json.h"
-#include "armature/ransac.h"
-#include "armature/ssc.h"
 #include "armature/synth/generate.h"
 #include "armature/trajectories_io.h"
 
@@ -294,25 +293,6 @@ int true_parts(const synth::Truth& truth) {
   return static_cast<int>(parts.size());
 }
 
-// SSC or RANSAC told the truth's number of parts (those with points), its groups given joints by
-// the joint stages with `options`.
-Model peer_model(MethodKind kind, const synth::SynthOutput& data, const ExtractOptions& options, uint64_t seed) {
-  const auto start = std::chrono::steady_clock::now();
-  std::vector<int> labels;
-  if (kind == MethodKind::kSsc) {
-    SscOptions ssc;
-    ssc.seed = seed;
-    labels = ssc_labels(data.tracks, true_parts(data.truth), ssc, options.num_threads);
-  } else {
-    RansacOptions ransac;
-    ransac.seed = seed;
-    labels = ransac_labels(data.tracks, true_parts(data.truth), ransac);
-  }
-  Model model = model_of_partition(data.tracks, labels, options);
-  model.timings.total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return model;
-}
-
 std::string replaced(std::string s, const std::string& from, const std::string& to) {
   for (size_t at = 0; (at = s.find(from, at)) != std::string::npos; at += to.size()) s.replace(at, from.size(), to);
   return s;
@@ -387,7 +367,8 @@ std::vector<RunResult> execute_run(const SweepConfig& c, const Run& run) {
       const ExtractOptions options = method_options(m, run);  // runs, not stages, share the cores
       const Model model = m.kind == MethodKind::kOracle ? oracle_model(data.tracks, data.truth)
                           : m.kind == MethodKind::kSsc || m.kind == MethodKind::kRansac
-                              ? peer_model(m.kind, data, options, run.seed)
+                              ? peer_model(m.kind == MethodKind::kSsc ? Peer::kSsc : Peer::kRansac, data.tracks,
+                                           true_parts(data.truth), run.seed, options)
                           : m.kind == MethodKind::kCommand
                               ? command_model(m, data, run.index)
                               : extract(data.tracks, options);

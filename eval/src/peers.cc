@@ -1,0 +1,28 @@
+// The peers' models.
+#include "armature/eval/peers.h"
+
+#include "armature/ransac.h"
+#include "armature/ssc.h"
+
+#include <chrono>
+
+namespace armature::eval {
+
+Model peer_model(Peer peer, const Trajectories& tracks, int groups, uint64_t seed, const ExtractOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<int> labels;
+  if (peer == Peer::kSsc) {
+    SscOptions ssc;
+    ssc.seed = seed;
+    labels = ssc_labels(tracks, groups, ssc, options.num_threads);
+  } else {
+    RansacOptions ransac;
+    ransac.seed = seed;
+    labels = ransac_labels(tracks, groups, ransac);
+  }
+  Model model = model_of_partition(tracks, labels, options);
+  model.timings.total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return model;
+}
+
+}  // namespace armature::eval
