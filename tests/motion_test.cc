@@ -227,6 +227,73 @@ TEST(Motion, BodiesTurningInDepthAreOneAffinePartEachAndNotPlanarOnes) {
   EXPECT_EQ(planar.parts.size(), 1u);
 }
 
+TEST(Motion, ToldFewerPartsTheClosestMotionsMergeAndEveryPointHasAPart) {
+  // A chain of three links, told two parts: the two links whose motions differ least become one
+  // part, the third keeps its own, and every point is labelled (even a wandering one).
+  Case c = chain_case(3, 0.5);
+  const int wanderer = 7;
+  synth::Random random(3, 0);
+  for (int t = 1; t < c.scene.tracks.num_frames; ++t) {
+    c.scene.tracks.at(t, wanderer) += Eigen::Vector2d(20 * random.normal(), 20 * random.normal());
+  }
+  PartsResult told = given_parts(c.scene.tracks, c.tri, c.scene.part_of_point), free = told;
+  group_by_motion(c.scene.tracks, c.tri, c.filter, MotionOptions{}, 1, &free);
+  ASSERT_EQ(free.parts.size(), 3u);
+  EXPECT_EQ(free.part_of_point[wanderer], -1);
+  group_by_motion(c.scene.tracks, c.tri, c.filter, MotionOptions{}, 1, &told, 1, 2);
+  ASSERT_EQ(told.parts.size(), 2u);
+  EXPECT_TRUE(told.unassigned.empty());
+  std::map<int, std::set<int>> parts_of_link, links_of_part;
+  for (size_t i = 0; i < told.part_of_point.size(); ++i) {
+    if (static_cast<int>(i) != wanderer) parts_of_link[c.scene.part_of_point[i]].insert(told.part_of_point[i]);
+  }
+  for (const auto& [link, found] : parts_of_link) {
+    ASSERT_EQ(found.size(), 1u) << "link " << link;  // no link split
+    links_of_part[*found.begin()].insert(link);
+  }
+  ASSERT_EQ(links_of_part.size(), 2u);
+  // The merged pair moves least apart: its rigid excess is the least of the three pairs'.
+  const std::set<int>& pair = links_of_part.begin()->second.size() == 2 ? links_of_part.begin()->second
+                                                                         : links_of_part.rbegin()->second;
+  ASSERT_EQ(pair.size(), 2u);
+  auto relative_turn = [&](int a, int b) {
+    double sum = 0;
+    for (int t = 0; t < c.scene.tracks.num_frames; ++t) {
+      const double d = (c.scene.angle[a][t] - c.scene.angle[a][0]) - (c.scene.angle[b][t] - c.scene.angle[b][0]);
+      sum += d * d;
+    }
+    return sum;
+  };
+  const int a = *pair.begin(), b = *pair.rbegin();
+  for (int x = 0; x < 3; ++x) {
+    for (int y = x + 1; y < 3; ++y) {
+      if (std::make_pair(x, y) != std::make_pair(a, b) && y == x + 1) {
+        EXPECT_LT(relative_turn(a, b), relative_turn(x, y)) << a << b << " vs " << x << y;
+      }
+    }
+  }
+}
+
+TEST(Motion, ToldMorePartsThanFoundAFinerScaleSplitsThem) {
+  // One part over both links of a chain, and scales so loose that one motion explains both:
+  // not told, it stays one part. Told two, the rounds rerun on finer scales until the link its
+  // motion does not follow is turned away and re-seeded.
+  const Case c = chain_case(2, 0.5);
+  std::vector<int> one(c.scene.part_of_point.size(), 0);
+  MotionOptions loose;
+  loose.merge_scale = loose.assign_scale = 100;
+  PartsResult free = given_parts(c.scene.tracks, c.tri, one), told = free;
+  group_by_motion(c.scene.tracks, c.tri, c.filter, loose, 1, &free);
+  EXPECT_EQ(free.parts.size(), 1u);
+  group_by_motion(c.scene.tracks, c.tri, c.filter, loose, 1, &told, 1, 2);
+  ASSERT_EQ(told.parts.size(), 2u);
+  EXPECT_TRUE(told.unassigned.empty());
+  const std::map<int, std::set<int>> labels = found_labels(c, told);
+  ASSERT_EQ(labels.size(), 2u);
+  for (const auto& [link, found] : labels) EXPECT_EQ(found.size(), 1u) << "link " << link;
+  EXPECT_NE(*labels.at(0).begin(), *labels.at(1).begin());
+}
+
 TEST(Motion, SameResultAtAnyThreadCountAndNothingWhenOff) {
   const Case c = chain_case(4, 1.0);
   std::vector<int> label(c.scene.part_of_point.size());

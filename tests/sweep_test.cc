@@ -150,7 +150,7 @@ std::vector<std::string> without_timings(const std::string& csv) {
   return out;
 }
 
-TEST(Sweep, SscIsAMethodToldTheNumberOfParts) {
+TEST(Sweep, MethodsToldTheNumberOfParts) {
   auto j = small_config();
   j["methods"] = {{"ssc", {{"method", "ssc"}}}, {"oracle", {{"method", "oracle"}}}};
   const SweepConfig c = parse_sweep_config(j, "c.json");
@@ -162,6 +162,25 @@ TEST(Sweep, SscIsAMethodToldTheNumberOfParts) {
     EXPECT_EQ(r[0].metrics.grouping.parts_found, r[0].metrics.grouping.parts_true);  // told how many
     EXPECT_GT(r[0].metrics.joints.error_vs_oracle, 0);
   }
+  // Any extracting method or ransac, told or not: told, the extraction finds the truth's number
+  // of parts and ransac draws that many groups at most.
+  j["methods"] = {{"told", {{"told", true}}},
+                  {"ransac", {{"method", "ransac"}, {"told", false}}},
+                  {"ransac-told", {{"method", "ransac"}}}};
+  const SweepConfig t = parse_sweep_config(j, "c.json");
+  EXPECT_TRUE(t.methods[0].told);
+  EXPECT_FALSE(t.methods[1].told);
+  EXPECT_TRUE(t.methods[2].told);
+  for (const eval::Run& run : plan_runs(t)) {
+    const std::vector<RunResult> r = execute_run(t, run);
+    for (const RunResult& one : r) ASSERT_TRUE(one.error.empty()) << one.error;
+    EXPECT_EQ(r[0].metrics.grouping.parts_found, r[0].metrics.grouping.parts_true);
+    EXPECT_LE(r[2].metrics.grouping.parts_found, r[2].metrics.grouping.parts_true);  // it draws that many at most
+  }
+  j["methods"] = {{"x", {{"method", "ssc"}, {"told", false}}}};
+  expect_config_error(j, "methods.x.told: ssc is always told the number of parts");
+  j["methods"] = {{"x", {{"paper", true}, {"told", true}}}};
+  expect_config_error(j, "methods.x.told: told the number of parts, the method needs motion_groups");
   j["methods"] = {{"b", {{"method", "baseline-threshold"}, {"threshold", 0.6}}}};
   const SweepConfig b = parse_sweep_config(j, "c.json");
   EXPECT_EQ(b.methods[0].options.pyramid.criterion, MergeCriterion::kThreshold);

@@ -28,8 +28,8 @@ void run_extract(const ExtractArgs& args) {
   if (args.method == "ssc" && args.groups < 1) {
     throw Error("--method ssc needs --groups K, the number of groups (it cannot find it)");
   }
-  if ((args.method == "armature" || args.method == "baseline-threshold") && args.groups != 0) {
-    throw Error("--groups: --method " + args.method + " finds the number of parts itself and is not told it");
+  if (args.method == "baseline-threshold" && args.groups != 0) {
+    throw Error("--groups: --method baseline-threshold is a global threshold and cannot be told the number of parts");
   }
   const Trajectories tracks = read_trajectories(args.tracks, options.num_threads);
   Model model;
@@ -41,7 +41,7 @@ void run_extract(const ExtractArgs& args) {
     baseline.pyramid.criterion = MergeCriterion::kThreshold;
     model = extract(tracks, baseline);
   } else {
-    model = extract(tracks, options);
+    model = extract(tracks, options, args.groups);
   }
   write_model_json(model, args.model, !args.no_timings);
 
@@ -96,12 +96,14 @@ void add_extract_command(CLI::App& app) {
   cmd->add_option("--method", args->method,
                   "armature (this method, as the settings make it), ssc (Sparse Subspace "
                   "Clustering, Elhamifar & Vidal 2013, told --groups) or ransac (sequential RANSAC "
-                  "of planar rigid motions, told --groups or not); the peers' groups get joints "
+                  "of planar rigid motions); the peers' groups get joints "
                   "from the same joint stages; or baseline-threshold (the settings given, with "
                   "--criterion threshold: with --paper, the paper's Fig. 4 grouping baseline)")
       ->check(CLI::IsMember({"armature", "ssc", "ransac", "baseline-threshold"}))
       ->capture_default_str();
-  cmd->add_option("--groups", args->groups, "The number of groups, for --method ssc or ransac")
+  cmd->add_option("--groups", args->groups,
+                  "The number of rigid parts, when known (needed by ssc; armature and ransac find it "
+                  "when not told)")
       ->check(CLI::Range(1, 1000000));
   cmd->add_option("--seed", args->seed, "Seed of ssc's k-means and of ransac's draws")->capture_default_str();
   cmd->add_flag("--no-timings", args->no_timings,

@@ -1,4 +1,4 @@
-// `armature hopkins DIR [-o TABLE.md]`: misclassification on Hopkins 155's articulated sequences.
+// `armature hopkins DIR... [-o TABLE.md]`: misclassification on Hopkins 155 sequences, every method.
 #include "commands.h"
 #include "settings_flags.h"
 
@@ -8,6 +8,7 @@
 #include "armature/extract.h"
 #include "armature/json.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -16,15 +17,16 @@
 #include <memory>
 #include <numeric>
 #include <sstream>
+#include <tuple>
 
 namespace armature::cli {
 namespace {
 
 struct HopkinsArgs {
-  std::vector<std::string> dirs;  // [CATEGORY=]DIR
+  std::vector<std::string> dirs;
   std::string output = "results/hopkins155.md";
   int threads = 0;
-  ExtractOptions options;  // the `default` column's: the defaults, or as the settings flags say
+  ExtractOptions options;  // the `default` columns': the defaults, or as the settings flags say
 };
 
 // The peers' means per category and number of groups (../shared/data/*/PROVENANCE.md): every one
@@ -43,23 +45,26 @@ struct Outcome {
   int num_parts = 0, num_trees = 0;
 };
 
-// A column of the table: armature with settings, or SSC told the number of groups (its parts
-// given joints by the same joint stages, model_of_partition).
+// A column of the table: armature with settings, or a peer (its parts given joints by the same
+// joint stages, model_of_partition); told the number of groups or not.
 struct Method {
   std::string name;
   enum Kind { kArmature, kSsc, kRansac } kind = kArmature;
+  bool told = false;
   ExtractOptions options;
+  std::string label() const { return name + (told ? " told" : ""); }
 };
 
 // Labels per point: the model's parts, and the trees of its kinematic forest.
 Outcome evaluate(const eval::HopkinsSequence& seq, const Method& method) {
   const auto start = std::chrono::steady_clock::now();
+  const int groups = method.told ? seq.groups : 0;
   Model model;
   if (method.kind == Method::kArmature) {
-    model = extract(seq.tracks, method.options);
+    model = extract(seq.tracks, method.options, groups);
   } else {
     model = eval::peer_model(method.kind == Method::kSsc ? eval::Peer::kSsc : eval::Peer::kRansac, seq.tracks,
-                             seq.groups, 1, method.options);
+                             groups, 1, method.options);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::vector<int> tree_of(model.parts.size());
@@ -82,25 +87,56 @@ Outcome evaluate(const eval::HopkinsSequence& seq, const Method& method) {
   return o;
 }
 
-std::string pct(double v) {
+std::string fixed(double v, int digits) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f", 100 * v);
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
   return buf;
 }
+std::string pct(double v) { return fixed(100 * v, 1); }
+
+double mean_of(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / v.size(); }
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t h = v.size() / 2;
+  return v.size() % 2 ? v[h] : (v[h - 1] + v[h]) / 2;
+}
+
+// The column groups of the summaries: each category present, then "all"; in each, two groups,
+// three groups and every sequence ("any").
+struct Column {
+  std::string category;  // or "all"
+  int groups;            // 0: any
+  std::string heading() const { return category + " " + (groups ? std::to_string(groups) + " groups" : "all"); }
+};
 
 void run_hopkins(const HopkinsArgs& args) {
-  std::vector<Method> methods = {{"paper", Method::kArmature, ExtractOptions::paper()},
-                                 {"default", Method::kArmature, args.options},
-                                 {"ssc", Method::kSsc, ExtractOptions{}},
-                                 {"ransac", Method::kRansac, ExtractOptions{}}};
-  for (Method& m : methods) m.options.num_threads = args.threads;
-  std::vector<std::pair<std::string, std::vector<eval::HopkinsSequence>>> categories;
-  for (const std::string& given : args.dirs) {
-    const size_t eq = given.find('=');
-    const std::string dir = eq == std::string::npos ? given : given.substr(eq + 1);
-    std::string name = eq == std::string::npos ? std::filesystem::path(dir).filename().string() : given.substr(0, eq);
-    if (name.empty()) throw Error("hopkins: " + given + ": an empty category name");
-    categories.push_back({name, eval::read_hopkins_dir(dir)});
+  const std::vector<Method> methods = [&] {
+    std::vector<Method> m = {{"paper", Method::kArmature, false, ExtractOptions::paper()},
+                             {"default", Method::kArmature, false, args.options},
+                             {"default", Method::kArmature, true, args.options},
+                             {"ssc", Method::kSsc, true, ExtractOptions{}},
+                             {"ransac", Method::kRansac, false, ExtractOptions{}},
+                             {"ransac", Method::kRansac, true, ExtractOptions{}}};
+    for (Method& method : m) method.options.num_threads = args.threads;
+    return m;
+  }();
+  const std::vector<std::string> category_order = {"checkerboard", "traffic", "articulated"};
+  std::map<std::string, std::vector<eval::HopkinsSequence>> by_category;
+  for (const std::string& dir : args.dirs) {
+    for (eval::HopkinsSequence& seq : eval::read_hopkins_dir(dir)) {
+      by_category[eval::hopkins_category(seq.name)].push_back(std::move(seq));
+    }
+  }
+  std::vector<std::string> categories;
+  for (const std::string& c : category_order) {
+    if (by_category.count(c)) categories.push_back(c);
+  }
+  std::vector<Column> columns;
+  for (const std::string& c : categories) {
+    for (int g : {2, 3, 0}) columns.push_back({c, g});
+  }
+  if (categories.size() > 1) {
+    for (int g : {2, 3, 0}) columns.push_back({"all", g});
   }
   std::string sources;
   for (const std::string& d : args.dirs) sources += " " + d;
@@ -109,34 +145,35 @@ void run_hopkins(const HopkinsArgs& args) {
      << "Generated by `armature hopkins" << sources << "`. Misclassification (%) after the best "
      << "one-to-one matching of found labels to the motion groups; points left unassigned count as "
      << "misclassified. *parts*: every rigid part is a label (a group split into several parts "
-     << "loses all but one); *trees*: every tree of the kinematic forest is a label. `paper` "
-     << "(`--paper`) and `default` (the defaults) are not told the number of groups and use one "
-     << "setting for every sequence. `ssc` is Sparse Subspace Clustering (lib/include/armature/ssc.h, "
-     << "the authors' settings) and `ransac` sequential RANSAC of planar rigid motions "
-     << "(lib/include/armature/ransac.h), run here in the same process and told the number of groups; "
-     << "their groups get joints from armature's joint stages, hence their trees. Hopkins labels motion "
+     << "loses all but one); *trees*: every tree of the kinematic forest is a label. Categories "
+     << "follow the sequence names. `paper` is `--paper`, `default` the defaults (one setting for "
+     << "every sequence), `ssc` Sparse Subspace Clustering (lib/include/armature/ssc.h, the authors' "
+     << "settings) and `ransac` sequential RANSAC of planar rigid motions (lib/include/armature/ransac.h), "
+     << "all run here in the same process; *told* methods are given each sequence's number of groups "
+     << "(`extract --groups K`), the others find it. `ssc` needs it, `paper` cannot use it. The peers' "
+     << "groups get joints from armature's joint stages, hence their trees. Hopkins labels motion "
      << "groups, not joints, so joints are not scored here.\n\n";
-  // "<category>/<method>/<by>/<groups>" -> values, by parts or trees (fractions) or seconds.
-  std::map<std::string, std::vector<double>> means;
-  for (const auto& [category, sequences] : categories) {
-    md << "## " << category << "\n\n"
-       << "| sequence | groups | points | frames |";
-    for (const Method& m : methods) md << " " << m.name << ": parts | " << m.name << ": % by parts | " << m.name << ": % by trees |";
+  // (column heading, method label, "parts" | "trees" | "seconds") -> one value per sequence.
+  std::map<std::tuple<std::string, std::string, std::string>, std::vector<double>> values;
+  for (const std::string& category : categories) {
+    md << "## " << category << "\n\n| sequence | groups | points | frames |";
+    for (const Method& m : methods) md << " " << m.label() << ": parts | % by parts | % by trees |";
     md << "\n|---|---|---|---|";
     for (size_t m = 0; m < methods.size(); ++m) md << "---|---|---|";
     md << "\n";
-    for (const eval::HopkinsSequence& seq : sequences) {
+    for (const eval::HopkinsSequence& seq : by_category[category]) {
       md << "| " << seq.name << " | " << seq.groups << " | " << seq.tracks.num_points() << " | "
          << seq.tracks.num_frames;
       const bool official = seq.name != "dancing";
       for (const Method& m : methods) {
         const Outcome o = evaluate(seq, m);
         md << " | " << o.num_parts << " | " << pct(o.parts) << " | " << pct(o.trees);
-        if (official) {
-          const std::string key = category + "/" + m.name + "/";
-          means[key + "parts/" + std::to_string(seq.groups)].push_back(o.parts);
-          means[key + "trees/" + std::to_string(seq.groups)].push_back(o.trees);
-          means[key + "seconds/" + std::to_string(seq.groups)].push_back(o.seconds);
+        if (!official) continue;
+        for (const Column& c : columns) {
+          if ((c.category != "all" && c.category != category) || (c.groups != 0 && c.groups != seq.groups)) continue;
+          values[{c.heading(), m.label(), "parts"}].push_back(o.parts);
+          values[{c.heading(), m.label(), "trees"}].push_back(o.trees);
+          values[{c.heading(), m.label(), "seconds"}].push_back(o.seconds);
         }
       }
       md << " |\n";
@@ -144,65 +181,68 @@ void run_hopkins(const HopkinsArgs& args) {
     }
     md << "\n";
   }
-  auto mean = [&](const std::string& key) {
-    const auto& v = means[key];
-    return v.empty() ? std::string("–") : pct(std::accumulate(v.begin(), v.end(), 0.0) / v.size());
-  };
-  auto count = [&](const std::string& key) { return std::to_string(means[key].size()); };
-  md << "`dancing` (articulated) is not in the official 155 list and is left out of the means.\n\n"
-     << "## Means (%)\n\n| method |";
-  for (const auto& [category, sequences] : categories) {
-    for (int g : {2, 3}) md << " " << category << " " << g << " groups (" << count(category + "/paper/parts/" + std::to_string(g)) << ") |";
+  if (by_category.count("articulated")) {
+    md << "`dancing` (articulated) is not in the official 155 list and is left out of the summaries.\n\n";
   }
-  md << "\n|---|";
-  for (size_t c = 0; c < 2 * categories.size(); ++c) md << "---|";
-  md << "\n";
-  for (const Method& m : methods) {
-    for (const char* by : {"parts", "trees"}) {
-      md << "| " << (m.kind == Method::kArmature ? "armature " + m.name : m.name + " (told the number of groups)")
-         << ", by " << by << " |";
-      for (const auto& [category, sequences] : categories) {
-        for (int g : {2, 3}) md << " " << mean(category + "/" + m.name + "/" + by + "/" + std::to_string(g)) << " |";
+  auto header = [&](const std::string& first) {
+    md << "| " << first << " |";
+    for (const Column& c : columns) {
+      md << " " << c.heading() << " (" << values[{c.heading(), "paper", "parts"}].size() << ") |";
+    }
+    md << "\n|---|";
+    for (size_t c = 0; c < columns.size(); ++c) md << "---|";
+    md << "\n";
+  };
+  auto summary = [&](const std::string& title, const std::string& by, bool median, bool literature) {
+    md << "## " << title << "\n\n";
+    header("method");
+    for (const Method& m : methods) {
+      md << "| " << m.label() << " |";
+      for (const Column& c : columns) {
+        const auto& v = values[{c.heading(), m.label(), by}];
+        md << " " << (v.empty() ? std::string("–") : pct(median ? median_of(v) : mean_of(v))) << " |";
       }
       md << "\n";
     }
-  }
-  for (const Peer& p : kPeers) {
-    md << "| " << p.name << " |";
-    for (const auto& [category, sequences] : categories) {
-      const bool checkerboard = category.find("checkerboard") != std::string::npos;
-      const bool articulated = category.find("articulated") != std::string::npos;
-      auto cell = [](double v) {
-        char buf[32];
-        std::snprintf(buf, sizeof buf, "%.2f", v);
-        return std::string(buf);
-      };
-      md << " " << (checkerboard ? cell(p.checkerboard2) : articulated ? cell(p.articulated2) : "–") << " |"
-         << " " << (checkerboard ? cell(p.checkerboard3) : articulated ? cell(p.articulated3) : "–") << " |";
-    }
-    md << "\n";
-  }
-  md << "\nThe rows below `ransac` are the literature's figures (PROVENANCE.md beside the data), measured "
-        "elsewhere, of motion segmentation methods told the number of groups; armature is not told it "
-        "and segments into rigid parts.\n\n"
-     << "## Seconds per sequence (mean, this run, " << (args.threads == 0 ? std::string("every core") : std::to_string(args.threads) + " thread(s)") << ")\n\n| method |";
-  for (const auto& [category, sequences] : categories) {
-    for (int g : {2, 3}) md << " " << category << " " << g << " groups |";
-  }
-  md << "\n|---|";
-  for (size_t c = 0; c < 2 * categories.size(); ++c) md << "---|";
-  md << "\n";
-  for (const Method& m : methods) {
-    md << "| " << m.name << " |";
-    for (const auto& [category, sequences] : categories) {
-      for (int g : {2, 3}) {
-        const auto& v = means[category + "/" + m.name + "/seconds/" + std::to_string(g)];
-        char buf[32];
-        std::snprintf(buf, sizeof buf, "%.4f", v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / v.size());
-        md << " " << (v.empty() ? std::string("–") : std::string(buf)) << " |";
+    if (!literature) return;
+    for (const Peer& p : kPeers) {
+      md << "| " << p.name << " (literature, told) |";
+      for (const Column& c : columns) {
+        const double v = c.category == "checkerboard" ? (c.groups == 2 ? p.checkerboard2 : p.checkerboard3)
+                                                      : (c.groups == 2 ? p.articulated2 : p.articulated3);
+        const bool known = (c.category == "checkerboard" || c.category == "articulated") && c.groups != 0;
+        md << " " << (known ? fixed(v, 2) : std::string("–")) << " |";
       }
+      md << "\n";
+    }
+    md << "\nRows marked *literature* are figures measured elsewhere (PROVENANCE.md beside the data), of "
+          "motion segmentation methods told the number of groups.\n";
+  };
+  summary("Mean misclassification by parts (%)", "parts", false, true);
+  md << "\n";
+  summary("Median misclassification by parts (%)", "parts", true, false);
+  md << "\n";
+  summary("Mean misclassification by trees (%)", "trees", false, false);
+  md << "\n## Seconds per sequence (mean, this run, "
+     << (args.threads == 0 ? std::string("every core") : std::to_string(args.threads) + " thread(s)") << ")\n\n";
+  header("method");
+  for (const Method& m : methods) {
+    md << "| " << m.label() << " |";
+    for (const Column& c : columns) {
+      const auto& v = values[{c.heading(), m.label(), "seconds"}];
+      md << " " << (v.empty() ? std::string("–") : fixed(mean_of(v), 4)) << " |";
     }
     md << "\n";
+  }
+  const Column& every = columns[columns.size() - 1];
+  const auto& fast = values[{every.heading(), "default", "seconds"}];
+  const auto& slow = values[{every.heading(), "ssc told", "seconds"}];
+  if (!fast.empty() && !slow.empty()) {
+    std::vector<double> ratio(fast.size());
+    for (size_t k = 0; k < fast.size(); ++k) ratio[k] = slow[k] / fast[k];
+    md << "\n`ssc told` takes " << fixed(median_of(ratio), 0) << "× the time of `default` per sequence (median over "
+       << ratio.size() << " sequences; " << fixed(*std::min_element(ratio.begin(), ratio.end()), 0) << "× to "
+       << fixed(*std::max_element(ratio.begin(), ratio.end()), 0) << "×).\n";
   }
   write_text_file_atomic(args.output, md.str());
   std::cout << md.str() << "wrote " << args.output << "\n";
@@ -216,9 +256,8 @@ void add_hopkins_command(CLI::App& app) {
                       "against its motion groups, beside the known methods' figures",
                       run_hopkins);
   cmd->add_option("dirs", args->dirs,
-                  "[CATEGORY=]DIR: a directory of <name>/<name>_truth.mat sequences, tabulated as "
-                  "CATEGORY (default: the directory's name); the peers' figures are shown for "
-                  "categories named articulated or checkerboard")
+                  "Directories of <name>/<name>_truth.mat sequences; each sequence is tabulated in "
+                  "its category (checkerboard, traffic or articulated), known from its name")
       ->required();
   cmd->add_option("-o,--output", args->output, "Markdown table to write")->capture_default_str();
   add_threads_flag(cmd, &args->threads, "each extraction");

@@ -2,7 +2,9 @@
 #include "armature/eval/hopkins.h"
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
+#include <set>
 
 namespace armature::eval {
 
@@ -45,6 +47,22 @@ std::vector<HopkinsSequence> read_hopkins_dir(const std::string& dir) {
     out.push_back({name, std::move(mat.tracks), std::move(mat.labels), mat.groups});
   }
   return out;
+}
+
+std::string hopkins_category(const std::string& name) {
+  std::string base = name;
+  const size_t g = base.rfind("_g");
+  if (g != std::string::npos && g + 4 == base.size() && std::isdigit(static_cast<unsigned char>(base[g + 2])) &&
+      std::isdigit(static_cast<unsigned char>(base[g + 3]))) {
+    base.resize(g);
+  }
+  static const std::set<std::string> articulated = {"arm",       "articulated", "dancing", "head",
+                                                    "kanatani3", "people1",     "people2", "two_cranes"};
+  if (articulated.count(base)) return "articulated";
+  if (base.rfind("cars", 0) == 0 || base.rfind("truck", 0) == 0 || base == "kanatani1" || base == "kanatani2") {
+    return "traffic";
+  }
+  return "checkerboard";
 }
 
 }  // namespace armature::eval

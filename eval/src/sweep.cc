@@ -253,8 +253,18 @@ SweepConfig parse_sweep_config(const Json& j, const std::string& source) {
       if (kind == "oracle" && settings.size() != 1) throw Error(where + ": the oracle takes no settings");
       if (kind == "oracle") m.kind = MethodKind::kOracle;
       if (kind == "ssc") m.kind = MethodKind::kSsc;
+      m.told = m.kind == MethodKind::kSsc || m.kind == MethodKind::kRansac;
     }
-    apply_method_settings(settings, where, &m.options);
+    Json rest = settings;
+    if (settings.is_object() && settings.contains("told")) {
+      m.told = json_field<bool>(settings, "told", where);
+      if (m.kind == MethodKind::kSsc && !m.told) throw Error(where + ".told: ssc is always told the number of parts");
+      rest.erase("told");
+    }
+    apply_method_settings(rest, where, &m.options);
+    if (m.told && m.kind == MethodKind::kExtract && !m.options.motion.enabled) {
+      throw Error(where + ".told: told the number of parts, the method needs motion_groups (stage 5b)");
+    }
     c.methods.push_back(std::move(m));
   }
   return c;
@@ -368,10 +378,10 @@ std::vector<RunResult> execute_run(const SweepConfig& c, const Run& run) {
       const Model model = m.kind == MethodKind::kOracle ? oracle_model(data.tracks, data.truth)
                           : m.kind == MethodKind::kSsc || m.kind == MethodKind::kRansac
                               ? peer_model(m.kind == MethodKind::kSsc ? Peer::kSsc : Peer::kRansac, data.tracks,
-                                           true_parts(data.truth), run.seed, options)
+                                           m.told ? true_parts(data.truth) : 0, run.seed, options)
                           : m.kind == MethodKind::kCommand
                               ? command_model(m, data, run.index)
-                              : extract(data.tracks, options);
+                              : extract(data.tracks, options, m.told ? true_parts(data.truth) : 0);
       r.metrics = score(data.truth, model);
       r.timings = model.timings;
     } catch (const Error& e) {

@@ -137,14 +137,22 @@ void add_joints_and_parts(const Trajectories& tracks, const Triangulation* tri, 
 
 std::string ExtractOptions::validate() const { return validate_settings(extract_settings(), *this); }
 
-Model extract(const Trajectories& tracks, const ExtractOptions& options) {
+Model extract(const Trajectories& tracks, const ExtractOptions& options, int groups) {
   if (const std::string error = options.validate(); !error.empty()) throw Error(error);
+  if (groups < 0 || groups > tracks.num_points()) {
+    throw Error("groups: " + std::to_string(groups) + " parts told for " + std::to_string(tracks.num_points()) +
+                " points (expected 0, not told, to the number of points)");
+  }
+  if (groups > 0 && !options.motion.enabled) {
+    throw Error("groups: told the number of parts, the method needs motion_groups (stage 5b), which is off");
+  }
   const int threads = thread_count(options.num_threads);
   StageClock clock;
   Model model;
   model.frames = tracks.num_frames;
   model.num_points = tracks.num_points();
   model.options = options;
+  model.groups = groups;
 
   const Triangulation tri = checked_triangulation(tracks, threads);
   model.timings.triangulate = clock.lap();
@@ -168,7 +176,7 @@ Model extract(const Trajectories& tracks, const ExtractOptions& options) {
   PartsResult parts =
       extract_parts(tracks, tri, filter, pyramid, pyramid_parts, threads, !options.motion.enabled);
   const MotionResult motion =
-      group_by_motion(tracks, tri, filter, options.motion, options.parts.min_triangles, &parts, threads);
+      group_by_motion(tracks, tri, filter, options.motion, options.parts.min_triangles, &parts, threads, groups);
   for (const Part& p : parts.parts) model.num_objects = std::max(model.num_objects, p.object + 1);  // seeds' objects
   model.motion_noise = motion.noise;
   model.motion_merges = motion.merges;

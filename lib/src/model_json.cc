@@ -18,6 +18,7 @@ nlohmann::ordered_json model_to_json(const Model& model, bool with_timings) {
   j["options"] = settings_to_json(extract_settings(), model.options);
   j["filter"] = {{"length_noise", model.length_noise}, {"threshold", model.relevance_threshold}};
   j["motion"] = {{"model", model.motion_model}, {"noise", model.motion_noise}, {"merges", model.motion_merges}};
+  if (model.groups > 0) j["motion"]["groups"] = model.groups;  // told
   j["parts"] = nlohmann::ordered_json::array();
   for (const ModelPart& p : model.parts) {
     j["parts"].push_back(
@@ -75,6 +76,7 @@ Model parse_model_json(const std::string& text, const std::string& source) {
     m.motion_noise = json_field<double>(j["motion"], "noise", source + ".motion");
     m.motion_merges = json_field<int>(j["motion"], "merges", source + ".motion");
     if (j["motion"].contains("model")) m.motion_model = json_field<std::string>(j["motion"], "model", source + ".motion");
+    if (j["motion"].contains("groups")) m.groups = json_field<int>(j["motion"], "groups", source + ".motion");
   }
   const auto& parts = json_array(j, "parts", source);
   for (size_t i = 0; i < parts.size(); ++i) {

@@ -339,15 +339,24 @@ void add_seeds(const Triangulation& tri, const FilterResult& filter, int frames,
 // versions; a merge bumps the surviving part's version, which makes its older entries stale,
 // and pushes its new costs. Merged sums and residuals are left at the survivors, each set's
 // lowest id.
+// Told the number of parts (`keep` > 0), every pair is a candidate, whatever the limit, and the
+// merging stops when `keep` parts are left.
 template <class Sums>
-int merge_parts(const Triangulation& tri, const std::vector<int>& label, double limit, std::vector<Sums>* sums,
-                std::vector<double>* residual, DisjointSets* merged_into, int threads) {
+int merge_parts(const Triangulation& tri, const std::vector<int>& label, double limit, int keep,
+                std::vector<Sums>* sums, std::vector<double>* residual, DisjointSets* merged_into, int threads) {
   const int num_parts = static_cast<int>(sums->size());
   std::set<std::pair<int, int>> adjacent;
-  for (const auto& t : tri.triangles) {
-    for (int k = 0; k < 3; ++k) {
-      const int a = label[t[k]], b = label[t[(k + 1) % 3]];
-      if (a >= 0 && b >= 0 && a != b) adjacent.insert({std::min(a, b), std::max(a, b)});
+  if (keep > 0) {
+    limit = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < num_parts; ++a) {
+      for (int b = a + 1; b < num_parts; ++b) adjacent.insert({a, b});
+    }
+  } else {
+    for (const auto& t : tri.triangles) {
+      for (int k = 0; k < 3; ++k) {
+        const int a = label[t[k]], b = label[t[(k + 1) % 3]];
+        if (a >= 0 && b >= 0 && a != b) adjacent.insert({std::min(a, b), std::max(a, b)});
+      }
     }
   }
   std::vector<std::set<int>> adjacent_parts(num_parts);
@@ -374,7 +383,7 @@ int merge_parts(const Triangulation& tri, const std::vector<int>& label, double 
     for (size_t k = 0; k < pairs.size(); ++k) heap.push({d[k], pairs[k].first, pairs[k].second, 0, 0});
   }
   int merges = 0;
-  while (!heap.empty() && heap.top().cost <= limit) {
+  while (!heap.empty() && heap.top().cost <= limit && (keep == 0 || num_parts - merges > keep)) {
     const Candidate c = heap.top();
     heap.pop();
     if (merged_into->find(c.a) != c.a || merged_into->find(c.b) != c.b || version[c.a] != c.version_a ||
@@ -410,8 +419,8 @@ int merge_parts(const Triangulation& tri, const std::vector<int>& label, double 
 constexpr int kRounds = 8;
 template <class Sums>
 int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const FilterResult& filter,
-                     const MotionOptions& options, int min_triangles, Fits<Sums> fits, double noise, Complex origin,
-                     PartsResult* result, int threads) {
+                     const MotionOptions& options, int min_triangles, int told, Fits<Sums> fits, double noise,
+                     Complex origin, PartsResult* result, int threads, int* found) {
   std::vector<Part>& parts = result->parts;
   const int n = tracks.num_points();
   const std::vector<int>& sample = fits.sample;
@@ -426,11 +435,13 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
   }
   const double assign_limit = options.assign_scale * noise;
   int merges = 0;
+  bool telling = false;  // the last round, told the number of parts
   for (int round = 0;; ++round) {
     // 1. Merging.
     const int num_parts = static_cast<int>(parts.size());
     DisjointSets merged_into(num_parts);  // a set's representative is its lowest id, the survivor
-    merges += merge_parts(tri, label, options.merge_scale * noise, &sums, &residual, &merged_into, threads);
+    merges += merge_parts(tri, label, options.merge_scale * noise, telling ? told : 0, &sums, &residual,
+                          &merged_into, threads);
 
     // The merged parts, in the order of their lowest former id (a root is its set's lowest id).
     std::vector<int> new_id(num_parts, -1);
@@ -460,8 +471,7 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
         // Seeds (steps 0 and 2b) have no triangles to count; assignment decides whether they
         // keep points.
         const int triangles = static_cast<int>(merged[p].triangles.size());
-        if ((triangles > 0 && triangles < min_triangles) ||
-            freedom(merged_sums[p]) == 0) {
+        if ((triangles > 0 && triangles < min_triangles && !telling) || freedom(merged_sums[p]) == 0) {
           continue;
         }
         kept_id[p] = static_cast<int>(kept);
@@ -499,9 +509,13 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 64)
       for (int i = 0; i < n; ++i) {
         std::vector<int> c;
+        if (telling) {
+          c.resize(num_merged);
+          std::iota(c.begin(), c.end(), 0);
+        }
         if (label[i] >= 0) c.push_back(label[i]);
         for (int j : neighbours[i]) {
-          if (label[j] >= 0) c.push_back(label[j]);
+          if (label[j] >= 0 && !telling) c.push_back(label[j]);
         }
         std::sort(c.begin(), c.end());
         c.erase(std::unique(c.begin(), c.end()), c.end());
@@ -518,7 +532,7 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
             best_part = p;
           }
         }
-        next[i] = best <= assign_limit ? best_part : -1;
+        next[i] = best <= assign_limit || telling ? best_part : -1;
       }
       if (next == label) break;
       label.swap(next);
@@ -546,7 +560,14 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
     // across two bodies keeps the one its fit follows and loses the other's points, which
     // become a part of their own here. Then every part's motion is refitted to its points,
     // and the rounds go on until one leaves the parts as it found them.
-    if (settled || round + 1 == kRounds) break;
+    if (telling) break;
+    if (settled || round + 1 == kRounds) {
+      *found = static_cast<int>(parts.size());
+      if (told == 0) break;
+      telling = true;
+      sum_parts(tracks, parts, sample, origin, threads, &sums, &residual);
+      continue;
+    }
     // The least component whose fit leaves its points half their freedom or more, and no
     // smaller than a part of min_triangles triangles: these points were turned away by every
     // nearby part's motion, and a handful of them is more likely noise than a body.
@@ -603,7 +624,7 @@ std::string MotionOptions::validate() const { return validate_settings(motion_se
 
 MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tri,
                              const FilterResult& filter, const MotionOptions& options,
-                             int min_triangles, PartsResult* result, int threads) {
+                             int min_triangles, PartsResult* result, int threads, int told) {
   MotionResult out;
   std::vector<Part>& parts = result->parts;
   if (!options.enabled) return out;
@@ -620,18 +641,42 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   // The noise scale s: the median residual of the labelled points under their own part's fit,
   // with a floor far below any tracker's noise, so that exact data still has a scale.
   const double floor = 1e-9 * (1 + abs(origin));
+  // Told more parts than the rounds find (step 2c), they run again from the pyramid's parts on
+  // half the scale, up to kFinerScales times: points the coarser scale let one motion explain
+  // are turned away and re-seeded, and merging down to the told number picks the parts. When no
+  // scale finds enough, the one that found the most (the coarsest of those) stands.
+  constexpr int kFinerScales = 12;
+  const PartsResult given = told > 0 ? *result : PartsResult();
+  auto rounds = [&](auto fits) {
+    out.noise = std::max(noise_of(fits.own), floor);
+    MotionOptions scaled = options;
+    PartsResult best;
+    int best_found = -1, best_merges = 0;
+    for (int finer = 0;; ++finer) {
+      const bool last = told == 0 || finer == kFinerScales;
+      int found = 0;
+      out.merges = merge_and_assign(tracks, tri, filter, scaled, min_triangles, told, last ? std::move(fits) : fits,
+                                    out.noise, origin, result, threads, &found);
+      if (told == 0 || found >= told) break;
+      if (found > best_found) {
+        best_found = found;
+        best_merges = out.merges;
+        best = *result;
+      }
+      if (last) {
+        *result = std::move(best);
+        out.merges = best_merges;
+        break;
+      }
+      *result = given;
+      scaled.merge_scale /= 2;
+      scaled.assign_scale /= 2;
+    }
+  };
   if (options.model == MotionModel::kAffine) {
-    Fits<SubspaceSums> fits =
-        fit_parts<SubspaceSums>(tracks, *result, decision_frames(frames, kSubspaceFrames), origin, threads);
-    out.noise = std::max(noise_of(fits.own), floor);
-    out.merges = merge_and_assign(tracks, tri, filter, options, min_triangles, std::move(fits),
-                                  out.noise, origin, result, threads);
+    rounds(fit_parts<SubspaceSums>(tracks, *result, decision_frames(frames, kSubspaceFrames), origin, threads));
   } else {
-    Fits<RigidSums> fits =
-        fit_parts<RigidSums>(tracks, *result, decision_frames(frames, kDecisionFrames), origin, threads);
-    out.noise = std::max(noise_of(fits.own), floor);
-    out.merges = merge_and_assign(tracks, tri, filter, options, min_triangles, std::move(fits),
-                                  out.noise, origin, result, threads);
+    rounds(fit_parts<RigidSums>(tracks, *result, decision_frames(frames, kDecisionFrames), origin, threads));
   }
 
   // 3. Frames: each part's least-squares rigid motion of its own points (which are those within

@@ -76,6 +76,7 @@ struct Model {
   double motion_noise = 0;         // the noise scale s of stage 5b (motion.h), px; 0 when off
   int motion_merges = 0;           // parts merged by stage 5b
   std::string motion_model;        // the model stage 5b used, "planar" or "affine"; empty when off
+  int groups = 0;                  // the number of parts extract() was told; 0: not told
   std::vector<ModelPart> parts;
   std::vector<ModelJoint> joints;
   std::vector<std::array<int, 2>> tree;  // [parent, child] part ids
@@ -83,8 +84,9 @@ struct Model {
   StageTimings timings;
 };
 
-// Throws Error on invalid options or trajectories that cannot be extracted from.
-Model extract(const Trajectories& tracks, const ExtractOptions& options);
+// Throws Error on invalid options or trajectories that cannot be extracted from. `groups` > 0
+// tells stage 5b the number of rigid parts (motion.h, step 2c); it needs motion_groups.
+Model extract(const Trajectories& tracks, const ExtractOptions& options, int groups = 0);
 
 // The model of a given partition, such as a peer method's labels (ssc.h): each label's points
 // (per point index; −1: none) a part framed by their least-squares rigid motion

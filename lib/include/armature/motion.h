@@ -48,6 +48,10 @@
 //    every nearby part turned away are likelier noise than a body). Then every part's motion is
 //    refitted to its points and steps 1, 2 and 2b run again, until a round leaves the parts as it
 //    found them (at most 8 rounds). s is not re-measured.
+// 2c. Told the number of parts K (extract's `groups`), once the rounds end: while there are more
+//    than K parts, the pair of least excess merges, adjacent or not and whatever d; then every
+//    point goes to the part, among all, whose motion explains it best, however far (no point
+//    is unassigned: a method told K labels every point). Fewer than K parts stay as they are.
 // 3. Frames (rigid_frames). Each part's frame at t becomes its points' least-squares rigid
 //    motion: origin at their centroid x̄(t), angle the rotation's, unwrapped from frame to frame
 //    (0 at frame 0), instead of stage 5's centroid of triangle vertices and mean triangle
@@ -97,9 +101,10 @@ struct MotionResult {
 // Rewrites `parts` (merged, relabelled, ids renumbered in the order of each part's lowest
 // former id). Does nothing when !options.enabled. The result does not depend on `threads`.
 // Parts of fewer than `min_triangles` triangles after merging are dropped before assignment.
+// `told` > 0 is the number of parts when known (step 2c).
 MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tri,
                              const FilterResult& filter, const MotionOptions& options,
-                             int min_triangles, PartsResult* parts, int threads = 1);
+                             int min_triangles, PartsResult* parts, int threads = 1, int told = 0);
 
 // A part's frames from its points' least-squares rigid motion from frame 0 (step 3): the
 // centroid of `points` at every frame, and the rotation's angle unwrapped from frame to frame, 0

@@ -27,4 +27,10 @@ synth::Truth read_truth(const std::string& path);
 // The sequences below `dir` (sub-directories holding <name>_truth.mat), by name.
 std::vector<HopkinsSequence> read_hopkins_dir(const std::string& dir);
 
+// The benchmark's category of a sequence, from its name (a _gNN suffix, the two-group
+// subsequences of a three-group one, ignored): "articulated" (arm, articulated, dancing, head,
+// kanatani3, people1, people2, two_cranes), "traffic" (cars*, truck*, kanatani1, kanatani2) or
+// "checkerboard" (the rest: 1R2RC, 2T3RCR, ...).
+std::string hopkins_category(const std::string& name);
+
 }  // namespace armature::eval

@@ -18,6 +18,8 @@
 // {"method": "ssc"} is Sparse Subspace Clustering (armature/ssc.h) told the truth's number of parts,
 // seeded with the run's seed; its other settings are the joint stages' (model_of_partition).
 // {"method": "ransac"} is sequential RANSAC (armature/ransac.h), likewise told and seeded.
+// "told": true gives an extracting method the truth's number of parts (extract's `groups`; it
+// needs motion_groups), "told": false lets ransac find it; ssc is always told.
 // {"method": "baseline-threshold"} is the paper's first baseline (Fig. 4): the paper's settings
 // with the pyramid's criterion "threshold" (a global threshold, the setting threshold, 0.25 rad),
 // and whatever other settings the method gives.
@@ -76,6 +78,7 @@ struct MethodSpec {
   MethodKind kind = MethodKind::kExtract;
   ExtractOptions options;  // kExtract, and kSsc's joint stages
   std::vector<std::string> command;  // kCommand: the argument vector, placeholders unreplaced
+  bool told = false;  // given the truth's number of parts (kExtract, kRansac; kSsc always)
 };
 
 struct SweepConfig {
