@@ -1,5 +1,6 @@
 # armature::core — the extraction library: one header per stage, extract() composing them.
 set(ARMATURE_CORE_SOURCES
+  src/baseline_joints.cc
   src/extract.cc
   src/filter.cc
   src/hypotheses.cc

@@ -186,8 +186,19 @@ TEST(Sweep, MethodsToldTheNumberOfParts) {
   EXPECT_EQ(b.methods[0].options.pyramid.criterion, MergeCriterion::kThreshold);
   EXPECT_EQ(b.methods[0].options.pyramid.threshold, 0.6);
   EXPECT_FALSE(b.methods[0].options.motion.enabled);  // the paper's settings otherwise
+  // The triangle baseline: the paper's parts, its own joints, which the scorer matches like any.
+  j["methods"] = {{"t", {{"method", "baseline-triangles"}}}, {"paper", {{"paper", true}}}};
+  const SweepConfig tb = parse_sweep_config(j, "c.json");
+  EXPECT_EQ(tb.methods[0].kind, MethodKind::kBaselineTriangles);
+  EXPECT_FALSE(tb.methods[0].options.motion.enabled);
+  const std::vector<RunResult> tr = execute_run(tb, plan_runs(tb).front());
+  ASSERT_TRUE(tr[0].error.empty()) << tr[0].error;
+  EXPECT_EQ(tr[0].metrics.grouping.misclassification, tr[1].metrics.grouping.misclassification);  // same parts
+  EXPECT_GT(tr[0].metrics.joints.found_joints, 0);
+  j["methods"] = {{"x", {{"method", "baseline-triangles"}, {"told", true}}}};
+  expect_config_error(j, "methods.x.told: the paper's baselines cannot be told the number of parts");
   j["methods"] = {{"x", {{"method", "kmeans"}}}};
-  expect_config_error(j, "methods.x.method: expected \"extract\", \"oracle\", \"ssc\", \"ransac\", \"command\" or \"baseline-threshold\", got \"kmeans\"");
+  expect_config_error(j, "methods.x.method: expected \"extract\", \"oracle\", \"ssc\", \"ransac\", \"command\", \"baseline-threshold\" or \"baseline-triangles\", got \"kmeans\"");
 }
 
 TEST(Sweep, AUsersProgramIsAMethodAndItsFailuresAreFailedRuns) {

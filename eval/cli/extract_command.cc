@@ -28,8 +28,8 @@ void run_extract(const ExtractArgs& args) {
   if (args.method == "ssc" && args.groups < 1) {
     throw Error("--method ssc needs --groups K, the number of groups (it cannot find it)");
   }
-  if (args.method == "baseline-threshold" && args.groups != 0) {
-    throw Error("--groups: --method baseline-threshold is a global threshold and cannot be told the number of parts");
+  if (args.method.rfind("baseline-", 0) == 0 && args.groups != 0) {
+    throw Error("--groups: --method " + args.method + " is the paper's baseline and cannot be told the number of parts");
   }
   const Trajectories tracks = read_trajectories(args.tracks, options.num_threads);
   Model model;
@@ -40,6 +40,8 @@ void run_extract(const ExtractArgs& args) {
     ExtractOptions baseline = options;
     baseline.pyramid.criterion = MergeCriterion::kThreshold;
     model = extract(tracks, baseline);
+  } else if (args.method == "baseline-triangles") {
+    model = baseline_triangles(tracks, options);
   } else {
     model = extract(tracks, options, args.groups);
   }
@@ -97,9 +99,11 @@ void add_extract_command(CLI::App& app) {
                   "armature (this method, as the settings make it), ssc (Sparse Subspace "
                   "Clustering, Elhamifar & Vidal 2013, told --groups) or ransac (sequential RANSAC "
                   "of planar rigid motions); the peers' groups get joints "
-                  "from the same joint stages; or baseline-threshold (the settings given, with "
-                  "--criterion threshold: with --paper, the paper's Fig. 4 grouping baseline)")
-      ->check(CLI::IsMember({"armature", "ssc", "ransac", "baseline-threshold"}))
+                  "from the same joint stages; or the paper's Fig. 4 baselines, with --paper: "
+                  "baseline-threshold (the settings given, with --criterion threshold) or "
+                  "baseline-triangles (the settings' parts; joints where a triangle has two rigid "
+                  "edges and one that is not)")
+      ->check(CLI::IsMember({"armature", "ssc", "ransac", "baseline-threshold", "baseline-triangles"}))
       ->capture_default_str();
   cmd->add_option("--groups", args->groups,
                   "The number of rigid parts, when known (needed by ssc; armature and ransac find it "

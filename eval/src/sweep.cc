@@ -219,14 +219,14 @@ SweepConfig parse_sweep_config(const Json& j, const std::string& source) {
     if (settings.is_object() && settings.contains("method")) {
       const std::string kind = json_field<std::string>(settings, "method", where);
       if (kind != "oracle" && kind != "extract" && kind != "ssc" && kind != "ransac" && kind != "command" &&
-          kind != "baseline-threshold") {
-        throw Error(where + ".method: expected \"extract\", \"oracle\", \"ssc\", \"ransac\", \"command\" or "
-                    "\"baseline-threshold\", got \"" + kind + "\"");
+          kind != "baseline-threshold" && kind != "baseline-triangles") {
+        throw Error(where + ".method: expected \"extract\", \"oracle\", \"ssc\", \"ransac\", \"command\", "
+                    "\"baseline-threshold\" or \"baseline-triangles\", got \"" + kind + "\"");
       }
-      if (kind == "baseline-threshold") {  // the paper's method with its Fig. 4 grouping baseline
-        m.options = ExtractOptions::paper();
-        m.options.pyramid.criterion = MergeCriterion::kThreshold;
-      }
+      // The paper's method with one of its Fig. 4 baselines.
+      if (kind == "baseline-threshold" || kind == "baseline-triangles") m.options = ExtractOptions::paper();
+      if (kind == "baseline-threshold") m.options.pyramid.criterion = MergeCriterion::kThreshold;
+      if (kind == "baseline-triangles") m.kind = MethodKind::kBaselineTriangles;
       if (kind == "ransac") m.kind = MethodKind::kRansac;
       if (kind == "command") {
         m.kind = MethodKind::kCommand;
@@ -259,6 +259,9 @@ SweepConfig parse_sweep_config(const Json& j, const std::string& source) {
     if (settings.is_object() && settings.contains("told")) {
       m.told = json_field<bool>(settings, "told", where);
       if (m.kind == MethodKind::kSsc && !m.told) throw Error(where + ".told: ssc is always told the number of parts");
+      if (m.kind == MethodKind::kBaselineTriangles && m.told) {
+        throw Error(where + ".told: the paper's baselines cannot be told the number of parts");
+      }
       rest.erase("told");
     }
     apply_method_settings(rest, where, &m.options);
@@ -379,8 +382,9 @@ std::vector<RunResult> execute_run(const SweepConfig& c, const Run& run) {
                           : m.kind == MethodKind::kSsc || m.kind == MethodKind::kRansac
                               ? peer_model(m.kind == MethodKind::kSsc ? Peer::kSsc : Peer::kRansac, data.tracks,
                                            m.told ? true_parts(data.truth) : 0, run.seed, options)
-                          : m.kind == MethodKind::kCommand
-                              ? command_model(m, data, run.index)
+                          : m.kind == MethodKind::kCommand ? command_model(m, data, run.index)
+                          : m.kind == MethodKind::kBaselineTriangles
+                              ? baseline_triangles(data.tracks, options)
                               : extract(data.tracks, options, m.told ? true_parts(data.truth) : 0);
       r.metrics = score(data.truth, model);
       r.timings = model.timings;

@@ -1,6 +1,7 @@
 // extract(): the stages composed, each timed.
 #include "armature/extract.h"
 
+#include "armature/baseline_joints.h"
 #include "armature/orientation.h"
 #include "armature/parts.h"
 #include "armature/tree.h"
@@ -98,12 +99,13 @@ const SettingsTable<ExtractOptions>& extract_settings() {
 
 namespace {
 
-// Stages 6–8 on `parts` and the model's parts, joints, tree and unassigned points (ids as in
-// the input); triangles from `tri` when given.
+// Stages 6–8 on `parts` (or, given, the joints instead of stages 6 and 7) and the model's parts,
+// joints, tree and unassigned points (ids as in the input); triangles from `tri` when given.
 void add_joints_and_parts(const Trajectories& tracks, const Triangulation* tri, const PartsResult& parts,
-                          const ExtractOptions& options, int threads, StageClock* clock, Model* model) {
+                          const ExtractOptions& options, int threads, StageClock* clock, Model* model,
+                          const std::vector<Joint>* given = nullptr) {
   const std::vector<Joint> joints =
-      find_joints(parts.parts, tracks.num_frames, options.hypotheses, options.verify, threads);
+      given ? *given : find_joints(parts.parts, tracks.num_frames, options.hypotheses, options.verify, threads);
   model->timings.joints = clock->lap();
   const KinematicTree tree = kinematic_tree(parts.parts, joints);
   model->timings.tree = clock->lap();
@@ -137,7 +139,10 @@ void add_joints_and_parts(const Trajectories& tracks, const Triangulation* tri, 
 
 std::string ExtractOptions::validate() const { return validate_settings(extract_settings(), *this); }
 
-Model extract(const Trajectories& tracks, const ExtractOptions& options, int groups) {
+namespace {
+
+// extract(), with the triangle baseline's joints (baseline_joints.h) when `triangle_baseline`.
+Model extract_with(const Trajectories& tracks, const ExtractOptions& options, int groups, bool triangle_baseline) {
   if (const std::string error = options.validate(); !error.empty()) throw Error(error);
   if (groups < 0 || groups > tracks.num_points()) {
     throw Error("groups: " + std::to_string(groups) + " parts told for " + std::to_string(tracks.num_points()) +
@@ -182,8 +187,23 @@ Model extract(const Trajectories& tracks, const ExtractOptions& options, int gro
   model.motion_merges = motion.merges;
   if (options.motion.enabled) model.motion_model = motion_model_names()[static_cast<size_t>(options.motion.model)];
   model.timings.parts = clock.lap();
-  add_joints_and_parts(tracks, &tri, parts, options, threads, &clock, &model);
+  if (triangle_baseline) {
+    const std::vector<Joint> joints = triangle_joints(tracks, tri, filter, parts.parts, parts.part_of_point);
+    add_joints_and_parts(tracks, &tri, parts, options, threads, &clock, &model, &joints);
+  } else {
+    add_joints_and_parts(tracks, &tri, parts, options, threads, &clock, &model);
+  }
   return model;
+}
+
+}  // namespace
+
+Model extract(const Trajectories& tracks, const ExtractOptions& options, int groups) {
+  return extract_with(tracks, options, groups, false);
+}
+
+Model baseline_triangles(const Trajectories& tracks, const ExtractOptions& options) {
+  return extract_with(tracks, options, 0, true);
 }
 
 Model model_of_partition(const Trajectories& tracks, const std::vector<int>& labels, const ExtractOptions& options) {

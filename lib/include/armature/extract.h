@@ -88,6 +88,11 @@ struct Model {
 // tells stage 5b the number of rigid parts (motion.h, step 2c); it needs motion_groups.
 Model extract(const Trajectories& tracks, const ExtractOptions& options, int groups = 0);
 
+// The paper's second baseline (Fig. 4): the parts as extract() finds them with `options`, and as
+// joints the vertices where a triangle's two rigid edges meet (triangle_joints,
+// baseline_joints.h) instead of stages 6 and 7. With ExtractOptions::paper(), the paper's.
+Model baseline_triangles(const Trajectories& tracks, const ExtractOptions& options);
+
 // The model of a given partition, such as a peer method's labels (ssc.h): each label's points
 // (per point index; −1: none) a part framed by their least-squares rigid motion
 // (fit_rigid_frames), then the joint stages (hypotheses, verification, tree) with `options`.

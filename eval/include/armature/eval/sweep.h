@@ -22,7 +22,9 @@
 // needs motion_groups), "told": false lets ransac find it; ssc is always told.
 // {"method": "baseline-threshold"} is the paper's first baseline (Fig. 4): the paper's settings
 // with the pyramid's criterion "threshold" (a global threshold, the setting threshold, 0.25 rad),
-// and whatever other settings the method gives.
+// and whatever other settings the method gives. {"method": "baseline-triangles"} is the second
+// (baseline_triangles in armature/extract.h): the paper's parts, and joints where a triangle has
+// two rigid edges and one that is not; other settings likewise.
 // {"method": "command", "command": ["python3", "mine.py", "{tracks}", "{model}"]} is the user's
 // own method: a program run with that argument vector (no shell), where {tracks} becomes the path
 // of the run's trajectories CSV, {model} the path its model JSON must be written to and {groups}
@@ -71,7 +73,7 @@ const std::vector<std::string>& synth_axes();
 
 // What a method is: the extraction with its settings, the oracle (oracle.h), which reads the
 // truth and takes no settings, SSC told the number of parts, or a program (the user's method).
-enum class MethodKind { kExtract, kOracle, kSsc, kRansac, kCommand };
+enum class MethodKind { kExtract, kOracle, kSsc, kRansac, kCommand, kBaselineTriangles };
 
 struct MethodSpec {
   std::string name;
