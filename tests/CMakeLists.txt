@@ -6,7 +6,7 @@ include(GoogleTest)
 add_library(armature_test_support STATIC support/cli_run.cc support/reference.cc)
 target_include_directories(armature_test_support PUBLIC support)
 target_compile_definitions(armature_test_support PRIVATE ARMATURE_CLI="$<TARGET_FILE:armature>")
-target_link_libraries(armature_test_support PUBLIC armature::core armature::synth)
+target_link_libraries(armature_test_support PUBLIC armature::core armature::synth armature::eval)
 target_compile_options(armature_test_support PRIVATE ${ARMATURE_WARNINGS})
 
 function(armature_add_test name)

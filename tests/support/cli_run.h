@@ -10,7 +10,8 @@ struct CliRun {
   std::string output;  // stdout and stderr
 };
 
-// Runs `armature ARGS` through the shell (so ARGS may hold quotes and redirections).
+// Runs `armature ARGS`, ARGS split at spaces into its argument vector: no shell, so no quoting
+// or redirection (either is refused).
 CliRun run_cli(const std::string& args);
 
 }  // namespace armature::testing
