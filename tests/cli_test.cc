@@ -32,7 +32,9 @@ class Cli : public testing::TempDirTest {
     EXPECT_NE(r.status, 0) << r.output;
     EXPECT_NE(r.output.find(needle), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(path("model.json")));
-    EXPECT_FALSE(fs::exists(path("model.json.partial")));
+    for (const auto& e : fs::directory_iterator(dir_)) {
+      EXPECT_EQ(e.path().filename().string().find(".model.json.partial"), std::string::npos) << "a temporary left";
+    }
   }
 
   fs::path dir_;

@@ -7,6 +7,11 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+
 #include <filesystem>
 
 namespace armature {
@@ -136,16 +141,72 @@ TEST(ModelJson, HasEveryFieldOfTheFormat) {
   EXPECT_FALSE(model_to_json(model, false).contains("timings"));
 }
 
+// The names in `dir`, sorted.
+std::vector<std::string> names_in(const std::filesystem::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) out.push_back(e.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 TEST(Files, AtomicWriteLeavesNothingOnFailure) {
-  const auto dir = std::filesystem::temp_directory_path() / "armature_io_test";
-  std::filesystem::create_directories(dir);
+  namespace fs = std::filesystem;
+  const auto dir = fs::temp_directory_path() / ("armature_io_test_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
   const std::string path = (dir / "out.txt").string();
   write_text_file_atomic(path, "hello\n");
   EXPECT_EQ(read_text_file(path), "hello\n");
-  EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
+  EXPECT_EQ(names_in(dir), std::vector<std::string>{"out.txt"});  // no temporary left
   EXPECT_THROW(write_text_file_atomic((dir / "missing" / "out.txt").string(), "x"), Error);
-  EXPECT_FALSE(std::filesystem::exists(dir / "missing"));
-  std::filesystem::remove_all(dir);
+  EXPECT_FALSE(fs::exists(dir / "missing"));
+  // A directory is refused by name.
+  try {
+    write_text_file_atomic(dir.string(), "x");
+    ADD_FAILURE() << "a directory was written";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(write_text_file_atomic("", "x"), Error);
+  fs::remove_all(dir);
+}
+
+TEST(Files, AtomicWriteNeverFollowsAPlantedLinkNorReplacesADevice) {
+  namespace fs = std::filesystem;
+  const auto dir = fs::temp_directory_path() / ("armature_io_links_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // The old predictable temporary, planted as a link to a victim: the victim is untouched.
+  const std::string victim = (dir / "victim").string(), out = (dir / "out.json").string();
+  write_text_file_atomic(victim, "keep\n");
+  fs::create_symlink(victim, out + ".partial");
+  write_text_file_atomic(out, "model\n");
+  EXPECT_EQ(read_text_file(victim), "keep\n");
+  EXPECT_EQ(read_text_file(out), "model\n");
+  EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(out)));
+  // A link as the target: the file it names is replaced, the link stays a link.
+  const std::string link = (dir / "link.json").string();
+  fs::create_symlink(victim, link);
+  write_text_file_atomic(link, "through\n");
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(link)));
+  EXPECT_EQ(read_text_file(victim), "through\n");
+  // A device is written, not replaced by a file.
+  write_text_file_atomic("/dev/null", "nothing\n");
+  EXPECT_TRUE(fs::is_character_file(fs::status("/dev/null")));
+  // A temporary that a killed writer left (its process is gone) goes at the next write; one of a
+  // live process stays.
+  const pid_t gone = fork();
+  if (gone == 0) _exit(0);
+  ASSERT_GT(gone, 0);
+  waitpid(gone, nullptr, 0);
+  const std::string stale = (dir / (".out.json.partial-" + std::to_string(gone) + "-abcdef")).string();
+  const std::string live = (dir / (".out.json.partial-" + std::to_string(getpid()) + "-abcdef")).string();
+  write_text_file_atomic(stale, "old");
+  write_text_file_atomic(live, "mine");
+  write_text_file_atomic(out, "again\n");
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(live));
+  fs::remove_all(dir);
 }
 
 }  // namespace

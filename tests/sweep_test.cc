@@ -358,10 +358,14 @@ TEST_F(SweepFilesRun, ResumesWhereItStoppedAndMergesShards) {
   for (int row = 0; row < 3; ++row) at = full.find('\n', at) + 1;
   cut = full.substr(0, at);
   std::filesystem::create_directories(path("resumed"));
-  file("resumed/t.csv", cut);
+  // ... and the fourth cut in the middle (25 of its fields), as a kill during the write leaves it.
+  const std::string fourth = full.substr(at, full.find('\n', at) - at);
+  size_t mid = 0;
+  for (int field = 0; field < 25; ++field) mid = fourth.find(',', mid) + 1;
+  file("resumed/t.csv", cut + fourth.substr(0, mid - 1));
   ran = 0;
   const ShardOutcome resumed = run_sweep_shard(c, path("resumed"), {}, 1, quiet, count);
-  EXPECT_EQ(resumed.resumed, 1u);  // run 0 had both methods' rows; run 1 only one
+  EXPECT_EQ(resumed.resumed, 1u);  // run 0 had both methods' rows; run 1 only one, whole
   EXPECT_EQ(ran, plan.size() - 1);
   EXPECT_EQ(without_timings(read_text_file(resumed.csv)), without_timings(full));
   EXPECT_TRUE(std::filesystem::exists(columns_path(resumed.csv)));
@@ -384,6 +388,16 @@ TEST_F(SweepFilesRun, ResumesWhereItStoppedAndMergesShards) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find(whole.csv + ":2: run 0 does not match this config"), std::string::npos)
         << e.what();
+  }
+  // A cut row that is not the last is no interruption: an error naming the line.
+  const size_t second = full.find('\n', full.find('\n') + 1) + 1;
+  const std::string first_row = full.substr(full.find('\n') + 1, second - full.find('\n') - 1);
+  file("bad.csv", full.substr(0, second) + first_row.substr(0, 40) + "\n" + full.substr(second));
+  try {
+    read_csv_rows(path("bad.csv"), c, plan);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.csv:3: a row of "), std::string::npos) << e.what();
   }
 }
 

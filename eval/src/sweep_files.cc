@@ -3,6 +3,7 @@
 
 #include "armature/json.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -38,19 +39,31 @@ std::string sweep_csv_path(const std::string& dir, const SweepConfig& config, Sh
 
 CsvRows read_csv_rows(const std::string& path, const SweepConfig& config, const std::vector<Run>& plan) {
   CsvRows rows;
-  std::ifstream in(path);
-  if (!in) throw Error(path + ": cannot open for reading");
-  std::string line;
+  const std::string text = read_text_file(path);
+  const std::string header = csv_header();
+  const size_t fields = static_cast<size_t>(std::count(header.begin(), header.end(), ',')) + 1;
   size_t number = 0;
-  while (std::getline(in, line)) {
+  for (size_t start = 0; start < text.size();) {
+    const size_t end = text.find('\n', start);
+    const bool terminated = end != std::string::npos;
+    const std::string line = text.substr(start, terminated ? end - start : std::string::npos);
+    start = terminated ? end + 1 : text.size();
     ++number;
     if (number == 1) {
-      if (line != csv_header()) {
+      if (line != header) {
         throw Error(path + ":1: the columns differ from this version's sweep CSV; move the file away to start afresh");
       }
       continue;
     }
     if (line.empty()) continue;
+    // A row is whole when it has every field and its line ends: the last row of an interrupted
+    // sweep may be cut anywhere, and is redone; a bad row anywhere else is an error.
+    const size_t count = static_cast<size_t>(std::count(line.begin(), line.end(), ',')) + 1;
+    if (count != fields || !terminated) {
+      if (start >= text.size()) break;
+      throw Error(path + ":" + std::to_string(number) + ": a row of " + std::to_string(count) + " fields, expected " +
+                  std::to_string(fields));
+    }
     const size_t c1 = line.find(','), c2 = line.find(',', c1 + 1);
     int run = -1;
     try {
@@ -125,7 +138,8 @@ ShardOutcome run_sweep_shard(const SweepConfig& config, const std::string& dir, 
   }
   outcome.resumed = mine.size() - todo.size();
   started(outcome);
-  if (!fs::exists(outcome.csv)) write_csv(outcome.csv, csv_header() + "\n");
+  // Rewritten from the rows read, so that a cut last row is gone before rows are appended.
+  write_csv(outcome.csv, sorted_csv(config, plan, rows));
   {
     std::ofstream append(outcome.csv, std::ios::app);
     size_t done = 0;

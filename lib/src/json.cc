@@ -1,7 +1,14 @@
 // JSON and text-file helpers shared by every reader and writer.
 #include "armature/json.h"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <charconv>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -35,24 +42,88 @@ std::string read_text_file(const std::string& path) {
   return std::string(buffer.get(), size);
 }
 
-void write_text_file_atomic(const std::string& path, const std::string& text) {
-  const std::string temp = path + ".partial";
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(path + ": cannot open for writing");
-    out << text;
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(temp.c_str());
-      throw Error(path + ": write error");
-    }
+namespace {
+
+// Writes all of `text` to `fd`; false on an error (errno set).
+bool write_all(int fd, const std::string& text) {
+  for (size_t done = 0; done < text.size();) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    done += static_cast<size_t>(n);
   }
+  return true;
+}
+
+std::string errno_text() { return std::strerror(errno); }
+
+// The temporaries of `name` in `dir` that an earlier write left when it was killed: their
+// writer's process no longer exists.
+void remove_stale_temporaries(const std::filesystem::path& dir, const std::string& prefix) {
   std::error_code ec;
-  std::filesystem::rename(temp, path, ec);
-  if (ec) {
-    std::remove(temp.c_str());
-    throw Error(path + ": cannot write: " + ec.message());
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string file = it->path().filename().string();
+    if (file.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string rest = file.substr(prefix.size());  // "<pid>-XXXXXX"
+    long pid = 0;
+    const auto [ptr, err] = std::from_chars(rest.data(), rest.data() + rest.size(), pid);
+    if (err != std::errc() || ptr == rest.data() || *ptr != '-' || pid <= 0) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == -1 && errno == ESRCH) ::unlink(it->path().c_str());
+  }
+}
+
+}  // namespace
+
+void write_text_file_atomic(const std::string& given, const std::string& text) {
+  namespace fs = std::filesystem;
+  if (given == "-") {
+    if (!write_all(STDOUT_FILENO, text)) throw Error("-: cannot write to standard output: " + errno_text());
+    return;
+  }
+  if (given.empty()) throw Error("an empty output path");
+  // A link is followed: the file it names is replaced, the link kept.
+  std::string path = given;
+  struct stat st {};
+  if (::lstat(given.c_str(), &st) == 0 && S_ISLNK(st.st_mode)) {
+    std::error_code ec;
+    const fs::path target = fs::weakly_canonical(given, ec);
+    if (ec) throw Error(given + ": cannot resolve the link: " + ec.message());
+    path = target.string();
+  }
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+    if (S_ISDIR(st.st_mode)) throw Error(given + ": is a directory");
+    // A device or a FIFO is written as it is, never replaced by a file.
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
+    if (fd < 0) throw Error(given + ": cannot open for writing: " + errno_text());
+    const bool ok = write_all(fd, text);
+    const std::string why = ok ? "" : errno_text();
+    ::close(fd);
+    if (!ok) throw Error(given + ": write error: " + why);
+    return;
+  }
+  // A fresh temporary beside the target, its name unpredictable and created exclusively (a
+  // name that exists, a planted link included, is never opened), then renamed over the target.
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const std::string prefix = "." + target.filename().string() + ".partial-";
+  remove_stale_temporaries(dir, prefix);
+  std::string temp = (dir / (prefix + std::to_string(::getpid()) + "-XXXXXX")).string();
+  const int fd = ::mkostemp(temp.data(), O_CLOEXEC);
+  if (fd < 0) throw Error(given + ": cannot create a file in " + dir.string() + ": " + errno_text());
+  const bool written = write_all(fd, text) && ::fsync(fd) == 0;
+  const std::string why = written ? "" : errno_text();
+  if (::close(fd) != 0 || !written) {
+    ::unlink(temp.c_str());
+    throw Error(given + ": write error: " + (why.empty() ? errno_text() : why));
+  }
+  // mkostemp's 0600, widened as a new file would be (the umask applies).
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::chmod(temp.c_str(), 0666 & ~mask);
+  if (::rename(temp.c_str(), path.c_str()) != 0) {
+    const std::string error = errno_text();
+    ::unlink(temp.c_str());
+    throw Error(given + ": cannot write: " + error);
   }
 }
 

@@ -21,6 +21,13 @@ using Json = nlohmann::ordered_json;
 std::string shortest_text(double v);
 
 std::string read_text_file(const std::string& path);
+// Every file the tool writes goes through here. A regular file (or none) is replaced whole or
+// not at all: the text goes to a temporary beside it, named unpredictably and created
+// exclusively (never through a planted link), synced, then renamed over it; on any error the
+// temporary is removed, and temporaries that a killed writer left for the same target are
+// removed at the next write. A link is followed and the file it names replaced. A device or a
+// FIFO is written as it is (never replaced), "-" is standard output, a directory is an error.
+// Throws Error naming the path.
 void write_text_file_atomic(const std::string& path, const std::string& text);
 
 // Each failure names `where` (file and path within it) and the field.
