@@ -36,8 +36,6 @@ class Cli : public testing::TempDirTest {
       EXPECT_EQ(e.path().filename().string().find(".model.json.partial"), std::string::npos) << "a temporary left";
     }
   }
-
-  fs::path dir_;
 };
 
 TEST_F(Cli, ExtractWritesTheModelAndSummarises) {
@@ -191,7 +189,7 @@ TEST_F(Cli, ScoreReadsTruthAndModelAndRefusesMismatchedOnes) {
   EXPECT_NE(bad.output.find("the model has 100 frames, the truth 90"), std::string::npos) << bad.output;
   const CliRun broken = run("score " + file("t.json", "{\"scene\": 3}") + " " + path("a/model.json"));
   EXPECT_NE(broken.status, 0);
-  EXPECT_NE(broken.output.find("t.json.scene: wrong type"), std::string::npos) << broken.output;
+  EXPECT_NE(broken.output.find("t.json.scene: expected a string, got 3"), std::string::npos) << broken.output;
 }
 
 TEST_F(Cli, SynthListsScenesWithParameters) {

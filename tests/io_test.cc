@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <functional>
 
 #include <filesystem>
 
@@ -207,6 +208,44 @@ TEST(Files, AtomicWriteNeverFollowsAPlantedLinkNorReplacesADevice) {
   EXPECT_FALSE(fs::exists(stale));
   EXPECT_TRUE(fs::exists(live));
   fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace armature
+
+namespace armature {
+namespace {
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(Json, ReadersRefuseOverflowDeepNestingAndInexactIntegers) {
+  EXPECT_NE(error_of([] { parse_json("{\"a\": 1e999}", "n.json"); }).find("n.json: a number out of range"),
+            std::string::npos);
+  const std::string deep = "{\"a\":" + std::string(1000000, '[') + std::string(1000000, ']') + "}";
+  EXPECT_EQ(error_of([&] { parse_json(deep, "d.json"); }), "d.json: nested deeper than 64 levels (at byte 69)");
+  // Brackets inside strings are text, not nesting.
+  EXPECT_EQ(parse_json("{\"a\": \"" + std::string(100, '[') + "\\\"\"}", "s.json")["a"].get<std::string>().size(), 101u);
+  const Json j = parse_json(
+      R"({"big": 4294967297, "frac": 60.7, "whole": 60.0, "neg": -1, "huge": 1e300, "track": [[1, 2, 3]], "ok": [[1, 2]]})",
+      "f.json");
+  EXPECT_EQ(error_of([&] { json_field<int>(j, "big", "f.json"); }),
+            "f.json.big: expected an integer in [-2147483648, 2147483647], got 4294967297");
+  EXPECT_EQ(error_of([&] { json_field<int>(j, "frac", "f.json"); }),
+            "f.json.frac: expected an integer in [-2147483648, 2147483647], got 60.7");
+  EXPECT_EQ(json_field<int>(j, "whole", "f.json"), 60);
+  EXPECT_EQ(error_of([&] { json_field<uint64_t>(j, "neg", "f.json"); }),
+            "f.json.neg: expected an integer in [0, 18446744073709551615], got -1");
+  EXPECT_NE(error_of([&] { json_field<int64_t>(j, "huge", "f.json"); }).find("got 1e+300"), std::string::npos);
+  EXPECT_EQ(error_of([&] { json_track(j, "track", 1, "f.json"); }), "f.json.track[0]: expected an array of 2, got [1,2,3]");
+  EXPECT_EQ(json_track(j, "ok", 1, "f.json")[0], Eigen::Vector2d(1, 2));
+  EXPECT_EQ(error_of([&] { json_field<std::string>(j, "ok", "f.json"); }), "f.json.ok: expected a string, got [[1,2]]");
 }
 
 }  // namespace

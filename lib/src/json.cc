@@ -128,10 +128,31 @@ void write_text_file_atomic(const std::string& given, const std::string& text) {
 }
 
 nlohmann::ordered_json parse_json(const std::string& text, const std::string& source) {
+  // The nesting, counted outside strings, before the parser sees it.
+  int depth = 0;
+  bool in_string = false;
+  for (size_t k = 0; k < text.size(); ++k) {
+    const char c = text[k];
+    if (in_string) {
+      if (c == '\\') ++k;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth) {
+        throw Error(source + ": nested deeper than " + std::to_string(kMaxJsonDepth) + " levels (at byte " +
+                    std::to_string(k + 1) + ")");
+      }
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
   nlohmann::ordered_json j;
   try {
     j = nlohmann::ordered_json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::out_of_range& e) {
+    throw Error(source + ": a number out of range (" + e.what() + ")");
+  } catch (const nlohmann::json::exception& e) {
     throw Error(source + ": not valid JSON (" + e.what() + ")");
   }
   if (!j.is_object()) throw Error(source + ": expected a JSON object");

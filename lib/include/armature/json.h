@@ -10,7 +10,12 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace armature {
@@ -30,17 +35,101 @@ std::string read_text_file(const std::string& path);
 // Throws Error naming the path.
 void write_text_file_atomic(const std::string& path, const std::string& text);
 
-// Each failure names `where` (file and path within it) and the field.
+// The deepest nesting of arrays and objects parse_json() reads; deeper input is refused before
+// it is parsed (nothing this tool reads nests beyond a few levels).
+constexpr int kMaxJsonDepth = 64;
+
+// Each failure names `where` (file and path within it) and the field. Refused: text that is
+// not JSON, numbers beyond a double's range (1e999), nesting deeper than kMaxJsonDepth, and a
+// top level that is not an object.
 Json parse_json(const std::string& text, const std::string& source);
 const Json& json_array(const Json& j, const char* key, const std::string& where);
+namespace detail {
+template <typename T>
+struct is_vector : std::false_type {};
+template <typename U>
+struct is_vector<std::vector<U>> : std::true_type {};
+template <typename T>
+struct is_array : std::false_type {};
+template <typename U, size_t N>
+struct is_array<std::array<U, N>> : std::true_type {};
+}  // namespace detail
+
+// A JSON value as T, checked: an integer must be a number with no fraction within T's range, a
+// real a number, a string a string, arrays element by element (a std::array of exactly its
+// size). Throws Error naming `where` and printing the value as given; nothing is truncated or
+// wrapped.
+template <typename T>
+T json_value(const Json& v, const std::string& where) {
+  auto wrong = [&](const std::string& expected) {
+    std::string given = v.dump();
+    if (given.size() > 60) given = given.substr(0, 57) + "...";
+    return Error(where + ": expected " + expected + ", got " + given);
+  };
+  if constexpr (std::is_same_v<T, bool>) {
+    if (!v.is_boolean()) throw wrong("true or false");
+    return v.get<bool>();
+  } else if constexpr (std::is_integral_v<T>) {
+    const std::string range = "an integer in [" + std::to_string(std::numeric_limits<T>::min()) + ", " +
+                              std::to_string(std::numeric_limits<T>::max()) + "]";
+    if (v.is_number_unsigned()) {
+      const uint64_t u = v.get<uint64_t>();
+      if (u > static_cast<uint64_t>(std::numeric_limits<T>::max())) throw wrong(range);
+      return static_cast<T>(u);
+    }
+    if (v.is_number_integer()) {
+      const int64_t i = v.get<int64_t>();
+      if ((std::is_unsigned_v<T> && i < 0) ||
+          (std::is_signed_v<T> && (i < static_cast<int64_t>(std::numeric_limits<T>::min()) ||
+                                   i > static_cast<int64_t>(std::numeric_limits<T>::max())))) {
+        throw wrong(range);
+      }
+      return static_cast<T>(i);
+    }
+    if (v.is_number_float()) {
+      const double d = v.get<double>();
+      // Exactly integral and within T (the bounds as doubles: max()+1 is a power of two).
+      if (!(d == std::floor(d)) || d < static_cast<double>(std::numeric_limits<T>::min()) ||
+          d >= 2.0 * static_cast<double>(std::numeric_limits<T>::max() / 2 + 1)) {
+        throw wrong(range);
+      }
+      return static_cast<T>(d);
+    }
+    throw wrong(range);
+  } else if constexpr (std::is_floating_point_v<T>) {
+    if (!v.is_number()) throw wrong("a number");
+    return v.get<T>();
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    if (!v.is_string()) throw wrong("a string");
+    return v.get<std::string>();
+  } else if constexpr (detail::is_vector<T>::value) {
+    if (!v.is_array()) throw wrong("an array");
+    T out;
+    out.reserve(v.size());
+    for (size_t k = 0; k < v.size(); ++k) {
+      out.push_back(json_value<typename T::value_type>(v[k], where + "[" + std::to_string(k) + "]"));
+    }
+    return out;
+  } else if constexpr (detail::is_array<T>::value) {
+    T out{};
+    if (!v.is_array() || v.size() != out.size()) throw wrong("an array of " + std::to_string(out.size()));
+    for (size_t k = 0; k < out.size(); ++k) {
+      out[k] = json_value<typename T::value_type>(v[k], where + "[" + std::to_string(k) + "]");
+    }
+    return out;
+  } else {
+    try {
+      return v.get<T>();
+    } catch (const nlohmann::json::exception&) {
+      throw wrong("another type");
+    }
+  }
+}
+
 template <typename T>
 T json_field(const Json& j, const char* key, const std::string& where) {
   if (!j.is_object() || !j.contains(key)) throw Error(where + ": missing field \"" + key + "\"");
-  try {
-    return j.at(key).get<T>();
-  } catch (const nlohmann::json::exception&) {
-    throw Error(where + "." + key + ": wrong type (" + j.at(key).type_name() + ")");
-  }
+  return json_value<T>(j.at(key), where + "." + key);
 }
 
 // A per-frame track as JSON ([[x, y] per frame]), and back; reading checks that there are
