@@ -78,6 +78,14 @@ TEST(Csv, RejectsMalformedInputNamingFileLineAndField) {
   expect_parse_error("frame,point,x,y\n0,0,0,0\n0,1,10,0\n0,2,0,10\n1,0,1,0\n1,1,11,0\n",
                      "t.csv: point 2 has no row for frame 1; incomplete tracks are not supported");
   expect_parse_error("frame,point,x,y\n0,0,0,0\n0,1,1,1\n0,2,2,0\n", "t.csv: need at least 2 frames");
+  // Frame ids far beyond what the rows can fill are missing rows, found before any table of
+  // points × frames is made (these once took 377 MB, threw bad_alloc, overflowed an int).
+  for (const char* frame : {"1000000", "100000000", "2147483647"}) {
+    expect_parse_error(std::string("frame,point,x,y\n0,0,0,0\n0,1,10,0\n0,2,0,10\n") + frame + ",0,1,1\n",
+                       "t.csv: point 0 has no row for frame 1; incomplete tracks are not supported: every point "
+                       "needs a row in every frame 0.." + std::string(frame));
+  }
+  expect_parse_error("frame,point,x,y\n0,0,1,2\n2147483648,0,1,2\n", "t.csv:3: frame id out of range: '2147483648'");
 }
 
 TEST(Csv, LargeFilesReportTheirFirstErrorWhateverTheThreads) {

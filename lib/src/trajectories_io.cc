@@ -188,8 +188,41 @@ Trajectories parse_trajectories_csv(std::string_view text, const std::string& so
     tracks.point_ids.erase(std::unique(tracks.point_ids.begin(), tracks.point_ids.end()),
                            tracks.point_ids.end());
   }
-  tracks.num_frames = max_frame + 1;
   const size_t n = tracks.point_ids.size();
+  // Every point needs a row in every frame 0..max_frame: with fewer rows than that, some point
+  // misses some frame, found here before a table of points × frames is allocated (a frame id of
+  // 10^9 in a small file is a missing row, not 10^9 frames to make room for).
+  const int64_t frames = int64_t{max_frame} + 1;
+  if (frames * static_cast<int64_t>(n) > static_cast<int64_t>(total)) {
+    std::vector<int> frame_of_row;
+    frame_of_row.reserve(total);
+    for_each_row([&](const Row& r) { frame_of_row.push_back(r.frame); });
+    std::sort(frame_of_row.begin(), frame_of_row.end());
+    int short_frame = 0;  // the first frame with fewer rows than points
+    for (size_t k = 0; k < frame_of_row.size(); ++short_frame) {
+      if (frame_of_row[k] != short_frame) break;
+      size_t rows = 0;
+      for (; k < frame_of_row.size() && frame_of_row[k] == short_frame; ++k) ++rows;
+      if (rows < n) break;
+    }
+    std::vector<int> there;
+    for_each_row([&](const Row& r) {
+      if (r.frame == short_frame) there.push_back(r.point);
+    });
+    std::sort(there.begin(), there.end());
+    int missing = tracks.point_ids.front();
+    for (int id : tracks.point_ids) {
+      if (!std::binary_search(there.begin(), there.end(), id)) {
+        missing = id;
+        break;
+      }
+    }
+    throw Error(source + ": point " + std::to_string(missing) + " has no row for frame " +
+                std::to_string(short_frame) +
+                "; incomplete tracks are not supported: every point needs a row in every frame 0.." +
+                std::to_string(max_frame));
+  }
+  tracks.num_frames = static_cast<int>(frames);
   const bool dense = tracks.point_ids.back() + 1 == static_cast<int>(n);
   auto index_of = [&](int id) {
     return dense ? id
