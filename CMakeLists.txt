@@ -16,7 +16,6 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 2 REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(box2d 2.4 REQUIRED)
-find_package(dlib 19 REQUIRED)
 # matio ships no CMake package, only a pkg-config file.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)

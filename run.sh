@@ -13,7 +13,7 @@ BUILD_DIR=${ARMATURE_BUILD_DIR:-build}
 JOBS=$(nproc)
 PACKAGES=(cmake ninja-build g++ pkg-config
           libeigen3-dev libopencv-dev libbox2d-dev libgtest-dev libbenchmark-dev
-          nlohmann-json3-dev libcli11-dev libmatio-dev libdlib-dev python3-matplotlib)
+          nlohmann-json3-dev libcli11-dev libmatio-dev python3-matplotlib)
 
 install_packages() {
   local missing=()

@@ -176,3 +176,47 @@ TEST(Score, MetricDirectionsComeFromTheTable) {
 
 }  // namespace
 }  // namespace armature::eval
+
+namespace armature::eval {
+namespace {
+
+TEST(CompareLabels, ManyFoundPartsCostTheirPointsNotTheirSquare) {
+  // 20 000 points of two true parts, each point a part of its own: the matching keeps two of
+  // them (once a dense 20 000² assignment, 3.3 GB and over a minute).
+  const int n = 20000;
+  std::vector<int> truth(n), found(n);
+  for (int i = 0; i < n; ++i) {
+    truth[i] = i % 2;
+    found[i] = i;
+  }
+  const LabelAgreement a = compare_labels(truth, found);
+  EXPECT_DOUBLE_EQ(a.misclassification, 1.0 - 2.0 / n);
+  // The matching is the best one-to-one: true part 0 in three pieces (60, 30, 10 points), true
+  // part 1 mostly in the first piece (50) and a piece of its own (40): 0 ↔ its 30-piece would
+  // lose; the best is 60 + 40.
+  std::vector<int> t, f;
+  auto add = [&](int count, int tl, int fl) {
+    for (int k = 0; k < count; ++k) {
+      t.push_back(tl);
+      f.push_back(fl);
+    }
+  };
+  add(60, 0, 0);
+  add(30, 0, 1);
+  add(10, 0, 2);
+  add(50, 1, 0);
+  add(40, 1, 3);
+  EXPECT_DOUBLE_EQ(compare_labels(t, f).misclassification, 1.0 - 100.0 / 190);
+  // Many labels on both sides are refused, by name.
+  std::vector<int> many(2 * kMaxMatchedGroups + 2);
+  for (size_t i = 0; i < many.size(); ++i) many[i] = static_cast<int>(i / 2);
+  try {
+    compare_labels(many, many);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("matching is limited to 200"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace armature::eval

@@ -1,8 +1,6 @@
 // Grouping, joint and tree metrics.
 #include "armature/eval/score.h"
 
-#include <dlib/optimization/max_cost_assignment.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -31,6 +29,60 @@ std::map<int, int> dense(const std::vector<int>& labels) {
 
 double choose2(double n) { return n * (n - 1) / 2; }
 
+// The greatest total gain of a one-to-one assignment of every row to a distinct column of
+// `gain` (rows ≤ columns): the Hungarian method with potentials on the rectangular matrix,
+// O(rows² · columns).
+long max_gain_assignment(const std::vector<std::vector<long>>& gain) {
+  const int n = static_cast<int>(gain.size()), m = static_cast<int>(gain[0].size());
+  constexpr long kInf = std::numeric_limits<long>::max() / 4;
+  // Minimising cost = −gain; rows and columns 1-based, column 0 the free row's start.
+  std::vector<long> u(n + 1, 0), v(m + 1, 0);
+  std::vector<int> row_of(m + 1, 0), way(m + 1, 0);
+  for (int i = 1; i <= n; ++i) {
+    row_of[0] = i;
+    int j0 = 0;
+    std::vector<long> least(m + 1, kInf);
+    std::vector<char> used(m + 1, 0);
+    do {
+      used[j0] = 1;
+      const int i0 = row_of[j0];
+      long delta = kInf;
+      int j1 = 0;
+      for (int j = 1; j <= m; ++j) {
+        if (used[j]) continue;
+        const long cur = -gain[i0 - 1][j - 1] - u[i0] - v[j];
+        if (cur < least[j]) {
+          least[j] = cur;
+          way[j] = j0;
+        }
+        if (least[j] < delta) {
+          delta = least[j];
+          j1 = j;
+        }
+      }
+      for (int j = 0; j <= m; ++j) {
+        if (used[j]) {
+          u[row_of[j]] += delta;
+          v[j] -= delta;
+        } else {
+          least[j] -= delta;
+        }
+      }
+      j0 = j1;
+    } while (row_of[j0] != 0);
+    do {
+      const int j1 = way[j0];
+      row_of[j0] = row_of[j1];
+      j0 = j1;
+    } while (j0 != 0);
+  }
+  long total = 0;
+  for (int j = 1; j <= m; ++j) {
+    if (row_of[j] != 0) total += gain[row_of[j] - 1][j - 1];
+  }
+  return total;
+}
+
 }  // namespace
 
 LabelAgreement compare_labels(const std::vector<int>& truth, const std::vector<int>& found) {
@@ -38,45 +90,66 @@ LabelAgreement compare_labels(const std::vector<int>& truth, const std::vector<i
   const size_t n = truth.size();
   if (n == 0) return out;
   const std::map<int, int> t_ids = dense(truth), f_ids = dense(found);
-  // Contingency table with one extra row/column for −1.
-  const size_t rows = t_ids.size() + 1, cols = f_ids.size() + 1;
-  std::vector<std::vector<long>> table(rows, std::vector<long>(cols, 0));
+  // The contingency table, sparse (only classes and parts that share points have a cell), with
+  // one extra row/column for −1: its size is bounded by the points, whatever the labels.
+  const int rows = static_cast<int>(t_ids.size()) + 1, cols = static_cast<int>(f_ids.size()) + 1;
+  std::map<std::pair<int, int>, long> table;
   size_t unassigned = 0, unlabelled_left_alone = 0;
   for (size_t i = 0; i < n; ++i) {
-    const size_t r = truth[i] < 0 ? rows - 1 : t_ids.at(truth[i]);
-    const size_t c = found[i] < 0 ? cols - 1 : f_ids.at(found[i]);
-    ++table[r][c];
+    const int r = truth[i] < 0 ? rows - 1 : t_ids.at(truth[i]);
+    const int c = found[i] < 0 ? cols - 1 : f_ids.at(found[i]);
+    ++table[{r, c}];
     unassigned += found[i] < 0;
     unlabelled_left_alone += truth[i] < 0 && found[i] < 0;
   }
-  // Best one-to-one matching of true classes to found parts by shared points.
-  const long side = static_cast<long>(std::max(rows, cols) - 1);
+  // Best one-to-one matching of true classes to found parts by shared points. An optimal
+  // matching pairs each element of the smaller side with one of its k best partners (k the
+  // smaller side's size: of those, at most k − 1 can be taken by the others), so only those
+  // candidates enter the assignment, at most k² of them; k itself is capped.
+  const int small = std::min(rows, cols) - 1;
+  if (small > kMaxMatchedGroups) {
+    throw Error("score: " + std::to_string(rows - 1) + " true parts and " + std::to_string(cols - 1) +
+                " found parts; matching is limited to " + std::to_string(kMaxMatchedGroups) +
+                " on the smaller side");
+  }
   long matched = 0;
-  if (side > 0) {
-    dlib::matrix<long> cost(side, side);
-    cost = 0;
-    for (size_t r = 0; r + 1 < rows; ++r) {
-      for (size_t c = 0; c + 1 < cols; ++c) cost(r, c) = table[r][c];
+  if (small > 0) {
+    const bool by_row = rows <= cols;  // the smaller side indexes the candidates' owners
+    std::vector<std::vector<std::pair<long, int>>> best(small);  // (count, partner)
+    for (const auto& [rc, count] : table) {
+      const auto [r, c] = rc;
+      if (r == rows - 1 || c == cols - 1) continue;
+      best[by_row ? r : c].push_back({count, by_row ? c : r});
     }
-    const std::vector<long> assignment = dlib::max_cost_assignment(cost);
-    matched = dlib::assignment_cost(cost, assignment);
+    std::map<int, int> partner_index;  // candidate partner -> column of the assignment
+    for (auto& b : best) {
+      std::sort(b.begin(), b.end(), [](const auto& x, const auto& y) {
+        return x.first != y.first ? x.first > y.first : x.second < y.second;
+      });
+      if (static_cast<int>(b.size()) > small) b.resize(small);
+      for (const auto& [count, partner] : b) partner_index.emplace(partner, 0);
+    }
+    int k = 0;
+    for (auto& [partner, index] : partner_index) index = k++;
+    std::vector<std::vector<long>> gain(small, std::vector<long>(std::max(k, small), 0));  // rows ≤ columns
+    for (int owner = 0; owner < small; ++owner) {
+      for (const auto& [count, partner] : best[owner]) gain[owner][partner_index[partner]] = count;
+    }
+    matched = max_gain_assignment(gain);
   }
   out.misclassification = 1.0 - static_cast<double>(matched + unlabelled_left_alone) / n;
   out.unassigned = static_cast<double>(unassigned) / n;
 
   // Adjusted Rand index (Hubert & Arabie).
   double index = 0, a = 0, b = 0;
-  std::vector<double> col_sum(cols, 0);
-  for (size_t r = 0; r < rows; ++r) {
-    double row_sum = 0;
-    for (size_t c = 0; c < cols; ++c) {
-      index += choose2(table[r][c]);
-      row_sum += table[r][c];
-      col_sum[c] += table[r][c];
-    }
-    a += choose2(row_sum);
+  std::vector<double> row_sum(rows, 0), col_sum(cols, 0);
+  for (const auto& [rc, count] : table) {
+    index += choose2(static_cast<double>(count));
+    row_sum[rc.first] += count;
+    col_sum[rc.second] += count;
   }
-  for (double s : col_sum) b += choose2(s);
+  for (double v : row_sum) a += choose2(v);
+  for (double v : col_sum) b += choose2(v);
   const double expected = a * b / choose2(static_cast<double>(n));
   const double max_index = 0.5 * (a + b);
   out.ari = max_index == expected ? 1.0 : (index - expected) / (max_index - expected);

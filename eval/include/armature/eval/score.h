@@ -5,7 +5,7 @@
 // or unassigned).
 //   misclassification = 1 − (Σ over the best one-to-one matching of found parts to true parts of
 //       the points they share + unlabelled points left unassigned) / points scored;
-//     the matching maximises the shared points (Hungarian, dlib::max_cost_assignment), and every
+//     the matching maximises the shared points (Hungarian, over each true part's best candidates), and every
 //     other point counts as misclassified, unassigned ones included;
 //   adjusted Rand index between true classes and found labels (unassigned points form one
 //     cluster, as do unlabelled ones);
@@ -109,6 +109,9 @@ std::string brief_report(const Metrics& m);
 struct LabelAgreement {
   double misclassification = 0, unassigned = 0, ari = 0;
 };
+// Work and memory grow with the points and with k² · c for k labels on the smaller side and
+// c ≤ k² candidates on the other; k above kMaxMatchedGroups is refused (Error).
+constexpr int kMaxMatchedGroups = 200;
 LabelAgreement compare_labels(const std::vector<int>& truth, const std::vector<int>& found);
 
 }  // namespace armature::eval
