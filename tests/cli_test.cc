@@ -227,6 +227,15 @@ TEST_F(Cli, OverlayRefusesAModelOfOtherData) {
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("does not fit"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(path("o.png")));
+  // Of the same size, but naming a point the tracks lack (this aborted in std::map::at).
+  auto model = nlohmann::json::parse(read_text_file(path("model.json")));
+  model["parts"][0]["points"][0] = 99999;
+  const std::string odd = file("odd.json", model.dump());
+  const CliRun named = run("overlay " + chain_csv() + " --model " + odd + " -o " + path("o.png"));
+  EXPECT_NE(named.status, 0);
+  EXPECT_NE(named.output.find("odd.json: parts[0].points names point 99999, which"), std::string::npos)
+      << named.output;
+  EXPECT_FALSE(fs::exists(path("o.png")));
 }
 
 }  // namespace

@@ -197,6 +197,14 @@ TEST(Sweep, MethodsToldTheNumberOfParts) {
   EXPECT_GT(tr[0].metrics.joints.found_joints, 0);
   j["methods"] = {{"x", {{"method", "baseline-triangles"}, {"told", true}}}};
   expect_config_error(j, "methods.x.told: the paper's baselines cannot be told the number of parts");
+  // A grid's size is checked before its points are made (300³ points once took 3.7 GB first).
+  {
+    auto big = small_config();
+    std::vector<double> many(300);
+    for (int k = 0; k < 300; ++k) many[k] = 0.01 * (k + 1);
+    big["grids"] = {{{"sigma", many}, {"elastic", many}, {"outliers", std::vector<int>{0}}, {"eps_r", many}}};
+    expect_config_error(big, "grids[0]: 27000000 points x ");
+  }
   j["methods"] = {{"x", {{"method", "kmeans"}}}};
   expect_config_error(j, "methods.x.method: expected \"extract\", \"oracle\", \"ssc\", \"ransac\", \"command\", \"baseline-threshold\" or \"baseline-triangles\", got \"kmeans\"");
 }

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <atomic>
 #include <chrono>
 #include <filesystem>
@@ -186,6 +187,17 @@ SweepConfig parse_sweep_config(const Json& j, const std::string& source) {
         throw Error(where + ": unknown axis \"" + key + "\" (expected one of: " + list.substr(0, list.size() - 2) + ")");
       }
       axes.emplace_back(key, axis_values(key, values, where));
+    }
+    // The size, before any point is made: a few kilobytes of config can ask for billions.
+    double points = 1;
+    for (const auto& axis : axes) points *= static_cast<double>(axis.second.size());
+    const double extractions = points * static_cast<double>(c.scenes.size() * c.seeds.size());
+    if (extractions > kMaxSweepExtractions) {
+      char text[64];
+      std::snprintf(text, sizeof text, "%.0f", points);
+      throw Error(where + ": " + text + " points x " + std::to_string(c.scenes.size()) + " scene(s) x " +
+                  std::to_string(c.seeds.size()) + " seed(s) is more than " +
+                  std::to_string(static_cast<long>(kMaxSweepExtractions)) + " runs; split the sweep");
     }
     // Every combination, the last axis fastest.
     std::vector<size_t> at(axes.size(), 0);

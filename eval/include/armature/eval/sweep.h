@@ -92,6 +92,9 @@ struct SweepConfig {
   std::vector<MethodSpec> methods;
 };
 
+// The most runs (scenes × points × seeds) one grid of a sweep may ask for.
+constexpr double kMaxSweepExtractions = 1e6;
+
 // Throws Error naming `source` and the key.
 SweepConfig parse_sweep_config(const nlohmann::ordered_json& j, const std::string& source);
 SweepConfig read_sweep_config(const std::string& path);
