@@ -20,6 +20,14 @@ find_package(box2d 2.4 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 
+# ./run.sh test --sanitize: AddressSanitizer and UndefinedBehaviorSanitizer on everything built
+# here; any report fails the test that made it.
+option(ARMATURE_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(ARMATURE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Warnings for our own targets only.
 set(ARMATURE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
 

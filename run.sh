@@ -4,6 +4,7 @@
 #
 #   ./run.sh demo   synthesise a human, extract its articulated model, draw it, say where it is
 #   ./run.sh test   run the whole test suite (ctest); non-zero exit on any failure
+#   ./run.sh test --sanitize   the same, built with AddressSanitizer and UBSan (build-sanitize/)
 #   ./run.sh bench  run the benchmarks; write results/bench.json and results/BENCH.md
 #   ./run.sh build  only set up and build
 set -euo pipefail
@@ -75,14 +76,25 @@ bench() {
 }
 
 run_tests() {
+  if [[ "${1:-}" == "--sanitize" ]]; then
+    # A build of its own, with AddressSanitizer and UndefinedBehaviorSanitizer; a report aborts
+    # the test that made it, so a clean run is zero reports.
+    install_packages
+    local dir="${BUILD_DIR}-sanitize"
+    cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DARMATURE_SANITIZE=ON >/dev/null
+    cmake --build "$dir" -j "$JOBS"
+    (cd "$dir" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+      ctest --output-on-failure -j "$JOBS")
+    return
+  fi
   build
   (cd "$BUILD_DIR" && ctest --output-on-failure -j "$JOBS")
 }
 
 case "${1:-}" in
   demo) demo ;;
-  test) run_tests ;;
+  test) run_tests "${2:-}" ;;
   bench) bench ;;
   build) build ;;
-  *) echo "usage: ./run.sh demo|test|bench|build" >&2; exit 2 ;;
+  *) echo "usage: ./run.sh demo|test [--sanitize]|bench|build" >&2; exit 2 ;;
 esac
