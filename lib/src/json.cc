@@ -9,7 +9,6 @@
 #include <cerrno>
 #include <charconv>
 #include <cstring>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>

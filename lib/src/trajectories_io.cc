@@ -243,14 +243,8 @@ Trajectories parse_trajectories_csv(std::string_view text, const std::string& so
     tracks.at(r.frame, index_of(r.point)) = {r.x, r.y};
   });
   chunks.clear();
-  for (size_t slot = 0; slot < line_of.size(); ++slot) {
-    if (line_of[slot] == 0) {
-      throw Error(source + ": point " + std::to_string(tracks.point_ids[slot % n]) +
-                  " has no row for frame " + std::to_string(slot / n) +
-                  "; incomplete tracks are not supported: every point needs a row in every frame 0.." +
-                  std::to_string(max_frame));
-    }
-  }
+  // Every slot is filled: there are no more slots than rows (checked above), and no row filled
+  // a slot twice.
   validate_trajectories(tracks, source);
   return tracks;
 }
