@@ -111,7 +111,10 @@ TEST(Verify, FindJointsEqualsGenerateThenVerify) {
         EXPECT_EQ(fused[k].t1, plain[k].t1);
         EXPECT_EQ(fused[k].t2, plain[k].t2);
         EXPECT_EQ(fused[k].c_part_a, plain[k].c_part_a);
-        EXPECT_EQ(fused[k].track, plain[k].track);
+        EXPECT_TRUE(fused[k].track.empty());  // computed for the joints reported only
+        std::vector<Eigen::Vector2d> track;
+        joint_track(parts[fused[k].part_a], parts[fused[k].part_b], fused[k].c_part_a, fused[k].c_part_b, &track);
+        EXPECT_EQ(track, plain[k].track);
       }
     }
   }
@@ -153,8 +156,10 @@ TEST(Verify, FindJointsRefinesTheSelectedJoint) {
   const Joint r = find_joints({h.a, h.b}, 100, {}, refined).at(0);
   const Joint p = find_joints({h.a, h.b}, 100, {}, paper).at(0);
   const auto error = [&h](const Joint& j) {
+    std::vector<Eigen::Vector2d> track;
+    joint_track(h.a, h.b, j.c_part_a, j.c_part_b, &track);
     double e = 0;
-    for (int t = 0; t < 100; ++t) e += (j.track[t] - h.joint[t]).norm() / 100;
+    for (int t = 0; t < 100; ++t) e += (track[t] - h.joint[t]).norm() / 100;
     return e;
   };
   EXPECT_LT(error(r), error(p));

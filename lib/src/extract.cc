@@ -127,7 +127,10 @@ void add_joints_and_parts(const Trajectories& tracks, const Triangulation* tri, 
   for (int k : tree.joint_of_edge) reported[k] = true;
   for (size_t k = 0; k < joints.size(); ++k) {
     const Joint& j = joints[k];
-    if (reported[k]) model->joints.push_back({{j.part_a, j.part_b}, j.inaccuracy, j.c_part_a, j.c_part_b, j.track});
+    if (!reported[k]) continue;
+    model->joints.push_back({{j.part_a, j.part_b}, j.inaccuracy, j.c_part_a, j.c_part_b, j.track});
+    // find_joints' joints come without their tracks; given ones have theirs.
+    if (!given) joint_track(parts.parts[j.part_a], parts.parts[j.part_b], j.c_part_a, j.c_part_b, &model->joints.back().track);
   }
   model->tree = tree.edges;
   for (int i : parts.unassigned) model->unassigned.push_back(id[i]);

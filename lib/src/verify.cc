@@ -74,10 +74,11 @@ std::pair<Eigen::Vector2d, Eigen::Vector2d> refine_joint(const Part& a, const Pa
 double joint_track(const Part& a, const Part& b, const Eigen::Vector2d& c_a, const Eigen::Vector2d& c_b,
                    std::vector<Eigen::Vector2d>* track) {
   double mu = 0;
-  track->resize(a.centroid.size());
-  for (size_t t = 0; t < track->size(); ++t) {
+  const size_t frames = a.centroid.size();
+  if (track) track->resize(frames);
+  for (size_t t = 0; t < frames; ++t) {
     const Eigen::Vector2d pa = a.to_world(t, c_a), pb = b.to_world(t, c_b);
-    (*track)[t] = (pa + pb) / 2;
+    if (track) (*track)[t] = (pa + pb) / 2;
     mu = std::max(mu, (pa - pb).norm());
   }
   return mu;
@@ -94,20 +95,17 @@ double inaccuracy(const Part& a, const Part& b, const Hypothesis& h, double give
 
 namespace {
 
-// The joint refined over every frame when it stays valid; its μ and track from the refined
-// local positions.
+// The joint refined over every frame when it stays valid; its μ from the refined local positions.
 void refine_selected(const std::vector<Part>& parts, const VerifyOptions& verify, Joint& j) {
   constexpr int kReweightings = 5;
   const Part& a = parts[j.part_a];
   const Part& b = parts[j.part_b];
   const auto [c_a, c_b] = refine_joint(a, b, j.c_part_a, j.c_part_b, kReweightings);
-  std::vector<Eigen::Vector2d> track;
-  const double mu = joint_track(a, b, c_a, c_b, &track);
+  const double mu = joint_track(a, b, c_a, c_b, nullptr);
   if (!(mu < verify.max_inaccuracy)) return;
   j.c_part_a = c_a;
   j.c_part_b = c_b;
   j.inaccuracy = mu;
-  j.track = std::move(track);
 }
 
 }  // namespace

@@ -40,7 +40,8 @@ struct Joint {
   double inaccuracy = 0;       // μ, pixels
   int t1 = 0, t2 = 0;          // the instants of the hypothesis it came from
   Eigen::Vector2d c_part_a, c_part_b;  // the joint in each part's frame, pixels
-  std::vector<Eigen::Vector2d> track;  // image position per frame, pixels
+  // Image position per frame, pixels; find_joints leaves it empty (joint_track computes it).
+  std::vector<Eigen::Vector2d> track;
 };
 
 // The joint's local positions (c_a, c_b) that minimise Σ_t ρ(‖a(t) − b(t)‖), with
@@ -54,7 +55,8 @@ std::pair<Eigen::Vector2d, Eigen::Vector2d> refine_joint(const Part& a, const Pa
                                                          const Eigen::Vector2d& c_b, int iterations);
 
 // The joint of local positions (c_a, c_b): its image track (a(t) + b(t)) / 2 into *track (one
-// position per frame), and its inaccuracy μ = max_t ‖a(t) − b(t)‖, returned.
+// position per frame; none when track is null), and its inaccuracy μ = max_t ‖a(t) − b(t)‖,
+// returned.
 double joint_track(const Part& a, const Part& b, const Eigen::Vector2d& c_a, const Eigen::Vector2d& c_b,
                    std::vector<Eigen::Vector2d>* track);
 
@@ -63,7 +65,9 @@ double inaccuracy(const Part& a, const Part& b, const Hypothesis& h,
                   double give_up_at = std::numeric_limits<double>::infinity());
 
 // Stages 6 and 7, pair by pair: the hypotheses of each pair of parts (pair_hypotheses), and of
-// them the valid one of least μ, as a joint; ordered by (part_a, part_b). Pairs are shared among
+// them the valid one of least μ, as a joint; ordered by (part_a, part_b). The joints have no
+// tracks: every pair may give one, and of those only the few a model reports need their frames
+// (joint_track). Pairs are shared among
 // `threads` threads, the result does not depend on it. No pair's hypotheses outlive it; each
 // part's rotations are computed once, and each hypothesis is first checked at the window
 // boundaries, where a violation rejects it without a pass over every frame (kernels/

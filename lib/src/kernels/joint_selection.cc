@@ -8,8 +8,8 @@
 namespace armature::kernels {
 namespace {
 
-// The joint of pair (a, b) from its chosen hypothesis.
-Joint make_joint(const Part& a, const Part& b, const Hypothesis& h, double mu) {
+// The joint of pair (a, b) from its chosen hypothesis (no track: find_joints).
+Joint make_joint(const Hypothesis& h, double mu) {
   Joint j;
   j.part_a = h.part_a;
   j.part_b = h.part_b;
@@ -18,7 +18,6 @@ Joint make_joint(const Part& a, const Part& b, const Hypothesis& h, double mu) {
   j.t2 = h.t2;
   j.c_part_a = h.c_part_a;
   j.c_part_b = h.c_part_b;
-  joint_track(a, b, h.c_part_a, h.c_part_b, &j.track);  // μ is known, from the selection
   return j;
 }
 
@@ -71,7 +70,7 @@ std::optional<Joint> select_joint(const Part& a, const PartRotations& ra, const 
     bound = mu;
   }
   if (!best) return {};
-  return make_joint(a, b, *best, bound);
+  return make_joint(*best, bound);
 }
 
 }  // namespace armature::kernels
