@@ -210,7 +210,7 @@ TEST_F(Cli, SynthRefusesUnknownScenesAndParametersWritingNothing) {
       {"--scene chain --sigma -1", "synth --sigma: sigma: must be in [0, 50], got -1"},
       {"--scene chain --frames 1", "synth --frames: frames: must be in [2, 100000], got 1"},
       {"--scene chain --sliding 2.5", "synth --sliding: sliding: expected an integer, got '2.5'"},
-      {"--scene chain --seed -1", "synth --seed: seed: must be in [0,"},
+      {"--scene chain --seed -1", "synth --seed: seed: must be in [0, 18446744073709551616), got -1"},
   };
   for (const auto& [args, needle] : cases) {
     const CliRun r = run("synth " + args + " -o " + path("out"));

@@ -122,7 +122,10 @@ TEST(SweepConfig, RejectsUnknownKeysAndBadValues) {
   expect_config_error(j, "seeds: needs at least one seed");
   j = small_config();
   j["seeds"] = {1, -1};
-  expect_config_error(j, "c.json.seeds: seed: must be in [0,");
+  expect_config_error(j, "c.json.seeds: seed: must be in [0, 18446744073709551616), got -1");
+  j = small_config();
+  j["seeds"] = {18446744073709551615ull};  // the largest seed, exactly
+  EXPECT_EQ(parse_sweep_config(j, "c.json").seeds, std::vector<uint64_t>{18446744073709551615ull});
   j = small_config();
   j["frames"] = 40.9;
   expect_config_error(j, "c.json: frames: expected an integer in [2, 100000], got 40.9");

@@ -13,7 +13,10 @@ namespace {
 std::string bound(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   if (v == M_PI) return "pi";
-  if (v == std::floor(v) && std::abs(v) < 1e15) return std::to_string(static_cast<long long>(v));
+  if (v == std::floor(v) && std::abs(v) <= 0x1p64) {  // whole numbers in full: 2^64 is 18446744073709551616
+    char text[32];
+    return std::string(text, std::to_chars(text, text + sizeof text, v, std::chars_format::fixed).ptr);
+  }
   return shortest_text(v);
 }
 
@@ -30,7 +33,9 @@ std::string join(const std::vector<std::string>& items, const char* separator) {
 
 }  // namespace
 
-bool Range::contains(double v) const {
+static_assert(std::numeric_limits<long double>::digits >= 64, "Range::contains needs a 64-bit mantissa");
+
+bool Range::contains(long double v) const {
   return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
 }
 
@@ -61,9 +66,11 @@ std::string check(const std::string& key, SettingType type, const Range& range,
       }
       break;
   }
-  // An integer beyond any range's bounds must not wrap on its way to double.
-  const double v = value.is_number_unsigned() ? static_cast<double>(value.get<uint64_t>())
-                                              : value.get<double>();
+  // An integer is compared exactly: a long double holds every 64-bit integer (x86-64's 80-bit
+  // format), where a double would round 2^64 − 1 up to 2^64.
+  const long double v = value.is_number_unsigned() ? static_cast<long double>(value.get<uint64_t>())
+                      : value.is_number_integer()  ? static_cast<long double>(value.get<int64_t>())
+                                                   : value.get<double>();
   if (!range.contains(v)) return key + ": must be in " + range.text() + ", got " + shown(value);
   return {};
 }

@@ -17,7 +17,7 @@ const SettingsTable<SynthOptions>& synth_settings() {
     t.push_back(string_choice_setting("scene", &SynthOptions::scene, scenes, "Scene (--list shows them)"));
     t.push_back(member_setting("frames", &SynthOptions::frames, "", {2, 100000},
                                "Video frames (30 per simulated second)"));
-    t.push_back(member_setting("seed", &SynthOptions::seed, "", {0, 18446744073709551615.0},
+    t.push_back(member_setting("seed", &SynthOptions::seed, "", {0, 0x1p64, false, true},
                                "Seed of every random draw"));
     const SettingsTable<SimulationOptions> simulation = {
         member_setting("substeps", &SimulationOptions::substeps, "", {1, 100}, "Box2D steps per video frame"),

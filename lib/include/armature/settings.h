@@ -23,7 +23,7 @@ enum class SettingType { kReal, kInteger, kFlag, kChoice };
 struct Range {
   double lo = 0, hi = 0;
   bool lo_open = false, hi_open = false;
-  bool contains(double v) const;
+  bool contains(long double v) const;  // exact for every 64-bit integer
   std::string text() const;  // "(0, inf)", "[1, 10000]"
 };
 
