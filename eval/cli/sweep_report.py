@@ -11,8 +11,10 @@ library and Debian's python3-matplotlib.
 import csv
 import json
 import math
+import os
 import statistics
 import sys
+import tempfile
 from collections import defaultdict, Counter
 
 import matplotlib
@@ -21,6 +23,25 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 UNITS = {"sigma": "px", "elastic": "px", "spacing": "px", "density": "per 1000 px²"}
+
+
+def write_atomic(path, write):
+    """Replaces `path` whole or not at all, as the tool's own writer does (json.h): write(file)
+    fills a temporary created exclusively beside it, which is synced and renamed over it, or
+    removed on any error."""
+    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path) or ".", prefix=f".{os.path.basename(path)}.partial-")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            write(f)
+            f.flush()
+            os.fsync(f.fileno())
+        mask = os.umask(0)
+        os.umask(mask)
+        os.chmod(tmp, 0o666 & ~mask)  # mkstemp's 0600 widened as a new file's would be
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
 
 
 def varying_axes(columns, rows):
@@ -172,13 +193,12 @@ def main():
                      fontsize=9)
         fig.tight_layout(rect=(0, 0, 1, 0.97))
         png = f"{outdir}/{name}-{axis}.png"
-        fig.savefig(png, dpi=90)
+        write_atomic(png, lambda f: fig.savefig(f, dpi=90, format="png"))
         plt.close(fig)
         md.append(f"![{axis}]({name}-{axis}.png)")
         md.append("")
 
-    with open(f"{outdir}/{name}.md", "w") as f:
-        f.write("\n".join(md) + "\n")
+    write_atomic(f"{outdir}/{name}.md", lambda f: f.write(("\n".join(md) + "\n").encode()))
     print(f"wrote {outdir}/{name}.md")
 
 
