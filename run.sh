@@ -5,6 +5,8 @@
 #   ./run.sh demo   synthesise a human, extract its articulated model, draw it, say where it is
 #   ./run.sh test   run the whole test suite (ctest); non-zero exit on any failure
 #   ./run.sh test --sanitize   the same, built with AddressSanitizer and UBSan (build-sanitize/)
+#   ./run.sh fuzz SECONDS   run each libFuzzer target (tests/fuzz) that long, built with clang
+#                           (build-fuzz/); findings in build-fuzz/findings/
 #   ./run.sh bench  run the benchmarks; write results/bench.json and results/BENCH.md
 #   ./run.sh build  only set up and build
 set -euo pipefail
@@ -14,7 +16,7 @@ BUILD_DIR=${ARMATURE_BUILD_DIR:-build}
 JOBS=$(nproc)
 PACKAGES=(cmake ninja-build g++ pkg-config
           libeigen3-dev libopencv-dev libbox2d-dev libgtest-dev libbenchmark-dev
-          nlohmann-json3-dev libcli11-dev libmatio-dev python3-matplotlib)
+          nlohmann-json3-dev libcli11-dev libmatio-dev zlib1g-dev python3-matplotlib)
 
 install_packages() {
   local missing=()
@@ -91,10 +93,58 @@ run_tests() {
   (cd "$BUILD_DIR" && ctest --output-on-failure -j "$JOBS")
 }
 
+fuzz() {
+  local seconds=${1:-}
+  if [[ ! "$seconds" =~ ^[1-9][0-9]{0,6}$ ]]; then
+    echo "run.sh fuzz: expected SECONDS per target, a whole number from 1 to 9999999, got '${seconds}'" >&2
+    exit 2
+  fi
+  PACKAGES+=(clang libomp-dev)
+  install_packages
+  local dir="${BUILD_DIR}-fuzz"
+  CC=clang CXX=clang++ cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DARMATURE_FUZZ=ON -DBUILD_TESTING=OFF >/dev/null
+  cmake --build "$dir" -j "$JOBS" --target fuzz_targets
+  mkdir -p "$dir/findings" "$dir/logs"
+  local targets=() t
+  for t in tests/fuzz/corpus/*/; do targets+=("$(basename "$t")"); done
+  # One target per core at a time. New inputs go to build-fuzz/corpus/<target>, which later runs
+  # start from; the committed seeds in tests/fuzz/corpus/<target> are only read.
+  local running=0
+  for t in "${targets[@]}"; do
+    mkdir -p "$dir/corpus/$t"
+    echo "== $t: ${seconds} s"
+    ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+      "$dir/tests/fuzz/${t}_fuzz" -max_total_time="$seconds" -timeout=30 -rss_limit_mb=4096 \
+      -print_final_stats=1 -artifact_prefix="$dir/findings/${t}-" \
+      "$dir/corpus/$t" "tests/fuzz/corpus/$t" >"$dir/logs/$t.log" 2>&1 &
+    running=$((running + 1))
+    if ((running >= JOBS)); then wait -n || true; running=$((running - 1)); fi
+  done
+  wait || true
+  local failed=0 runs
+  echo
+  printf '%-16s %14s  %s\n' target executions result
+  for t in "${targets[@]}"; do
+    runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$dir/logs/$t.log" | tail -1)
+    if grep -q "^Done " "$dir/logs/$t.log" && ! compgen -G "$dir/findings/${t}-*" >/dev/null; then
+      printf '%-16s %14s  %s\n' "$t" "${runs:-?}" "no finding"
+    else
+      printf '%-16s %14s  %s\n' "$t" "${runs:-?}" "FINDING: see $dir/logs/$t.log and $dir/findings/${t}-*"
+      failed=1
+    fi
+  done
+  if ((failed)); then
+    echo "run.sh fuzz: findings; each becomes a regression test: copy it into tests/fuzz/corpus/<target>/" >&2
+    exit 1
+  fi
+}
+
 case "${1:-}" in
   demo) demo ;;
   test) run_tests "${2:-}" ;;
+  fuzz) fuzz "${2:-}" ;;
   bench) bench ;;
   build) build ;;
-  *) echo "usage: ./run.sh demo|test [--sanitize]|bench|build" >&2; exit 2 ;;
+  *) echo "usage: ./run.sh demo|test [--sanitize]|fuzz SECONDS|bench|build" >&2; exit 2 ;;
 esac

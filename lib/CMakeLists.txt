@@ -35,7 +35,7 @@ function(armature_core_library name)
                              PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/src)
   target_link_libraries(${name}
     PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-    PRIVATE opencv_core opencv_imgproc OpenMP::OpenMP_CXX PkgConfig::MATIO)
+    PRIVATE opencv_core opencv_imgproc OpenMP::OpenMP_CXX PkgConfig::MATIO ZLIB::ZLIB)
   # No fused multiply-add: the SIMD clones (src/kernels/simd.h) must round alike on every CPU. No errno
   # from math functions and no floating-point traps (nothing reads either), so that std::sqrt and
   # the selects of branch-free code vectorise on AVX2 as on AVX-512; values do not change. The

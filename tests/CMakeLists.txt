@@ -71,3 +71,5 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/isa_probe
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_outputs.cmake)
 endif()
+
+add_subdirectory(fuzz)

@@ -67,6 +67,31 @@ TEST(Hopkins, BadFilesAreNamed) {
   EXPECT_THROW(read_hopkins_dir(dir.string()), Error);
 }
 
+// The hostile files of the fuzz corpus (tests/fuzz/make_mat_seeds.py): each refused by name.
+TEST(Hopkins, HostileFilesAreRefusedWithTheirReason) {
+  const std::string dir = std::string(ARMATURE_SOURCE_DIR) + "/tests/fuzz/corpus/hopkins/";
+  const std::pair<const char*, const char*> cases[] = {
+      // Checked before inflating: the file is 238 bytes.
+      {"claims_huge_z.mat", "claims_huge_z.mat: byte 128: variable 'y' holds 300000000 values, more than 150000000 (the reader's limit)"},
+      // Once NaN positions: matio left the 18 missing values zero.
+      {"short_data.mat", "short_data.mat: byte 128: variable 'y' holds 48 bytes of data for 24 values of 8 bytes"},
+      // Found by the fuzzer: matio allocated 4.3 GB for this 304-byte file's first variable.
+      {"oom-rank-in-compressed-header.mat", "oom-rank-in-compressed-header.mat: byte 128: an element of 224 bytes, the file has 168 left"},
+      // Once a SIGSEGV (the largest of no labels).
+      {"no_points.mat", "no_points.mat: 'y' holds no points or no frames"},
+      // Once groups = -2147483648.
+      {"label_1e300.mat", "label_1e300.mat: 's' label of point 0 must be an integer in [1, 3]"},
+  };
+  for (const auto& [name, message] : cases) {
+    try {
+      read_hopkins_mat(dir + name);
+      ADD_FAILURE() << name << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Hopkins, LabelAgreementWithTheMotionGroups) {
   const HopkinsSequence seq = read_hopkins_dir(kDir).front();
   // The groups themselves score 0; everything unassigned scores 1.

@@ -21,6 +21,11 @@ std::string shortest_text(double v) {
   return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
 }
 
+std::string whole_number_text(double v) {
+  char buf[400];  // the largest double has 309 digits
+  return std::string(buf, std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed).ptr);
+}
+
 namespace {
 // The whole file in a buffer that is not zeroed first.
 std::pair<std::unique_ptr<char[]>, size_t> read_file(const std::string& path) {

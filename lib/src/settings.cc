@@ -13,10 +13,7 @@ namespace {
 std::string bound(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   if (v == M_PI) return "pi";
-  if (v == std::floor(v) && std::abs(v) <= 0x1p64) {  // whole numbers in full: 2^64 is 18446744073709551616
-    char text[32];
-    return std::string(text, std::to_chars(text, text + sizeof text, v, std::chars_format::fixed).ptr);
-  }
+  if (v == std::floor(v) && std::abs(v) <= 0x1p64) return whole_number_text(v);
   return shortest_text(v);
 }
 

@@ -198,7 +198,7 @@ SceneSpec make_scene(const std::string& name, const std::map<std::string, double
     for (const ParamSpec& p : e.info.params) values[p.name] = p.value;
     for (const auto& [key, value] : params) {
       const auto spec = std::find_if(e.info.params.begin(), e.info.params.end(),
-                                     [&](const ParamSpec& p) { return p.name == key; });
+                                     [&key = key](const ParamSpec& p) { return p.name == key; });
       if (spec == e.info.params.end()) {
         std::string known;
         for (const ParamSpec& p : e.info.params) known += (known.empty() ? "" : ", ") + p.name;

@@ -24,6 +24,8 @@ using Json = nlohmann::ordered_json;
 
 // The shortest text that reads back to the same double (CSV cells, messages).
 std::string shortest_text(double v);
+// A whole number's every digit, without exponent (2^64 is 18446744073709551616).
+std::string whole_number_text(double v);
 
 std::string read_text_file(const std::string& path);
 // Every file the tool writes goes through here. A regular file (or none) is replaced whole or

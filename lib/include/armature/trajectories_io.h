@@ -38,7 +38,12 @@ struct HopkinsMat {
   std::vector<int> labels;  // per point, 0-based motion group
   int groups = 0;
 };
-// Throws Error naming the file and the variable on a missing or malformed variable.
+// The most values (3 × points × frames for y) a .mat variable may hold: 1.2 GB of doubles.
+constexpr double kMaxMatValues = 1.5e8;
+// Little-endian MATLAB 5 files (-v6, -v7) only. Before matio reads the file, every variable's
+// header is checked (a compressed one's inflated alone): a numeric or character array, its
+// header within its element, a name of at most 63 bytes, at most kMaxMatValues values. Throws
+// Error naming the file and the variable, or the byte where the container is malformed.
 HopkinsMat read_hopkins_mat(const std::string& path);
 
 }  // namespace armature
