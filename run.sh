@@ -5,8 +5,9 @@
 #   ./run.sh demo   synthesise a human, extract its articulated model, draw it, say where it is
 #   ./run.sh test   run the whole test suite (ctest); non-zero exit on any failure
 #   ./run.sh test --sanitize   the same, built with AddressSanitizer and UBSan (build-sanitize/)
-#   ./run.sh fuzz SECONDS   run each libFuzzer target (tests/fuzz) that long, built with clang
-#                           (build-fuzz/); findings in build-fuzz/findings/
+#   ./run.sh fuzz SECONDS [TARGET...]   run each libFuzzer target (tests/fuzz; all when none are
+#                           named) that long, built with clang (build-fuzz/); findings in
+#                           build-fuzz/findings/<time of the run>/
 #   ./run.sh bench  run the benchmarks; write results/bench.json and results/BENCH.md
 #   ./run.sh build  only set up and build
 set -euo pipefail
@@ -99,15 +100,21 @@ fuzz() {
     echo "run.sh fuzz: expected SECONDS per target, a whole number from 1 to 9999999, got '${seconds}'" >&2
     exit 2
   fi
+  local targets=("${@:2}") t
+  if ((${#targets[@]} == 0)); then
+    for t in tests/fuzz/corpus/*/; do targets+=("$(basename "$t")"); done
+  fi
+  for t in "${targets[@]}"; do
+    [[ -d "tests/fuzz/corpus/$t" ]] || { echo "run.sh fuzz: no target '$t' (tests/fuzz/corpus/ has one folder per target)" >&2; exit 2; }
+  done
   PACKAGES+=(clang libomp-dev)
   install_packages
   local dir="${BUILD_DIR}-fuzz"
   CC=clang CXX=clang++ cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DARMATURE_FUZZ=ON -DBUILD_TESTING=OFF >/dev/null
   cmake --build "$dir" -j "$JOBS" --target fuzz_targets
-  mkdir -p "$dir/findings" "$dir/logs"
-  local targets=() t
-  for t in tests/fuzz/corpus/*/; do targets+=("$(basename "$t")"); done
+  local found="$dir/findings/$(date -u +%Y%m%d-%H%M%S)"  # this run's, apart from earlier ones
+  mkdir -p "$found" "$dir/logs"
   # One target per core at a time. New inputs go to build-fuzz/corpus/<target>, which later runs
   # start from; the committed seeds in tests/fuzz/corpus/<target> are only read.
   local running=0
@@ -116,7 +123,7 @@ fuzz() {
     echo "== $t: ${seconds} s"
     ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
       "$dir/tests/fuzz/${t}_fuzz" -max_total_time="$seconds" -timeout=30 -rss_limit_mb=4096 \
-      -print_final_stats=1 -artifact_prefix="$dir/findings/${t}-" \
+      -print_final_stats=1 -artifact_prefix="$found/${t}-" \
       "$dir/corpus/$t" "tests/fuzz/corpus/$t" >"$dir/logs/$t.log" 2>&1 &
     running=$((running + 1))
     if ((running >= JOBS)); then wait -n || true; running=$((running - 1)); fi
@@ -127,10 +134,10 @@ fuzz() {
   printf '%-16s %14s  %s\n' target executions result
   for t in "${targets[@]}"; do
     runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$dir/logs/$t.log" | tail -1)
-    if grep -q "^Done " "$dir/logs/$t.log" && ! compgen -G "$dir/findings/${t}-*" >/dev/null; then
+    if grep -q "^Done " "$dir/logs/$t.log" && ! compgen -G "$found/${t}-*" >/dev/null; then
       printf '%-16s %14s  %s\n' "$t" "${runs:-?}" "no finding"
     else
-      printf '%-16s %14s  %s\n' "$t" "${runs:-?}" "FINDING: see $dir/logs/$t.log and $dir/findings/${t}-*"
+      printf '%-16s %14s  %s\n' "$t" "${runs:-?}" "FINDING: see $dir/logs/$t.log and $found/${t}-*"
       failed=1
     fi
   done
@@ -143,8 +150,8 @@ fuzz() {
 case "${1:-}" in
   demo) demo ;;
   test) run_tests "${2:-}" ;;
-  fuzz) fuzz "${2:-}" ;;
+  fuzz) fuzz "${@:2}" ;;
   bench) bench ;;
   build) build ;;
-  *) echo "usage: ./run.sh demo|test [--sanitize]|fuzz SECONDS|bench|build" >&2; exit 2 ;;
+  *) echo "usage: ./run.sh demo|test [--sanitize]|fuzz SECONDS [TARGET...]|bench|build" >&2; exit 2 ;;
 esac
