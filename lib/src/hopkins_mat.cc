@@ -81,8 +81,9 @@ void check_container(const std::string& path) {
       refuse(at, "an element of " + std::to_string(outer.bytes) + " bytes, the file has " +
                      std::to_string(file.size() - at - 8) + " left");
     }
-    // The variable's first bytes, enough for its flags, dimensions, name and data tag, and its
-    // whole size; a compressed one is inflated (into a small buffer, only its head kept).
+    // The variable's first bytes, enough for its flags, dimensions, name and data tag, and how
+    // many bytes it has; a compressed one is inflated into a small buffer (its head kept) until
+    // it has shown the size its tag declares, or ended.
     constexpr size_t kHeader = 512;
     std::string head;
     size_t size = 0;
@@ -92,8 +93,9 @@ void check_container(const std::string& path) {
       z.next_in = const_cast<unsigned char*>(bytes + at + 8);
       z.avail_in = outer.bytes;
       std::vector<unsigned char> buffer(1 << 16);
+      const auto declared = [&] { return head.size() < 8 ? SIZE_MAX : 8 + size_t{tag_at(reinterpret_cast<const unsigned char*>(head.data())).bytes}; };
       int status = Z_OK;
-      while (status == Z_OK) {
+      while (status == Z_OK && size < declared()) {
         z.next_out = buffer.data();
         z.avail_out = static_cast<uInt>(buffer.size());
         status = inflate(&z, Z_NO_FLUSH);
@@ -102,7 +104,7 @@ void check_container(const std::string& path) {
         size += got;
       }
       inflateEnd(&z);
-      if (status != Z_STREAM_END) refuse(at, "corrupt or truncated compressed data");
+      if (status != Z_OK && status != Z_STREAM_END) refuse(at, "corrupt compressed data");
     } else if (outer.type == kMiMatrix) {
       head = file.substr(at, std::min<size_t>(8 + outer.bytes, kHeader));
       size = 8 + outer.bytes;
@@ -112,10 +114,11 @@ void check_container(const std::string& path) {
     // head: the matrix tag, then array flags, dimensions and name, each a tag and its data.
     const auto* h = reinterpret_cast<const unsigned char*>(head.data());
     size_t pos = 0;
+    const auto left = [&] { return pos < head.size() ? head.size() - pos : 0; };
     const auto next = [&](uint32_t type, const char* what) {
-      if (head.size() - pos < 8) refuse(at, std::string("a variable without its ") + what);
+      if (left() < 8) refuse(at, std::string("a variable without its ") + what);
       const Tag t = tag_at(h + pos);
-      if (t.type != type || t.bytes > head.size() - pos - t.header) {
+      if (t.type != type || t.bytes > left() - t.header) {
         refuse(at, std::string("a variable whose ") + what + " is malformed or longer than " +
                        std::to_string(kHeader) + " bytes");
       }
@@ -126,7 +129,7 @@ void check_container(const std::string& path) {
     if (head.size() < 8 || tag_at(h).type != kMiMatrix) refuse(at, "a compressed element that is not a variable");
     const uint32_t matrix_bytes = tag_at(h).bytes;
     if (matrix_bytes > size - 8) {
-      refuse(at, "a variable of " + std::to_string(matrix_bytes) + " bytes in " + std::to_string(size - 8));
+      refuse(at, "a variable that declares " + std::to_string(matrix_bytes) + " bytes and holds " + std::to_string(size - 8));
     }
     pos = 8;
     const auto [flags, flag_bytes] = next(kMiUint32, "array flags");
@@ -154,7 +157,7 @@ void check_container(const std::string& path) {
     }
     // Its (real) data: exactly its values, within the variable. matio reads no more than the data
     // holds and leaves the rest of the array zero.
-    if (head.size() - pos < 8) refuse(at, variable + " without its data, or a header longer than " + std::to_string(kHeader) + " bytes");
+    if (left() < 8) refuse(at, variable + " without its data, or a header longer than " + std::to_string(kHeader) + " bytes");
     const Tag data = tag_at(h + pos);
     static const std::map<uint32_t, int> kSize = {{1, 1}, {2, 1}, {3, 2}, {4, 2}, {5, 4}, {6, 4}, {7, 4},
                                                   {9, 8}, {12, 8}, {13, 8}, {16, 1}, {17, 2}, {18, 4}};
