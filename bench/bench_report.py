@@ -4,11 +4,16 @@
 usage: bench_report.py OUT_JSON OUT_MD BENCH.json [BENCH.json ...]
 """
 import json
+import os
 import platform
 import re
 import subprocess
 import sys
 from collections import defaultdict
+
+# The tool's writer, as the sweep report uses it: whole files or none.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "eval", "cli"))
+from sweep_report import write_atomic  # noqa: E402
 
 
 def args_of(name):
@@ -45,8 +50,7 @@ def main():
             if b["name"].endswith("_median"):
                 b["name"] = b["name"][: -len("_median")]
         merged["benchmarks"] += medians or [b for b in data["benchmarks"] if b.get("run_type", "iteration") == "iteration"]
-    with open(out_json, "w") as f:
-        json.dump(merged, f, indent=1)
+    write_atomic(out_json, lambda f: f.write(json.dumps(merged, indent=1).encode()))
 
     ms = {}  # (bench, frozenset args) -> ms
     rows = defaultdict(list)
@@ -153,8 +157,7 @@ def main():
         md.append("")
 
     md.append(open(sys.argv[0].replace("bench_report.py", "BENCH_NOTES.md")).read())
-    with open(out_md, "w") as f:
-        f.write("\n".join(md) + "\n")
+    write_atomic(out_md, lambda f: f.write(("\n".join(md) + "\n").encode()))
     print(f"wrote {out_json} and {out_md}")
 
 
