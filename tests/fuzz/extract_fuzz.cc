@@ -64,9 +64,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (int threads : {1, 2}) {
     options.num_threads = threads;
     Model m;
+    // A refusal names the tracks, the triangulation of frame 0, or the number of parts told.
     const bool ok = fuzz::accepts([&] {
       m = method % 4 == 3 ? baseline_triangles(tracks, options) : extract(tracks, options, groups);
-    }, "trajectories");
+    }, {"trajectories", "triangulate", "groups"});
     const std::string text = ok ? model_to_json(m, false).dump() : "refused";
     if (ok) check(m, tracks);
     if (threads == 1) first = text;

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 namespace armature::fuzz {
 
@@ -27,18 +28,19 @@ inline const std::string kSource = "fuzz-input";
   std::abort();
 }
 
-// Runs `read`; an Error is a refusal and must name the input (kSource, or `source` given).
-// Returns whether the input was accepted.
+// Runs `read`; an Error is a refusal and must name what it refuses: one of `names` (the input,
+// kSource unless given, or the option at fault). Returns whether the input was accepted.
 template <typename Read>
-bool accepts(Read&& read, const std::string& source = kSource) {
+bool accepts(Read&& read, const std::vector<std::string>& names = {kSource}) {
   try {
     read();
     return true;
   } catch (const Error& e) {
-    if (std::string(e.what()).find(source) == std::string::npos) {
-      fail(std::string("a refusal that does not name the input: ") + e.what());
+    const std::string message = e.what();
+    for (const std::string& name : names) {
+      if (message.find(name) != std::string::npos) return false;
     }
-    return false;
+    fail("a refusal that names none of what it could refuse: " + message);
   }
 }
 

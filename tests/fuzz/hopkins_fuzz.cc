@@ -30,7 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   FILE* f = std::fopen(path.c_str(), "wb");
   if (!f || std::fwrite(data, 1, size, f) != size || std::fclose(f) != 0) fuzz::fail("cannot write " + path);
   HopkinsMat mat;
-  if (!fuzz::accepts([&] { mat = read_hopkins_mat(path); }, path)) return 0;
+  if (!fuzz::accepts([&] { mat = read_hopkins_mat(path); }, {path})) return 0;
   validate_trajectories(mat.tracks, "accepted tracks");
   if (mat.labels.size() != static_cast<size_t>(mat.tracks.num_points()) || mat.groups < 1 ||
       std::any_of(mat.labels.begin(), mat.labels.end(), [&](int l) { return l < 0 || l >= mat.groups; })) {
