@@ -2,6 +2,11 @@
 # with replay_main.cc and ctest replays its committed corpus (corpus/<target>/, crashes found
 # included), so the corpus is a regression suite. With ARMATURE_FUZZ (clang; ./run.sh fuzz) they
 # are libFuzzer programs instead.
+#
+# The seeds: files the tool writes (`armature synth` of chain, human and two-objects at 3–20
+# frames, their `extract` models; score's are truth, a NUL byte, model), results/'s sweep configs
+# and gate baseline, hand-written CSVs, make_mat_seeds.py's .mat files, and for extract a hinge of
+# 12 points over 12 frames encoded as extract_fuzz.cc reads bytes, for each of its methods.
 set(ARMATURE_FUZZ_TARGETS csv model truth sweep_config gate_baseline hopkins extract score)
 add_custom_target(fuzz_targets)
 foreach(t ${ARMATURE_FUZZ_TARGETS})
