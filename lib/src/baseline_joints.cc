@@ -36,8 +36,7 @@ std::vector<Joint> triangle_joints(const Trajectories& tracks, const Triangulati
     const Eigen::Vector2d at0 = tracks.at(0, apex);
     j.c_part_a = parts[a].to_part(0, at0);
     j.c_part_b = parts[b].to_part(0, at0);
-    std::vector<Eigen::Vector2d> midway;
-    j.inaccuracy = joint_track(parts[a], parts[b], j.c_part_a, j.c_part_b, &midway);
+    j.inaccuracy = joint_track(parts[a], parts[b], j.c_part_a, j.c_part_b, nullptr);
     j.track.resize(tracks.num_frames);
     for (int f = 0; f < tracks.num_frames; ++f) j.track[f] = tracks.at(f, apex);
     joints.push_back(std::move(j));

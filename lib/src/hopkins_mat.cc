@@ -31,12 +31,6 @@ VarPtr read_double(mat_t* mat, const char* name, const std::string& path) {
   if (v->class_type != MAT_C_DOUBLE || v->isComplex || !v->data) {
     throw Error(path + ": variable '" + name + "' must be a real double array");
   }
-  size_t values = 1;
-  for (int k = 0; k < v->rank; ++k) values *= v->dims[k];  // bounded by check_container
-  if (v->nbytes != values * sizeof(double)) {
-    throw Error(path + ": variable '" + name + "' holds " + std::to_string(v->nbytes) + " bytes for " +
-                std::to_string(values) + " doubles");
-  }
   return v;
 }
 
