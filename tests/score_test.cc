@@ -105,6 +105,30 @@ TEST(Score, JointErrorsRecallPrecisionAndRelativeError) {
   EXPECT_NEAR(s.tree.recall, 0.5, 1e-12);
 }
 
+TEST(Score, ThreePartsOnOnePivotAreFoundByAnyTwoOfTheirJoints) {
+  // Parts 0 and 2 both hinged to part 1 at one point: 0–2 is as true a joint as 0–1 or 1–2.
+  synth::Truth t = truth3();
+  t.joints[1].track = t.joints[0].track;  // (100, 50)
+  Model m = model_with({{0, 1, 2, 3}, {4, 5, 6, 7}, {8, 9, 10, 11}});
+  m.joints = {joint(0, 1, {103, 54}),   // 5 px off
+              joint(0, 2, {100, 52}),   // 2 px off
+              joint(1, 2, {100, 51})};  // a third joint on a pivot of two adds nothing
+  m.tree = {{0, 1}, {0, 2}};
+  Metrics s = score(t, m);
+  EXPECT_EQ(s.joints.matched, 2);
+  EXPECT_NEAR(s.joints.precision, 2.0 / 3, 1e-12);
+  EXPECT_NEAR(s.joints.error_mean, 1.5, 1e-12);  // the nearest two: 1 and 2 px
+  EXPECT_EQ(s.tree.recall, 1.0);
+  EXPECT_EQ(s.tree.precision, 1.0);
+
+  // 0.1 px apart is two pivots: 0–2 is not a joint.
+  t.joints[1].track.assign(5, Eigen::Vector2d(100.1, 50));
+  s = score(t, m);
+  EXPECT_EQ(s.joints.matched, 2);                // 0–1 and 1–2
+  EXPECT_NEAR(s.joints.error_mean, 3.0, 0.1);    // 5 and about 1 px
+  EXPECT_NEAR(s.tree.recall, 0.5, 1e-12);        // the tree's 0–2 is not true
+}
+
 TEST(Score, UnlabelledPointsAreRightWhenUnassignedAndBackgroundCanBeLeftOut) {
   synth::Truth t = truth3();
   t.parts.push_back({3, 1, -1, "background", 0, 0, true});

@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <set>
 #include <sstream>
 
@@ -231,24 +232,104 @@ GroupingMetrics grouping_metrics(const synth::Truth& truth, const Model& model, 
 // The true parts two found parts stand for, as an unordered pair.
 std::set<int> mapped(const std::vector<int>& stands_for, int a, int b) { return {stands_for[a], stands_for[b]}; }
 
+// True joints whose tracks coincide and that share a part are one pivot: three or more parts
+// turning about one point (the random scene's links hinged at one anchor; scissors). Between
+// any two of those parts the relative motion is a rotation about that point, so a joint found
+// between any two of them is a true joint, and the truth's choice of k − 1 of the k(k − 1)/2
+// pairs is one spanning tree among many. A pivot of k parts is found as far as the joints
+// found between its parts span them: k minus their components, at most its k − 1 true joints.
+// Coincident: within kPivotTolerance px plus both joints' constraint errors in every frame (the
+// simulator hinges them at one anchor).
+constexpr double kPivotTolerance = 0.01;
+
+struct Pivot {
+  std::set<int> parts;
+  std::vector<int> joints;  // indices into truth.joints
+};
+
+std::vector<Pivot> pivots(const synth::Truth& truth) {
+  const int n = static_cast<int>(truth.joints.size());
+  std::vector<int> root(n);
+  std::iota(root.begin(), root.end(), 0);
+  auto find = [&root](int k) {
+    while (root[k] != k) k = root[k] = root[root[k]];
+    return k;
+  };
+  auto coincide = [](const synth::TruthJoint& a, const synth::TruthJoint& b) {
+    const double tolerance = kPivotTolerance + a.constraint_error + b.constraint_error;
+    for (size_t t = 0; t < a.track.size(); ++t) {
+      if ((a.track[t] - b.track[t]).norm() > tolerance) return false;
+    }
+    return true;
+  };
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      const auto& ja = truth.joints[a];
+      const auto& jb = truth.joints[b];
+      const bool share = ja.parts[0] == jb.parts[0] || ja.parts[0] == jb.parts[1] || ja.parts[1] == jb.parts[0] ||
+                         ja.parts[1] == jb.parts[1];
+      if (share && coincide(ja, jb)) root[find(b)] = find(a);
+    }
+  }
+  std::map<int, Pivot> by_root;
+  for (int k = 0; k < n; ++k) {
+    Pivot& p = by_root[find(k)];
+    p.parts.insert(truth.joints[k].parts.begin(), truth.joints[k].parts.end());
+    p.joints.push_back(k);
+  }
+  std::vector<Pivot> out;
+  for (auto& [r, p] : by_root) out.push_back(std::move(p));
+  return out;
+}
+
+// The pairs of `pivot`'s parts among `found` (true-part pairs, in order of preference) that
+// span them without a cycle, each once: the found joints that count for the pivot.
+std::vector<size_t> spanning(const Pivot& pivot, const std::vector<std::set<int>>& found) {
+  std::map<int, int> root;
+  for (int p : pivot.parts) root[p] = p;
+  auto find = [&root](int k) {
+    while (root[k] != k) k = root[k] = root[root[k]];
+    return k;
+  };
+  std::vector<size_t> out;
+  for (size_t k = 0; k < found.size(); ++k) {
+    if (found[k].size() != 2) continue;
+    const int a = *found[k].begin(), b = *found[k].rbegin();
+    if (!pivot.parts.count(a) || !pivot.parts.count(b)) continue;
+    const int ra = find(a), rb = find(b);
+    if (ra == rb) continue;
+    root[rb] = ra;
+    out.push_back(k);
+  }
+  return out;
+}
+
 JointMetrics joint_metrics(const synth::Truth& truth, const Model& model, const std::vector<int>& stands_for) {
   JointMetrics jm;
   jm.true_joints = static_cast<int>(truth.joints.size());
   jm.found_joints = static_cast<int>(model.joints.size());
   std::vector<double> errors, relative;
-  for (const synth::TruthJoint& tj : truth.joints) {
-    const std::set<int> want(tj.parts.begin(), tj.parts.end());
-    double best = std::numeric_limits<double>::infinity();
-    for (const ModelJoint& fj : model.joints) {
-      if (mapped(stands_for, fj.parts[0], fj.parts[1]) != want) continue;
+  for (const Pivot& pivot : pivots(truth)) {
+    // Each found joint's mean distance to the pivot; the nearest count first.
+    const std::vector<Eigen::Vector2d>& at = truth.joints[pivot.joints[0]].track;
+    std::vector<std::pair<double, size_t>> near;
+    for (size_t k = 0; k < model.joints.size(); ++k) {
+      const ModelJoint& fj = model.joints[k];
+      const std::set<int> pair = mapped(stands_for, fj.parts[0], fj.parts[1]);
+      if (pair.size() != 2 || !pivot.parts.count(*pair.begin()) || !pivot.parts.count(*pair.rbegin())) continue;
       double e = 0;
-      for (int t = 0; t < truth.frames; ++t) e += (fj.track[t] - tj.track[t]).norm();
-      best = std::min(best, e / truth.frames);
+      for (int t = 0; t < truth.frames; ++t) e += (fj.track[t] - at[t]).norm();
+      near.push_back({e / truth.frames, k});
     }
-    if (!std::isfinite(best)) continue;
-    errors.push_back(best);
-    const double length = 0.5 * (truth.parts[tj.parts[0]].length + truth.parts[tj.parts[1]].length);
-    relative.push_back(length > 0 ? best / length : kNaN);
+    std::sort(near.begin(), near.end());
+    std::vector<std::set<int>> pairs;
+    for (const auto& [e, k] : near) pairs.push_back(mapped(stands_for, model.joints[k].parts[0], model.joints[k].parts[1]));
+    for (size_t k : spanning(pivot, pairs)) {
+      errors.push_back(near[k].first);
+      const std::set<int>& pair = pairs[k];
+      const double length = 0.5 * (truth.parts[*pair.begin()].length + truth.parts[*pair.rbegin()].length);
+      relative.push_back(length > 0 ? near[k].first / length : kNaN);
+    }
   }
   jm.matched = static_cast<int>(errors.size());
   jm.recall = jm.true_joints ? static_cast<double>(jm.matched) / jm.true_joints : kNaN;
@@ -269,17 +350,15 @@ JointMetrics joint_metrics(const synth::Truth& truth, const Model& model, const 
   return jm;
 }
 
-// Tree edges, undirected.
+// Tree edges, undirected; an edge between two parts of one pivot is a true edge as far as the
+// pivot's found edges span its parts (see pivots()).
 TreeMetrics tree_metrics(const synth::Truth& truth, const Model& model, const std::vector<int>& stands_for) {
   TreeMetrics tm;
-  std::set<std::set<int>> true_edges, hit;
-  for (const synth::TruthJoint& tj : truth.joints) true_edges.insert({tj.parts[0], tj.parts[1]});
-  tm.true_edges = static_cast<int>(true_edges.size());
+  tm.true_edges = static_cast<int>(truth.joints.size());
   tm.found_edges = static_cast<int>(model.tree.size());
-  for (const auto& [a, b] : model.tree) {
-    const std::set<int> e = mapped(stands_for, a, b);
-    if (true_edges.count(e) && hit.insert(e).second) ++tm.matched;
-  }
+  std::vector<std::set<int>> pairs;
+  for (const auto& [a, b] : model.tree) pairs.push_back(mapped(stands_for, a, b));
+  for (const Pivot& pivot : pivots(truth)) tm.matched += static_cast<int>(spanning(pivot, pairs).size());
   tm.precision = tm.found_edges ? static_cast<double>(tm.matched) / tm.found_edges : kNaN;
   tm.recall = tm.true_edges ? static_cast<double>(tm.matched) / tm.true_edges : kNaN;
   return tm;
