@@ -164,6 +164,86 @@ TEST(Motion, PointsInNoPartThatMoveAsOneBecomeAPartOfTheirOwn) {
   EXPECT_EQ(without.parts.size(), 1u);
 }
 
+TEST(Motion, TwoPointsOfASparselyTrackedLinkBecomeItsPart) {
+  // A chain whose second link is tracked at two neighbouring points only, both in no part: two
+  // points fix a rigid motion, so they are a seed, which keeps them.
+  const Case full = chain_case(2, 0.5);
+  const Trajectories& all = full.scene.tracks;
+  std::vector<int> keep, truth;
+  int far = -1;
+  for (int i = 0; i < all.num_points(); ++i) {
+    if (full.scene.part_of_point[i] == 0) {
+      keep.push_back(i);
+    } else if (far < 0 || all.at(0, i).x() > all.at(0, far).x()) {
+      far = i;
+    }
+  }
+  int near = -1;
+  for (int i = 0; i < all.num_points(); ++i) {
+    if (full.scene.part_of_point[i] == 1 && i != far &&
+        (near < 0 || (all.at(0, i) - all.at(0, far)).norm() < (all.at(0, near) - all.at(0, far)).norm())) {
+      near = i;
+    }
+  }
+  keep.push_back(far);
+  keep.push_back(near);
+  std::vector<std::vector<Eigen::Vector2d>> frames(all.num_frames);
+  for (int t = 0; t < all.num_frames; ++t) {
+    for (int i : keep) frames[t].push_back(all.at(t, i));
+  }
+  const Trajectories tracks = Trajectories::from_frames(frames);
+  const Triangulation tri = triangulate(first_frame(tracks));
+  const FilterResult filter = filter_triangles(tracks, tri, FilterOptions{});
+  const int n = tracks.num_points();
+  std::vector<int> label(n, 0);
+  label[n - 2] = label[n - 1] = -1;
+  PartsResult r = given_parts(tracks, tri, label);
+  group_by_motion(tracks, tri, filter, MotionOptions{}, 4, &r);
+  ASSERT_EQ(r.parts.size(), 2u);
+  EXPECT_EQ(r.parts[1].points, (std::vector<int>{n - 2, n - 1}));
+  EXPECT_EQ(r.parts[0].points.size(), static_cast<size_t>(n - 2));
+  EXPECT_TRUE(r.unassigned.empty());
+}
+
+TEST(Motion, TwoPiecesOfALinkThatAnotherBodyCrossesMerge) {
+  // A bar whose middle another body covers in the image: its two ends share no triangulation
+  // edge, only a neighbour (the crossing body, which turns the other way), and are one part.
+  const int frames = 60;
+  synth::Random random(7, 0);
+  std::vector<Eigen::Vector2d> bar, cross;
+  for (int x = 0; x <= 200; x += 10) {
+    for (int y = 0; y <= 20; y += 10) {
+      if (x < 80 || x > 120) bar.push_back({x + random.uniform(-2, 2), y + random.uniform(-2, 2)});
+    }
+  }
+  for (int x = 85; x <= 115; x += 10) {
+    for (int y = -40; y <= 60; y += 10) cross.push_back({x + random.uniform(-2, 2), y + random.uniform(-2, 2)});
+  }
+  const Eigen::Vector2d pivot(100, 10);
+  auto jitter = [&random] { return Eigen::Vector2d(0.2 * random.normal(), 0.2 * random.normal()); };
+  std::vector<std::vector<Eigen::Vector2d>> positions(frames);
+  for (int t = 0; t < frames; ++t) {
+    const double phase = 2 * M_PI * t / frames;
+    const Eigen::Rotation2Dd turn_bar(0.3 * std::sin(phase)), turn_cross(-0.5 * std::sin(phase));
+    const Eigen::Vector2d shift(2.0 * t, 0);
+    for (const auto& p : bar) positions[t].push_back(turn_bar * (p - pivot) + pivot + shift + jitter());
+    for (const auto& p : cross) positions[t].push_back(turn_cross * (p - pivot) + pivot + shift + jitter());
+  }
+  const Trajectories tracks = Trajectories::from_frames(positions);
+  const Triangulation tri = triangulate(first_frame(tracks));
+  const FilterResult filter = filter_triangles(tracks, tri, FilterOptions{});
+  const int num_bar = static_cast<int>(bar.size());
+  std::vector<int> label(tracks.num_points(), 2);
+  for (int i = 0; i < num_bar; ++i) label[i] = tracks.at(0, i).x() < 100 ? 0 : 1;
+  for (const auto& [a, b] : tri.edges) {
+    ASSERT_FALSE(label[a] + label[b] == 1) << "the ends must share no edge for the test to mean anything";
+  }
+  PartsResult r = given_parts(tracks, tri, label);
+  group_by_motion(tracks, tri, filter, MotionOptions{}, 1, &r);
+  ASSERT_EQ(r.parts.size(), 2u);
+  for (int i = 0; i < tracks.num_points(); ++i) EXPECT_EQ(r.part_of_point[i], i < num_bar ? 0 : 1) << i;
+}
+
 TEST(Motion, APartAcrossTwoLinksSplitsIntoThem) {
   // The pyramid's mistake that merging cannot undo: one part over the last two links of a
   // chain. No motion fits both: their points are turned away, the rigid edges among them seed

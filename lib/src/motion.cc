@@ -305,6 +305,15 @@ double noise_of(const std::vector<double>& own) {
   return v.empty() ? -1 : upper_median(std::move(v));
 }
 
+// The fewest points whose fit under the model leaves them some freedom: 2 planar, 5 affine.
+template <class Sums>
+int least_fit(size_t frames) {
+  Sums probe(frames);
+  probe.n = 2;
+  while (freedom(probe) == 0) probe.n += 1;
+  return static_cast<int>(probe.n);
+}
+
 // New parts of the points in no part (label −1) that the triangulation's rigid edges (Δ(e)
 // below the filter's threshold) join, wherever a component has at least `least` points; each
 // has no triangles, an object of its own and ids from parts->size() on.
@@ -352,10 +361,42 @@ int merge_parts(const Triangulation& tri, const std::vector<int>& label, double 
       for (int b = a + 1; b < num_parts; ++b) adjacent.insert({a, b});
     }
   } else {
-    for (const auto& t : tri.triangles) {
-      for (int k = 0; k < 3; ++k) {
-        const int a = label[t[k]], b = label[t[(k + 1) % 3]];
-        if (a >= 0 && b >= 0 && a != b) adjacent.insert({std::min(a, b), std::max(a, b)});
+    // Unassigned points do not part their neighbours: the parts that one component of them
+    // (joined by triangulation edges) touches are adjacent to each other, so that two pieces of
+    // a thin link with a few unassigned points between them can still merge.
+    const int n = static_cast<int>(label.size());
+    DisjointSets gaps(n);
+    for (const auto& [a, b] : tri.edges) {
+      if (label[a] < 0 && label[b] < 0) gaps.unite(a, b);
+    }
+    std::map<int, std::set<int>> touched;  // by the gap component's representative
+    for (const auto& [a, b] : tri.edges) {
+      const int la = label[a], lb = label[b];
+      if (la >= 0 && lb >= 0) {
+        if (la != lb) adjacent.insert({std::min(la, lb), std::max(la, lb)});
+      } else if (la >= 0) {
+        touched[gaps.find(b)].insert(la);
+      } else if (lb >= 0) {
+        touched[gaps.find(a)].insert(lb);
+      }
+    }
+    for (const auto& [gap, around] : touched) {
+      for (auto a = around.begin(); a != around.end(); ++a) {
+        for (auto b = std::next(a); b != around.end(); ++b) adjacent.insert({*a, *b});
+      }
+    }
+    // Parts that share a neighbour are candidates too: a link that another body crosses in the
+    // image shows as pieces on either side of it, which no edge joins.
+    {
+      std::vector<std::set<int>> around(num_parts);
+      for (const auto& [a, b] : adjacent) {
+        around[a].insert(b);
+        around[b].insert(a);
+      }
+      for (int c = 0; c < num_parts; ++c) {
+        for (auto a = around[c].begin(); a != around[c].end(); ++a) {
+          for (auto b = std::next(a); b != around[c].end(); ++b) adjacent.insert({*a, *b});
+        }
       }
     }
   }
@@ -370,6 +411,16 @@ int merge_parts(const Triangulation& tri, const std::vector<int>& label, double 
     int version_a, version_b;
     bool operator>(const Candidate& o) const { return std::tie(cost, a, b) > std::tie(o.cost, o.a, o.b); }
   };
+  // Not told, whether two parts are one body is the question: the excess d, a displacement per
+  // point. Told the number, the K parts that explain the points best are: the merge that adds
+  // the least to the total residual, d² · n_A n_B / (n_A + n_B) per frame (Ward's criterion), so
+  // that a few stray points do not outweigh a body.
+  auto cost = [&](int a, int b) {
+    const double d = excess((*sums)[a], (*sums)[b], (*residual)[a], (*residual)[b]);
+    if (keep == 0) return d;
+    const double na = (*sums)[a].n, nb = (*sums)[b].n;
+    return d * d * na * nb / (na + nb);
+  };
   std::vector<int> version(num_parts, 0);
   std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>> heap;
   {
@@ -378,7 +429,7 @@ int merge_parts(const Triangulation& tri, const std::vector<int>& label, double 
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
     for (size_t k = 0; k < pairs.size(); ++k) {
       const auto [a, b] = pairs[k];
-      d[k] = excess((*sums)[a], (*sums)[b], (*residual)[a], (*residual)[b]);
+      d[k] = cost(a, b);
     }
     for (size_t k = 0; k < pairs.size(); ++k) heap.push({d[k], pairs[k].first, pairs[k].second, 0, 0});
   }
@@ -407,7 +458,7 @@ int merge_parts(const Triangulation& tri, const std::vector<int>& label, double 
     adjacent_parts[b].clear();
     // A few neighbours: one thread (a parallel region per merge would cost more than it saves).
     for (int o : adjacent_parts[a]) {
-      const double d = excess((*sums)[a], (*sums)[o], (*residual)[a], (*residual)[o]);
+      const double d = cost(a, o);
       heap.push({d, std::min(a, o), std::max(a, o), version[std::min(a, o)], version[std::max(a, o)]});
     }
   }
@@ -568,14 +619,12 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
       sum_parts(tracks, parts, sample, origin, threads, &sums, &residual);
       continue;
     }
-    // The least component whose fit leaves its points half their freedom or more, and no
-    // smaller than a part of min_triangles triangles: these points were turned away by every
-    // nearby part's motion, and a handful of them is more likely noise than a body.
+    // The least component is the fewest points whose fit leaves them some freedom (two under
+    // the planar model: a rigid motion is fixed by two points, and the distance between them
+    // is what it tests). Sparse tracks give a thin link only a few points; whether they are a
+    // body is for the assignment of the next round to decide, as for every part.
     if (options.rigid_frames) {  // which gives seeds their frames, as in step 0
-      Sums probe(sample.size());
-      probe.n = min_triangles + 2;
-      while (freedom(probe) == 0 || freedom(probe) > std::sqrt(2.0)) probe.n += 1;
-      add_seeds(tri, filter, tracks.num_frames, static_cast<int>(probe.n), &label, &parts);
+      add_seeds(tri, filter, tracks.num_frames, least_fit<Sums>(sample.size()), &label, &parts);
     }
     sum_parts(tracks, parts, sample, origin, threads, &sums, &residual);  // the refit
   }
@@ -633,9 +682,13 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
 
   // 0. Seeds (with rigid_frames, which gives them frames): the points in no relevant triangle,
   // joined by the triangulation's rigid edges (Δ(e) below the filter's threshold), make new
-  // parts of at least three points, with no triangles, so that a thin link whose triangles all
-  // reach across to another body still has a part to be assigned to.
-  if (options.rigid_frames) add_seeds(tri, filter, frames, 3, &result->part_of_point, &parts);
+  // parts of as few points as the model can fit (least_fit), with no triangles, so that a thin
+  // or sparsely tracked link whose triangles all reach across to another body still has a part
+  // to be assigned to.
+  if (options.rigid_frames) {
+    const int least = options.model == MotionModel::kAffine ? least_fit<SubspaceSums>(frames) : least_fit<RigidSums>(frames);
+    add_seeds(tri, filter, frames, least, &result->part_of_point, &parts);
+  }
   if (parts.empty()) return out;
 
   // The noise scale s: the median residual of the labelled points under their own part's fit,

@@ -24,14 +24,18 @@
 // (step 3) are rigid fits under either model.
 //
 // 0. Seeds (with rigid_frames). The points in no relevant triangle that the triangulation's rigid
-//    edges (Δ(e) below the filter's threshold) join make new parts of at least three points and
-//    no triangles: a thin link whose triangles all reach across to another body gets a part.
-// 1. Merging. Two parts that share a triangulation edge are one rigid body when one motion
-//    explains both nearly as well as two: their excess
+//    edges (Δ(e) below the filter's threshold) join make new parts of no triangles and at least
+//    as many points as the model can fit with some freedom left (two planar, five affine): a
+//    thin or sparsely tracked link whose triangles all reach across to another body gets a part.
+// 1. Merging. Two nearby parts are one rigid body when one motion explains both nearly as well
+//    as two: their excess
 //        d(A, B) = sqrt(Σ_t [SSR_t(A ∪ B) − SSR_t(A) − SSR_t(B)] / (F · n_A n_B / (n_A + n_B)))
 //    (SSR_t the sum of squared residuals of the rigid fit at frame t) is the RMS relative
 //    displacement of the two motions over the parts' points, pixels. The pair of least d merges
-//    while d ≤ merge_scale · s, one pair at a time (ties: the lower part ids); the merged part
+//    while d ≤ merge_scale · s, one pair at a time (ties: the lower part ids). Nearby: they
+//    share a triangulation edge, or touch one component of unassigned points, or share such a
+//    neighbour (a link that another body crosses in the image shows as pieces on either side of
+//    it, and a few unassigned points must not part two pieces of a thin link); the merged part
 //    carries the union of the triangles and the triangle-weighted mean of the orientation
 //    signals, as the pyramid's contraction would.
 //    The pyramid's parts come in whatever their size (PartsOptions::min_triangles applies to
@@ -43,13 +47,13 @@
 //    their neighbours. A part left without points is dropped.
 // 2b. Re-seeding (with rigid_frames). A part that the pyramid took across two bodies keeps the
 //    one its motion follows and turns the other's points away. The unassigned points that
-//    rigid edges join become parts as in step 0, where a component has at least min_triangles + 2
-//    points and enough for its fit to leave them half their freedom or more (a few points that
-//    every nearby part turned away are likelier noise than a body). Then every part's motion is
+//    rigid edges join become parts as in step 0, of as few points as there (whether they are a
+//    body, the next round's assignment decides, as for every part). Then every part's motion is
 //    refitted to its points and steps 1, 2 and 2b run again, until a round leaves the parts as it
 //    found them (at most 8 rounds). s is not re-measured.
 // 2c. Told the number of parts K (extract's `groups`), once the rounds end: while there are more
-//    than K parts, the pair of least excess merges, adjacent or not and whatever d; then every
+//    than K parts, the pair whose merge adds least to the total residual (d² n_A n_B / (n_A + n_B),
+//    Ward's criterion) merges, adjacent or not and whatever d; then every
 //    point goes to the part, among all, whose motion explains it best, however far (no point
 //    is unassigned: a method told K labels every point). Fewer than K parts stay as they are.
 // 3. Frames (rigid_frames). Each part's frame at t becomes its points' least-squares rigid
