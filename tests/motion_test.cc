@@ -94,6 +94,21 @@ TEST(Motion, NoiseScaleIsTheResidualOfIndependentTrackerNoise) {
   }
 }
 
+TEST(Motion, NoiseScaleOfAPartAcrossAHingeIsItsMainLinksNoise) {
+  // One part over a link and a third of the next one's points (the rest in no part): its
+  // least-squares fit follows neither, and the median residual under it measures the hinge's
+  // turn. The trimmed fit follows the link with most of the part's points.
+  const Case c = chain_case(2, 0.5);
+  std::vector<int> label(c.scene.part_of_point.size(), 0);
+  int seen = 0;
+  for (size_t i = 0; i < label.size(); ++i) {
+    if (c.scene.part_of_point[i] == 1 && seen++ % 3 != 0) label[i] = -1;
+  }
+  PartsResult r = given_parts(c.scene.tracks, c.tri, label);
+  const MotionResult m = group_by_motion(c.scene.tracks, c.tri, c.filter, MotionOptions{}, 1, &r);
+  EXPECT_NEAR(m.noise, 2 * 0.5, 0.15 * 2 * 0.5);
+}
+
 TEST(Motion, PointsGoToThePartWhoseMotionFitsThemAndOutliersToNone) {
   Case c = chain_case(2, 0.5);
   std::vector<int> label = c.scene.part_of_point;

@@ -296,6 +296,60 @@ Fits<Sums> fit_parts(const Trajectories& tracks, const PartsResult& parts, std::
   return f;
 }
 
+// Robust fits. A part that the pyramid took across a hinge fits neither link, and one point
+// that the tracker lost drags a least-squares fit by as far as it wanders: the residuals of the
+// part's points then measure the hinge's turn or the wanderer, not the noise, and its motion is
+// no body's. The trimmed fit starts from the least-squares one, refits the part kTrims times
+// to the half of its points that fit best (the C-steps of least trimmed squares, Rousseeuw &
+// Van Driessen 2006, each of which lowers the better half's sum of squares): it follows the
+// body with most of the part's points. Then, reweighted, kReweights times to its points within
+// `limit(e)`: an elastic body fits best in patches, and the best half alone would follow one.
+// `e` holds, per point of `points`, its residual under the fit corrected for the fit's freedom,
+// on entry under `sums`' fit.
+constexpr int kTrims = 3, kReweights = 2;
+template <class Sums, class Limit>
+auto trimmed_fit(const Trajectories& tracks, const std::vector<int>& sample, Complex origin,
+                 const std::vector<int>& points, const Sums& sums, const Limit& limit, std::vector<double>* e) {
+  auto motion = motion_of(sums);
+  for (int trim = 0; trim < kTrims + kReweights; ++trim) {
+    const double within = trim < kTrims ? upper_median(*e) : limit(*e);
+    Sums kept(sample.size());
+    for (size_t k = 0; k < points.size(); ++k) {
+      if ((*e)[k] <= within) kept.add_point(tracks, sample, points[k], origin);
+    }
+    if (freedom(kept) == 0) break;
+    if (kept.n == static_cast<double>(points.size())) {
+      if (trim >= kTrims) break;
+      continue;
+    }
+    motion = motion_of(kept);
+    for (size_t k = 0; k < points.size(); ++k) {
+      (*e)[k] = point_residual(tracks, sample, points[k], motion, origin) * freedom(kept);
+    }
+  }
+  return motion;
+}
+
+// The residuals of `f.own` under each part's trimmed fit, reweighted to the points within twice
+// the median residual (the noise scale is not known yet).
+template <class Sums>
+std::vector<double> trimmed_own(const Trajectories& tracks, const PartsResult& parts, const Fits<Sums>& f,
+                                Complex origin, int threads) {
+  std::vector<double> own = f.own;
+  const int num_parts = static_cast<int>(parts.parts.size());
+#pragma omp parallel for num_threads(threads) schedule(dynamic)
+  for (int p = 0; p < num_parts; ++p) {
+    const std::vector<int>& points = parts.parts[p].points;
+    if (freedom(f.sums[p]) == 0 || points.empty()) continue;
+    std::vector<double> e;
+    for (int i : points) e.push_back(own[i]);
+    trimmed_fit(tracks, f.sample, origin, points, f.sums[p], [](const std::vector<double>& r) { return 2 * upper_median(r); },
+                &e);
+    for (size_t k = 0; k < points.size(); ++k) own[points[k]] = e[k];
+  }
+  return own;
+}
+
 // The median of the residuals ≥ 0, or −1 when there are none.
 double noise_of(const std::vector<double>& own) {
   std::vector<double> v;
@@ -314,22 +368,27 @@ int least_fit(size_t frames) {
   return static_cast<int>(probe.n);
 }
 
-// New parts of the points in no part (label −1) that the triangulation's rigid edges (Δ(e)
-// below the filter's threshold) join, wherever a component has at least `least` points; each
-// has no triangles, an object of its own and ids from parts->size() on.
-void add_seeds(const Triangulation& tri, const FilterResult& filter, int frames, int least, std::vector<int>* label,
-              std::vector<Part>* parts) {
-  const int n = static_cast<int>(label->size());
-  DisjointSets sets(n);
+// The points in no part (label −1) that the triangulation's rigid edges (Δ(e) below the
+// filter's threshold) join, as sets.
+DisjointSets rigid_edge_sets(const Triangulation& tri, const FilterResult& filter, const std::vector<int>& label) {
+  DisjointSets sets(static_cast<int>(label.size()));
   for (size_t e = 0; e < tri.edges.size(); ++e) {
     const auto [a, b] = tri.edges[e];
-    if ((*label)[a] < 0 && (*label)[b] < 0 && filter.length_variation[e] < filter.threshold) sets.unite(a, b);
+    if (label[a] < 0 && label[b] < 0 && filter.length_variation[e] < filter.threshold) sets.unite(a, b);
   }
+  return sets;
+}
+
+// New parts of the points in no part (label −1) that `sets` join, wherever a set has at least
+// `least` points; each has no triangles, an object of its own and ids from parts->size() on.
+void add_seeds(DisjointSets sets, int frames, int num_objects, int least, std::vector<int>* label,
+               std::vector<Part>* parts) {
+  const int n = static_cast<int>(label->size());
   std::map<int, std::vector<int>> components;  // by lowest point
   for (int i = 0; i < n; ++i) {
     if ((*label)[i] < 0) components[sets.find(i)].push_back(i);
   }
-  int next_object = filter.num_objects;
+  int next_object = num_objects;
   for (const Part& q : *parts) next_object = std::max(next_object, q.object + 1);
   for (auto& [lowest, points] : components) {
     if (static_cast<int>(points.size()) < least) continue;
@@ -343,63 +402,64 @@ void add_seeds(const Triangulation& tri, const FilterResult& filter, int frames,
   }
 }
 
-// The merging of step 1 over the parts that share a triangulation edge under `label`, the least
-// excess first (ties: the lower ids). The heap holds each pair's cost as computed at its parts'
-// versions; a merge bumps the surviving part's version, which makes its older entries stale,
-// and pushes its new costs. Merged sums and residuals are left at the survivors, each set's
-// lowest id.
-// Told the number of parts (`keep` > 0), every pair is a candidate, whatever the limit, and the
-// merging stops when `keep` parts are left.
-template <class Sums>
-int merge_parts(const Triangulation& tri, const std::vector<int>& label, double limit, int keep,
-                std::vector<Sums>* sums, std::vector<double>* residual, DisjointSets* merged_into, int threads) {
-  const int num_parts = static_cast<int>(sums->size());
+// The candidate pairs of step 1 among `num_parts` parts labelled by `label`: told the number of
+// parts, every pair; else the nearby ones (motion.h).
+std::set<std::pair<int, int>> candidate_pairs(const Triangulation& tri, const std::vector<int>& label, int num_parts,
+                                              bool told) {
   std::set<std::pair<int, int>> adjacent;
-  if (keep > 0) {
-    limit = std::numeric_limits<double>::infinity();
+  if (told) {
     for (int a = 0; a < num_parts; ++a) {
       for (int b = a + 1; b < num_parts; ++b) adjacent.insert({a, b});
     }
-  } else {
-    // Unassigned points do not part their neighbours: the parts that one component of them
-    // (joined by triangulation edges) touches are adjacent to each other, so that two pieces of
-    // a thin link with a few unassigned points between them can still merge.
-    const int n = static_cast<int>(label.size());
-    DisjointSets gaps(n);
-    for (const auto& [a, b] : tri.edges) {
-      if (label[a] < 0 && label[b] < 0) gaps.unite(a, b);
-    }
-    std::map<int, std::set<int>> touched;  // by the gap component's representative
-    for (const auto& [a, b] : tri.edges) {
-      const int la = label[a], lb = label[b];
-      if (la >= 0 && lb >= 0) {
-        if (la != lb) adjacent.insert({std::min(la, lb), std::max(la, lb)});
-      } else if (la >= 0) {
-        touched[gaps.find(b)].insert(la);
-      } else if (lb >= 0) {
-        touched[gaps.find(a)].insert(lb);
-      }
-    }
-    for (const auto& [gap, around] : touched) {
-      for (auto a = around.begin(); a != around.end(); ++a) {
-        for (auto b = std::next(a); b != around.end(); ++b) adjacent.insert({*a, *b});
-      }
-    }
-    // Parts that share a neighbour are candidates too: a link that another body crosses in the
-    // image shows as pieces on either side of it, which no edge joins.
-    {
-      std::vector<std::set<int>> around(num_parts);
-      for (const auto& [a, b] : adjacent) {
-        around[a].insert(b);
-        around[b].insert(a);
-      }
-      for (int c = 0; c < num_parts; ++c) {
-        for (auto a = around[c].begin(); a != around[c].end(); ++a) {
-          for (auto b = std::next(a); b != around[c].end(); ++b) adjacent.insert({*a, *b});
-        }
-      }
+    return adjacent;
+  }
+  // Unassigned points do not part their neighbours: the parts that one component of them
+  // (joined by triangulation edges) touches are adjacent to each other, so that two pieces of a
+  // thin link with a few unassigned points between them can still merge.
+  const int n = static_cast<int>(label.size());
+  DisjointSets gaps(n);
+  for (const auto& [a, b] : tri.edges) {
+    if (label[a] < 0 && label[b] < 0) gaps.unite(a, b);
+  }
+  std::map<int, std::set<int>> touched;  // by the gap component's representative
+  for (const auto& [a, b] : tri.edges) {
+    const int la = label[a], lb = label[b];
+    if (la >= 0 && lb >= 0) {
+      if (la != lb) adjacent.insert({std::min(la, lb), std::max(la, lb)});
+    } else if (la >= 0) {
+      touched[gaps.find(b)].insert(la);
+    } else if (lb >= 0) {
+      touched[gaps.find(a)].insert(lb);
     }
   }
+  auto all_pairs_of = [&adjacent](const std::set<int>& parts) {
+    for (auto a = parts.begin(); a != parts.end(); ++a) {
+      for (auto b = std::next(a); b != parts.end(); ++b) adjacent.insert({*a, *b});
+    }
+  };
+  for (const auto& [gap, around] : touched) all_pairs_of(around);
+  // Parts that share a neighbour are candidates too: a link that another body crosses in the
+  // image shows as pieces on either side of it, which no edge joins.
+  std::vector<std::set<int>> around(num_parts);
+  for (const auto& [a, b] : adjacent) {
+    around[a].insert(b);
+    around[b].insert(a);
+  }
+  for (const std::set<int>& neighbours : around) all_pairs_of(neighbours);
+  return adjacent;
+}
+
+// The merging of step 1 over the candidate pairs `adjacent`, the least cost first (ties: the
+// lower ids), while it is at most `limit`. The heap holds each pair's cost as computed at its
+// parts' versions; a merge bumps the surviving part's version, which makes its older entries
+// stale, and pushes its new costs. Merged sums and residuals are left at the survivors, each
+// set's lowest id. Told the number of parts (`keep` > 0), the limit is ignored and the merging
+// stops when `keep` parts are left.
+template <class Sums>
+int merge_parts(const std::set<std::pair<int, int>>& adjacent, double limit, int keep, std::vector<Sums>* sums,
+                std::vector<double>* residual, DisjointSets* merged_into, int threads) {
+  const int num_parts = static_cast<int>(sums->size());
+  if (keep > 0) limit = std::numeric_limits<double>::infinity();
   std::vector<std::set<int>> adjacent_parts(num_parts);
   for (const auto& [a, b] : adjacent) {
     adjacent_parts[a].insert(b);
@@ -465,6 +525,35 @@ int merge_parts(const Triangulation& tri, const std::vector<int>& label, double 
   return merges;
 }
 
+// The points in no part (label −1) grouped as step 1 merges parts, from one point each: two
+// groups that share a triangulation edge merge while one planar rigid motion explains them
+// within `limit` (for two points, about the RMS change of their distance). Unlike the rigid
+// edges' components, a chain of near-rigid edges across a hinge does not join two links: each
+// merge must fit the whole group.
+DisjointSets motion_sets(const Trajectories& tracks, const Triangulation& tri, const std::vector<int>& sample,
+                         Complex origin, double limit, const std::vector<int>& label) {
+  const int n = static_cast<int>(label.size());
+  std::vector<int> loose, index(n, -1);
+  for (int i = 0; i < n; ++i) {
+    if (label[i] < 0) {
+      index[i] = static_cast<int>(loose.size());
+      loose.push_back(i);
+    }
+  }
+  std::vector<RigidSums> sums(loose.size(), RigidSums(sample.size()));
+  for (size_t k = 0; k < loose.size(); ++k) sums[k].add_point(tracks, sample, loose[k], origin);
+  std::vector<double> residual(loose.size(), 0);
+  std::set<std::pair<int, int>> pairs;
+  for (const auto& [a, b] : tri.edges) {
+    if (index[a] >= 0 && index[b] >= 0) pairs.insert({index[a], index[b]});
+  }
+  DisjointSets merged(static_cast<int>(loose.size()));
+  merge_parts(pairs, limit, 0, &sums, &residual, &merged, 1);
+  DisjointSets sets(n);
+  for (size_t k = 0; k < loose.size(); ++k) sets.unite(loose[merged.find(static_cast<int>(k))], loose[k]);
+  return sets;
+}
+
 // Rounds of steps 1, 2 and 2b under one model; returns the number of merges. The rounds end
 // when one leaves the parts as it found them, or after kRounds, a bound.
 constexpr int kRounds = 8;
@@ -491,8 +580,8 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
     // 1. Merging.
     const int num_parts = static_cast<int>(parts.size());
     DisjointSets merged_into(num_parts);  // a set's representative is its lowest id, the survivor
-    merges += merge_parts(tri, label, options.merge_scale * noise, telling ? told : 0, &sums, &residual,
-                          &merged_into, threads);
+    merges += merge_parts(candidate_pairs(tri, label, num_parts, telling), options.merge_scale * noise,
+                          telling ? told : 0, &sums, &residual, &merged_into, threads);
 
     // The merged parts, in the order of their lowest former id (a root is its set's lowest id).
     std::vector<int> new_id(num_parts, -1);
@@ -537,6 +626,13 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
       for (int& id : new_id) id = id >= 0 ? kept_id[id] : -1;
     }
     const int num_merged = static_cast<int>(merged.size());
+    // Each part's motion for the assignment is its fit to its points within assign_scale · s
+    // (trimmed_fit): a point it took by mistake, or one the tracker lost, must not drag it off
+    // the body it follows.
+    std::vector<std::vector<int>> members(num_merged);
+    for (int i = 0; i < n; ++i) {
+      if (label[i] >= 0 && new_id[label[i]] >= 0) members[new_id[label[i]]].push_back(i);
+    }
     std::vector<decltype(motion_of(Sums()))> motions(num_merged);
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
     for (int p = 0; p < num_merged; ++p) {
@@ -546,6 +642,11 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
       std::sort(part.frame_points.begin(), part.frame_points.end());
       part.frame_points.erase(std::unique(part.frame_points.begin(), part.frame_points.end()), part.frame_points.end());
       motions[p] = motion_of(merged_sums[p]);
+      if (members[p].empty() || static_cast<double>(members[p].size()) != merged_sums[p].n) continue;
+      std::vector<double> e;
+      for (int i : members[p]) e.push_back(point_residual(tracks, sample, i, motions[p], origin) * freedom(merged_sums[p]));
+      motions[p] = trimmed_fit(tracks, sample, origin, members[p], merged_sums[p],
+                               [assign_limit](const std::vector<double>&) { return assign_limit; }, &e);
     }
 
     // 2. Assignment: the best-fitting part among the point's own and its Delaunay neighbours',
@@ -624,7 +725,10 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
     // is what it tests). Sparse tracks give a thin link only a few points; whether they are a
     // body is for the assignment of the next round to decide, as for every part.
     if (options.rigid_frames) {  // which gives seeds their frames, as in step 0
-      add_seeds(tri, filter, tracks.num_frames, least_fit<Sums>(sample.size()), &label, &parts);
+      DisjointSets sets = options.model == MotionModel::kAffine
+                                    ? rigid_edge_sets(tri, filter, label)
+                                    : motion_sets(tracks, tri, sample, origin, options.merge_scale * noise, label);
+      add_seeds(std::move(sets), tracks.num_frames, filter.num_objects, least_fit<Sums>(sample.size()), &label, &parts);
     }
     sum_parts(tracks, parts, sample, origin, threads, &sums, &residual);  // the refit
   }
@@ -687,7 +791,8 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   // to be assigned to.
   if (options.rigid_frames) {
     const int least = options.model == MotionModel::kAffine ? least_fit<SubspaceSums>(frames) : least_fit<RigidSums>(frames);
-    add_seeds(tri, filter, frames, least, &result->part_of_point, &parts);
+    add_seeds(rigid_edge_sets(tri, filter, result->part_of_point), frames, filter.num_objects, least,
+              &result->part_of_point, &parts);
   }
   if (parts.empty()) return out;
 
@@ -701,7 +806,7 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   constexpr int kFinerScales = 12;
   const PartsResult given = told > 0 ? *result : PartsResult();
   auto rounds = [&](auto fits) {
-    out.noise = std::max(noise_of(fits.own), floor);
+    out.noise = std::max(noise_of(trimmed_own(tracks, *result, fits, origin, threads)), floor);
     MotionOptions scaled = options;
     PartsResult best;
     int best_found = -1, best_merges = 0;

@@ -10,7 +10,12 @@
 // frames of the distance between its position and P's motion applied to its frame-0 position:
 //     e_i(P) = sqrt(mean_t ‖R_t (x_i(0) − x̄(0)) + x̄(t) − x_i(t)‖²).
 // The noise scale s is the median of e_i(own part) over the labelled points: tracker and
-// elastic noise as the parts see it, in pixels, whatever the density, length or amplitude.
+// elastic noise as the parts see it, in pixels, whatever the density, length or amplitude. Each
+// part's fit for it is robust: least trimmed squares (refitted three times to the half of its
+// points that fit best, Rousseeuw's C-steps), then reweighted (refitted twice to its points
+// within twice their median residual), so that a pyramid part across a hinge, which fits neither
+// link, measures the noise of the link with most of its points rather than the hinge's turn, and
+// a point the tracker lost does not drag it.
 //
 // That is the planar model (motion_model planar, the default). The affine model (motion_model
 // affine) is for bodies that turn in depth: under an affine camera a rigid body's trajectories,
@@ -44,11 +49,17 @@
 //    neighbours, whose motion explains it best (least e_i), if e_i ≤ assign_scale · s; else it is
 //    unassigned (an outlier, or a point no nearby part moves like). This is repeated with the
 //    labels found until none changes, so that assigned points carry their parts' candidacy to
-//    their neighbours. A part left without points is dropped.
+//    their neighbours. A part left without points is dropped. Each part's motion here is robust
+//    as for s, reweighted to its points within assign_scale · s.
 // 2b. Re-seeding (with rigid_frames). A part that the pyramid took across two bodies keeps the
-//    one its motion follows and turns the other's points away. The unassigned points that
-//    rigid edges join become parts as in step 0, of as few points as there (whether they are a
-//    body, the next round's assignment decides, as for every part). Then every part's motion is
+//    one its motion follows and turns the other's points away. The unassigned points are
+//    grouped as step 1 merges parts, from one point each (Delaunay neighbours, d ≤ merge_scale ·
+//    s, each merge fitting the whole group; for two points d is about the RMS change of their
+//    distance), and every group of at least the model's fewest points becomes a part as in
+//    step 0 (whether it is a body, the next round's assignment decides, as for every part).
+//    Rigid edges would not do here: a chain of them, each nearly rigid, crosses hinges, and ε_r
+//    is a length in pixels, not the data's noise. The affine model, whose fit needs five points,
+//    keeps step 0's rigid edges. Then every part's motion is
 //    refitted to its points and steps 1, 2 and 2b run again, until a round leaves the parts as it
 //    found them (at most 8 rounds). s is not re-measured.
 // 2c. Told the number of parts K (extract's `groups`), once the rounds end: while there are more
