@@ -311,21 +311,25 @@ template <class Sums, class Limit>
 auto trimmed_fit(const Trajectories& tracks, const std::vector<int>& sample, Complex origin,
                  const std::vector<int>& points, const Sums& sums, const Limit& limit, std::vector<double>* e) {
   auto motion = motion_of(sums);
-  for (int trim = 0; trim < kTrims + kReweights; ++trim) {
-    const double within = trim < kTrims ? upper_median(*e) : limit(*e);
-    Sums kept(sample.size());
-    for (size_t k = 0; k < points.size(); ++k) {
-      if ((*e)[k] <= within) kept.add_point(tracks, sample, points[k], origin);
-    }
-    if (freedom(kept) == 0) break;
-    if (kept.n == static_cast<double>(points.size())) {
-      if (trim >= kTrims) break;
+  std::vector<char> in(points.size(), 1), was = in;  // the points of the current fit
+  for (int step = 0; step < kTrims + kReweights; ++step) {
+    const double within = step < kTrims ? upper_median(*e) : limit(*e);
+    for (size_t k = 0; k < points.size(); ++k) in[k] = (*e)[k] <= within;
+    if (in == was) {  // the same points, the same fit: on to reweighting, or done
+      if (step >= kTrims) break;
+      step = kTrims - 1;
       continue;
     }
+    Sums kept(sample.size());
+    for (size_t k = 0; k < points.size(); ++k) {
+      if (in[k]) kept.add_point(tracks, sample, points[k], origin);
+    }
+    if (freedom(kept) == 0) break;
     motion = motion_of(kept);
     for (size_t k = 0; k < points.size(); ++k) {
       (*e)[k] = point_residual(tracks, sample, points[k], motion, origin) * freedom(kept);
     }
+    was.swap(in);
   }
   return motion;
 }
