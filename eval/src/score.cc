@@ -1,13 +1,14 @@
 // Grouping, joint and tree metrics.
 #include "armature/eval/score.h"
 
+#include "armature/disjoint_sets.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
 #include <limits>
 #include <map>
-#include <numeric>
 #include <set>
 #include <sstream>
 
@@ -249,12 +250,6 @@ struct Pivot {
 
 std::vector<Pivot> pivots(const synth::Truth& truth) {
   const int n = static_cast<int>(truth.joints.size());
-  std::vector<int> root(n);
-  std::iota(root.begin(), root.end(), 0);
-  auto find = [&root](int k) {
-    while (root[k] != k) k = root[k] = root[root[k]];
-    return k;
-  };
   auto coincide = [](const synth::TruthJoint& a, const synth::TruthJoint& b) {
     const double tolerance = kPivotTolerance + a.constraint_error + b.constraint_error;
     for (size_t t = 0; t < a.track.size(); ++t) {
@@ -262,18 +257,19 @@ std::vector<Pivot> pivots(const synth::Truth& truth) {
     }
     return true;
   };
+  DisjointSets same(n);
   for (int a = 0; a < n; ++a) {
     for (int b = a + 1; b < n; ++b) {
       const auto& ja = truth.joints[a];
       const auto& jb = truth.joints[b];
       const bool share = ja.parts[0] == jb.parts[0] || ja.parts[0] == jb.parts[1] || ja.parts[1] == jb.parts[0] ||
                          ja.parts[1] == jb.parts[1];
-      if (share && coincide(ja, jb)) root[find(b)] = find(a);
+      if (share && coincide(ja, jb)) same.unite(a, b);
     }
   }
   std::map<int, Pivot> by_root;
   for (int k = 0; k < n; ++k) {
-    Pivot& p = by_root[find(k)];
+    Pivot& p = by_root[same.find(k)];
     p.parts.insert(truth.joints[k].parts.begin(), truth.joints[k].parts.end());
     p.joints.push_back(k);
   }
@@ -283,23 +279,15 @@ std::vector<Pivot> pivots(const synth::Truth& truth) {
 }
 
 // The pairs of `pivot`'s parts among `found` (true-part pairs, in order of preference) that
-// span them without a cycle, each once: the found joints that count for the pivot.
-std::vector<size_t> spanning(const Pivot& pivot, const std::vector<std::set<int>>& found) {
-  std::map<int, int> root;
-  for (int p : pivot.parts) root[p] = p;
-  auto find = [&root](int k) {
-    while (root[k] != k) k = root[k] = root[root[k]];
-    return k;
-  };
+// span them without a cycle, each once: the found joints that count for the pivot. Part ids
+// are below `num_parts`.
+std::vector<size_t> spanning(const Pivot& pivot, const std::vector<std::set<int>>& found, int num_parts) {
+  DisjointSets joined(num_parts);
   std::vector<size_t> out;
   for (size_t k = 0; k < found.size(); ++k) {
     if (found[k].size() != 2) continue;
     const int a = *found[k].begin(), b = *found[k].rbegin();
-    if (!pivot.parts.count(a) || !pivot.parts.count(b)) continue;
-    const int ra = find(a), rb = find(b);
-    if (ra == rb) continue;
-    root[rb] = ra;
-    out.push_back(k);
+    if (pivot.parts.count(a) && pivot.parts.count(b) && joined.unite(a, b)) out.push_back(k);
   }
   return out;
 }
@@ -324,7 +312,7 @@ JointMetrics joint_metrics(const synth::Truth& truth, const Model& model, const 
     std::sort(near.begin(), near.end());
     std::vector<std::set<int>> pairs;
     for (const auto& [e, k] : near) pairs.push_back(mapped(stands_for, model.joints[k].parts[0], model.joints[k].parts[1]));
-    for (size_t k : spanning(pivot, pairs)) {
+    for (size_t k : spanning(pivot, pairs, static_cast<int>(truth.parts.size()))) {
       errors.push_back(near[k].first);
       const std::set<int>& pair = pairs[k];
       const double length = 0.5 * (truth.parts[*pair.begin()].length + truth.parts[*pair.rbegin()].length);
@@ -358,7 +346,8 @@ TreeMetrics tree_metrics(const synth::Truth& truth, const Model& model, const st
   tm.found_edges = static_cast<int>(model.tree.size());
   std::vector<std::set<int>> pairs;
   for (const auto& [a, b] : model.tree) pairs.push_back(mapped(stands_for, a, b));
-  for (const Pivot& pivot : pivots(truth)) tm.matched += static_cast<int>(spanning(pivot, pairs).size());
+  const int num_parts = static_cast<int>(truth.parts.size());
+  for (const Pivot& pivot : pivots(truth)) tm.matched += static_cast<int>(spanning(pivot, pairs, num_parts).size());
   tm.precision = tm.found_edges ? static_cast<double>(tm.matched) / tm.found_edges : kNaN;
   tm.recall = tm.true_edges ? static_cast<double>(tm.matched) / tm.true_edges : kNaN;
   return tm;

@@ -1,8 +1,8 @@
 // Stage 5b — merging parts that one rigid motion explains, and assigning points by motion.
 #include "armature/motion.h"
 
+#include "armature/disjoint_sets.h"
 #include "decision_frames.h"
-#include "disjoint_sets.h"
 #include "median.h"
 
 #include <Eigen/Eigenvalues>
@@ -305,12 +305,12 @@ Fits<Sums> fit_parts(const Trajectories& tracks, const PartsResult& parts, std::
 // body with most of the part's points. Then, reweighted, kReweights times to its points within
 // `limit(e)`: an elastic body fits best in patches, and the best half alone would follow one.
 // `e` holds, per point of `points`, its residual under the fit corrected for the fit's freedom,
-// on entry under `sums`' fit.
+// on entry under `motion`, the least-squares fit of all of them.
 constexpr int kTrims = 3, kReweights = 2;
 template <class Sums, class Limit>
 auto trimmed_fit(const Trajectories& tracks, const std::vector<int>& sample, Complex origin,
-                 const std::vector<int>& points, const Sums& sums, const Limit& limit, std::vector<double>* e) {
-  auto motion = motion_of(sums);
+                 const std::vector<int>& points, decltype(motion_of(Sums())) motion, const Limit& limit,
+                 std::vector<double>* e) {
   std::vector<char> in(points.size(), 1), was = in;  // the points of the current fit
   for (int step = 0; step < kTrims + kReweights; ++step) {
     const double within = step < kTrims ? upper_median(*e) : limit(*e);
@@ -347,8 +347,8 @@ std::vector<double> trimmed_own(const Trajectories& tracks, const PartsResult& p
     if (freedom(f.sums[p]) == 0 || points.empty()) continue;
     std::vector<double> e;
     for (int i : points) e.push_back(own[i]);
-    trimmed_fit(tracks, f.sample, origin, points, f.sums[p], [](const std::vector<double>& r) { return 2 * upper_median(r); },
-                &e);
+    trimmed_fit<Sums>(tracks, f.sample, origin, points, motion_of(f.sums[p]),
+                [](const std::vector<double>& r) { return 2 * upper_median(r); }, &e);
     for (size_t k = 0; k < points.size(); ++k) own[points[k]] = e[k];
   }
   return own;
@@ -363,10 +363,12 @@ double noise_of(const std::vector<double>& own) {
   return v.empty() ? -1 : upper_median(std::move(v));
 }
 
-// The fewest points whose fit under the model leaves them some freedom: 2 planar, 5 affine.
+// The fewest points whose fit under the model leaves them some freedom: 2 planar, 5 affine
+// (freedom depends on the number of frames only through its being more than one; the probe has
+// two, since an affine one holds a 2F × 2F scatter).
 template <class Sums>
-int least_fit(size_t frames) {
-  Sums probe(frames);
+int least_fit() {
+  Sums probe(2);
   probe.n = 2;
   while (freedom(probe) == 0) probe.n += 1;
   return static_cast<int>(probe.n);
@@ -404,6 +406,16 @@ void add_seeds(DisjointSets sets, int frames, int num_objects, int least, std::v
     for (int i : seed.points) (*label)[i] = static_cast<int>(parts->size());
     parts->push_back(std::move(seed));
   }
+}
+
+// Each part's partners in `pairs`.
+std::vector<std::set<int>> neighbour_sets(const std::set<std::pair<int, int>>& pairs, int num_parts) {
+  std::vector<std::set<int>> out(num_parts);
+  for (const auto& [a, b] : pairs) {
+    out[a].insert(b);
+    out[b].insert(a);
+  }
+  return out;
 }
 
 // The candidate pairs of step 1 among `num_parts` parts labelled by `label`: told the number of
@@ -444,12 +456,7 @@ std::set<std::pair<int, int>> candidate_pairs(const Triangulation& tri, const st
   for (const auto& [gap, around] : touched) all_pairs_of(around);
   // Parts that share a neighbour are candidates too: a link that another body crosses in the
   // image shows as pieces on either side of it, which no edge joins.
-  std::vector<std::set<int>> around(num_parts);
-  for (const auto& [a, b] : adjacent) {
-    around[a].insert(b);
-    around[b].insert(a);
-  }
-  for (const std::set<int>& neighbours : around) all_pairs_of(neighbours);
+  for (const std::set<int>& neighbours : neighbour_sets(adjacent, num_parts)) all_pairs_of(neighbours);
   return adjacent;
 }
 
@@ -464,11 +471,7 @@ int merge_parts(const std::set<std::pair<int, int>>& adjacent, double limit, int
                 std::vector<double>* residual, DisjointSets* merged_into, int threads) {
   const int num_parts = static_cast<int>(sums->size());
   if (keep > 0) limit = std::numeric_limits<double>::infinity();
-  std::vector<std::set<int>> adjacent_parts(num_parts);
-  for (const auto& [a, b] : adjacent) {
-    adjacent_parts[a].insert(b);
-    adjacent_parts[b].insert(a);
-  }
+  std::vector<std::set<int>> adjacent_parts = neighbour_sets(adjacent, num_parts);
   struct Candidate {
     double cost;
     int a, b;          // a < b, current roots when pushed
@@ -649,7 +652,7 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
       if (members[p].empty() || static_cast<double>(members[p].size()) != merged_sums[p].n) continue;
       std::vector<double> e;
       for (int i : members[p]) e.push_back(point_residual(tracks, sample, i, motions[p], origin) * freedom(merged_sums[p]));
-      motions[p] = trimmed_fit(tracks, sample, origin, members[p], merged_sums[p],
+      motions[p] = trimmed_fit<Sums>(tracks, sample, origin, members[p], std::move(motions[p]),
                                [assign_limit](const std::vector<double>&) { return assign_limit; }, &e);
     }
 
@@ -732,7 +735,7 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
       DisjointSets sets = options.model == MotionModel::kAffine
                                     ? rigid_edge_sets(tri, filter, label)
                                     : motion_sets(tracks, tri, sample, origin, options.merge_scale * noise, label);
-      add_seeds(std::move(sets), tracks.num_frames, filter.num_objects, least_fit<Sums>(sample.size()), &label, &parts);
+      add_seeds(std::move(sets), tracks.num_frames, filter.num_objects, least_fit<Sums>(), &label, &parts);
     }
     sum_parts(tracks, parts, sample, origin, threads, &sums, &residual);  // the refit
   }
@@ -794,7 +797,7 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   // or sparsely tracked link whose triangles all reach across to another body still has a part
   // to be assigned to.
   if (options.rigid_frames) {
-    const int least = options.model == MotionModel::kAffine ? least_fit<SubspaceSums>(frames) : least_fit<RigidSums>(frames);
+    const int least = options.model == MotionModel::kAffine ? least_fit<SubspaceSums>() : least_fit<RigidSums>();
     add_seeds(rigid_edge_sets(tri, filter, result->part_of_point), frames, filter.num_objects, least,
               &result->part_of_point, &parts);
   }

@@ -1,8 +1,8 @@
 // Stage 4 — Borůvka contraction of the dual graph into an irregular graph pyramid.
 #include "armature/pyramid.h"
 
+#include "armature/disjoint_sets.h"
 #include "buckets.h"
-#include "disjoint_sets.h"
 #include "parallel.h"
 #include "kernels/simd.h"
 

@@ -1,7 +1,7 @@
 // Stage 8 — minimum-μ spanning forest of the joints, rooted and directed.
 #include "armature/tree.h"
 
-#include "disjoint_sets.h"
+#include "armature/disjoint_sets.h"
 
 #include <algorithm>
 #include <numeric>
