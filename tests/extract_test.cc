@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 #include <set>
 
@@ -117,6 +118,32 @@ TEST_P(ExtractBoth, UnrelatedObjectsAreSeparatedAndNotJoined) {
   for (const ModelPart& part : model.parts) in_parts += part.triangles.size();
   const Triangulation tri = triangulate(first_frame(scene.tracks));
   EXPECT_LT(in_parts, tri.triangles.size());
+}
+
+TEST_P(ExtractBoth, IncompleteTracksAreLeftOutAndListed) {
+  // A 3-link chain with every fifth track cut short: the model is that of the complete tracks
+  // alone, and names the ones it left out.
+  const Scene scene = synth::make_chain(synth::chain_options(3));
+  Trajectories cut = scene.tracks;
+  cut.seen.assign(cut.p_image.size(), 1);
+  std::vector<int> cut_ids;
+  for (int i = 0; i < cut.num_points(); i += 5) {
+    const int from = (7 * i) % cut.num_frames;
+    for (int t = from; t < cut.num_frames; ++t) {
+      cut.seen[static_cast<size_t>(i) * cut.num_frames + t] = 0;
+      cut.at(t, i) = Eigen::Vector2d::Constant(std::nan(""));
+    }
+    if (from < cut.num_frames) cut_ids.push_back(cut.point_ids[i]);
+  }
+  ASSERT_FALSE(cut_ids.empty());
+  const Model model = extract(cut, options());
+  EXPECT_EQ(model.incomplete, cut_ids);
+  EXPECT_EQ(model.num_points, cut.num_points());
+  const Model alone = extract(complete_tracks(cut), options());
+  EXPECT_EQ(model_to_json(alone, false)["parts"], model_to_json(model, false)["parts"]);
+  EXPECT_EQ(model_to_json(alone, false)["joints"], model_to_json(model, false)["joints"]);
+  EXPECT_EQ(model.joints.size(), 2u);
+  EXPECT_EQ(parse_model_json(model_to_json(model, false).dump(), "m").incomplete, cut_ids);
 }
 
 TEST(Extract, SameInputGivesTheSameModel) {

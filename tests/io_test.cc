@@ -5,6 +5,7 @@
 
 #include "armature/synth/analytic.h"
 
+#include <cmath>
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -50,6 +51,29 @@ TEST(Csv, KeepsSparsePointIds) {
   EXPECT_EQ(t.at(0, 2), Eigen::Vector2d(0, 10));
 }
 
+TEST(Csv, ReadsIncompleteTracksAsUnseenFrames) {
+  // Point 2 is lost after frame 0, point 5 starts at frame 1.
+  const std::string csv = "frame,point,x,y\n0,0,0,0\n0,1,10,0\n0,2,0,10\n1,0,1,0\n1,1,11,0\n1,5,4,4\n";
+  const Trajectories t = parse_trajectories_csv(csv, "gaps");
+  ASSERT_FALSE(t.complete());
+  EXPECT_EQ(t.point_ids, (std::vector<int>{0, 1, 2, 5}));
+  EXPECT_TRUE(t.visible(0, 2));
+  EXPECT_FALSE(t.visible(1, 2));
+  EXPECT_FALSE(t.visible(0, 3));
+  EXPECT_EQ(t.at(1, 3), Eigen::Vector2d(4, 4));
+  EXPECT_TRUE(std::isnan(t.at(1, 2).x()));
+  EXPECT_EQ(t.seen_frames(0), 2);
+  EXPECT_EQ(t.seen_frames(2), 1);
+  // Written back without rows where a point is not seen: the same text.
+  EXPECT_EQ(trajectories_to_csv(t), csv);
+  std::vector<int> dropped;
+  const Trajectories whole = complete_tracks(t, &dropped);
+  EXPECT_TRUE(whole.complete());
+  EXPECT_EQ(whole.point_ids, (std::vector<int>{0, 1}));
+  EXPECT_EQ(dropped, (std::vector<int>{2, 5}));
+  EXPECT_EQ(whole.at(1, 1), Eigen::Vector2d(11, 0));
+}
+
 TEST(Csv, RoundTripsExactly) {
   synth::ChainSceneOptions o;
   o.sigma = 0.7;
@@ -75,15 +99,12 @@ TEST(Csv, RejectsMalformedInputNamingFileLineAndField) {
   expect_parse_error("frame,point,x,y\n0,0,nan,2\n", "t.csv:2: x must be finite");
   expect_parse_error("frame,point,x,y\n0,0,1,inf\n", "t.csv:2: y must be finite");
   expect_parse_error("frame,point,x,y\n0,0,1,2\n0,0,3,4\n", "t.csv:3: point 0 at frame 0 was already given on line 2");
-  expect_parse_error("frame,point,x,y\n0,0,0,0\n0,1,10,0\n0,2,0,10\n1,0,1,0\n1,1,11,0\n",
-                     "t.csv: point 2 has no row for frame 1; incomplete tracks are not supported");
   expect_parse_error("frame,point,x,y\n0,0,0,0\n0,1,1,1\n0,2,2,0\n", "t.csv: need at least 2 frames");
-  // Frame ids far beyond what the rows can fill are missing rows, found before any table of
-  // points × frames is made (these once took 377 MB, threw bad_alloc, overflowed an int).
+  // Frame ids far beyond what the rows can fill are refused before any table of points × frames
+  // is made (these once took 377 MB, threw bad_alloc, overflowed an int).
   for (const char* frame : {"1000000", "100000000", "2147483647"}) {
     expect_parse_error(std::string("frame,point,x,y\n0,0,0,0\n0,1,10,0\n0,2,0,10\n") + frame + ",0,1,1\n",
-                       "t.csv: point 0 has no row for frame 1; incomplete tracks are not supported: every point "
-                       "needs a row in every frame 0.." + std::string(frame));
+                       "t.csv: 4 observations of 3 points over frames 0.." + std::string(frame) + " fill ");
   }
   expect_parse_error("frame,point,x,y\n0,0,1,2\n2147483648,0,1,2\n", "t.csv:3: frame id out of range: '2147483648'");
 }

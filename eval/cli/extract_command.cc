@@ -51,6 +51,10 @@ void run_extract(const ExtractArgs& args) {
             << " frames -> " << model.num_objects << " object(s), " << model.parts.size()
             << " part(s), " << model.joints.size() << " joint(s), "
             << model.unassigned.size() << " unassigned point(s)\n";
+  if (!model.incomplete.empty()) {
+    std::cout << "  left out " << model.incomplete.size() << " of " << model.num_points
+              << " tracks, which miss some frame (the method uses tracks seen in every frame)\n";
+  }
   for (const ModelJoint& j : model.joints) {
     std::cout << "  joint " << j.parts[0] << "-" << j.parts[1] << ": mu = " << std::setprecision(3)
               << j.inaccuracy << " px, at frame 0 (" << std::fixed << std::setprecision(1)

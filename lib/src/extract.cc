@@ -142,11 +142,25 @@ void add_joints_and_parts(const Trajectories& tracks, const Triangulation* tri, 
 
 std::string ExtractOptions::validate() const { return validate_settings(extract_settings(), *this); }
 
+Trajectories extractable_tracks(const Trajectories& input, std::vector<int>* dropped) {
+  validate_layout(input, "trajectories");
+  Trajectories out = complete_tracks(input, dropped);
+  if (out.num_points() < 3) {
+    throw Error("trajectories: " + std::to_string(out.num_points()) + " of " + std::to_string(input.num_points()) +
+                " tracks are seen in every frame 0.." + std::to_string(input.num_frames - 1) +
+                "; the method uses only those, and needs at least 3");
+  }
+  return out;
+}
+
 namespace {
 
 // extract(), with the triangle baseline's joints (baseline_joints.h) when `triangle_baseline`.
-Model extract_with(const Trajectories& tracks, const ExtractOptions& options, int groups, bool triangle_baseline) {
+Model extract_with(const Trajectories& input, const ExtractOptions& options, int groups, bool triangle_baseline) {
   if (const std::string error = options.validate(); !error.empty()) throw Error(error);
+  std::vector<int> dropped;
+  const Trajectories complete = input.complete() ? Trajectories() : extractable_tracks(input, &dropped);
+  const Trajectories& tracks = input.complete() ? input : complete;
   if (groups < 0 || groups > tracks.num_points()) {
     throw Error("groups: " + std::to_string(groups) + " parts told for " + std::to_string(tracks.num_points()) +
                 " points (expected 0, not told, to the number of points)");
@@ -158,7 +172,8 @@ Model extract_with(const Trajectories& tracks, const ExtractOptions& options, in
   StageClock clock;
   Model model;
   model.frames = tracks.num_frames;
-  model.num_points = tracks.num_points();
+  model.num_points = input.num_points();
+  model.incomplete = std::move(dropped);
   model.options = options;
   model.groups = groups;
 
@@ -212,6 +227,7 @@ Model baseline_triangles(const Trajectories& tracks, const ExtractOptions& optio
 Model model_of_partition(const Trajectories& tracks, const std::vector<int>& labels, const ExtractOptions& options) {
   if (const std::string error = options.validate(); !error.empty()) throw Error(error);
   validate_trajectories(tracks, "trajectories");
+  if (!tracks.complete()) throw Error("model_of_partition: the tracks must be complete (extractable_tracks)");
   const int n = tracks.num_points();
   if (static_cast<int>(labels.size()) != n) {
     throw Error("model_of_partition: " + std::to_string(labels.size()) + " labels for " + std::to_string(n) +

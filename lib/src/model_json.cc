@@ -35,6 +35,7 @@ nlohmann::ordered_json model_to_json(const Model& model, bool with_timings) {
   for (const auto& edge : model.tree) j["tree"].push_back(edge);
   j["unassigned"] = nlohmann::ordered_json::array();
   for (int id : model.unassigned) j["unassigned"].push_back(id);
+  j["incomplete"] = model.incomplete;
   if (with_timings) {
     const StageTimings& s = model.timings;
     j["timings"] = {{"triangulate", s.triangulate}, {"filter", s.filter},
@@ -112,6 +113,7 @@ Model parse_model_json(const std::string& text, const std::string& source) {
     }
   }
   m.unassigned = json_field<std::vector<int>>(j, "unassigned", source);
+  if (j.contains("incomplete")) m.incomplete = json_field<std::vector<int>>(j, "incomplete", source);
   return m;
 }
 

@@ -13,6 +13,7 @@
 #include <charconv>
 #include <cstdint>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 
@@ -189,38 +190,18 @@ Trajectories parse_trajectories_csv(std::string_view text, const std::string& so
                            tracks.point_ids.end());
   }
   const size_t n = tracks.point_ids.size();
-  // Every point needs a row in every frame 0..max_frame: with fewer rows than that, some point
-  // misses some frame, found here before a table of points × frames is allocated (a frame id of
-  // 10^9 in a small file is a missing row, not 10^9 frames to make room for).
+  // A point may miss frames (a tracker loses it); the table is points × frames all the same, so
+  // one that the rows would mostly leave empty is refused before it is allocated: a frame id of
+  // 10^9 in a small file is a typing error, not 10^9 frames to make room for.
   const int64_t frames = int64_t{max_frame} + 1;
-  if (frames * static_cast<int64_t>(n) > static_cast<int64_t>(total)) {
-    std::vector<int> frame_of_row;
-    frame_of_row.reserve(total);
-    for_each_row([&](const Row& r) { frame_of_row.push_back(r.frame); });
-    std::sort(frame_of_row.begin(), frame_of_row.end());
-    int short_frame = 0;  // the first frame with fewer rows than points
-    for (size_t k = 0; k < frame_of_row.size(); ++short_frame) {
-      if (frame_of_row[k] != short_frame) break;
-      size_t rows = 0;
-      for (; k < frame_of_row.size() && frame_of_row[k] == short_frame; ++k) ++rows;
-      if (rows < n) break;
-    }
-    std::vector<int> there;
-    for_each_row([&](const Row& r) {
-      if (r.frame == short_frame) there.push_back(r.point);
-    });
-    std::sort(there.begin(), there.end());
-    int missing = tracks.point_ids.front();
-    for (int id : tracks.point_ids) {
-      if (!std::binary_search(there.begin(), there.end(), id)) {
-        missing = id;
-        break;
-      }
-    }
-    throw Error(source + ": point " + std::to_string(missing) + " has no row for frame " +
-                std::to_string(short_frame) +
-                "; incomplete tracks are not supported: every point needs a row in every frame 0.." +
-                std::to_string(max_frame));
+  const int64_t slots = frames * static_cast<int64_t>(n);
+  if (slots > 64 * static_cast<int64_t>(total) + (int64_t{1} << 20)) {
+    char share[32];
+    std::snprintf(share, sizeof share, "%.3g", 100.0 * static_cast<double>(total) / static_cast<double>(slots));
+    throw Error(source + ": " + std::to_string(total) + " observations of " + std::to_string(n) +
+                " points over frames 0.." + std::to_string(max_frame) + " fill " + share +
+                " % of the points × frames table; expected tracks seen in most frames (frame ids count "
+                "from 0, each row is one point in one frame)");
   }
   tracks.num_frames = static_cast<int>(frames);
   const bool dense = tracks.point_ids.back() + 1 == static_cast<int>(n);
@@ -230,7 +211,7 @@ Trajectories parse_trajectories_csv(std::string_view text, const std::string& so
                                                      tracks.point_ids.end(), id) -
                                     tracks.point_ids.begin());
   };
-  tracks.p_image.resize(n * tracks.num_frames);  // every slot is written below, or it is an error
+  tracks.p_image.assign(n * tracks.num_frames, Eigen::Vector2d::Constant(std::nan("")));
   std::vector<uint32_t> line_of(n * tracks.num_frames, 0);
   for_each_row([&](const Row& r) {
     const size_t slot = static_cast<size_t>(r.frame) * n + index_of(r.point);
@@ -243,8 +224,15 @@ Trajectories parse_trajectories_csv(std::string_view text, const std::string& so
     tracks.at(r.frame, index_of(r.point)) = {r.x, r.y};
   });
   chunks.clear();
-  // Every slot is filled: there are no more slots than rows (checked above), and no row filled
-  // a slot twice.
+  // No row filled a slot twice, so the table is full when there are as many rows as slots.
+  if (static_cast<int64_t>(total) < slots) {
+    tracks.seen.assign(n * tracks.num_frames, 0);
+    for (size_t i = 0; i < n; ++i) {
+      for (int t = 0; t < tracks.num_frames; ++t) {
+        tracks.seen[i * tracks.num_frames + t] = line_of[static_cast<size_t>(t) * n + i] != 0;
+      }
+    }
+  }
   validate_trajectories(tracks, source);
   return tracks;
 }
@@ -281,6 +269,7 @@ std::string trajectories_to_csv(const Trajectories& tracks) {
   char buf[128];
   for (int t = 0; t < tracks.num_frames; ++t) {
     for (int i = 0; i < tracks.num_points(); ++i) {
+      if (!tracks.visible(t, i)) continue;
       // to_chars without a precision writes the shortest text that reads back to the same double;
       // two ints and two doubles take at most 11 + 11 + 24 + 24 characters, well inside buf.
       char* p = buf;

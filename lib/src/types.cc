@@ -51,6 +51,32 @@ void validate_layout(const Trajectories& tracks, const std::string& source) {
     throw Error(source + ": holds " + std::to_string(tracks.p_image.size()) + " positions for " +
                 std::to_string(n) + " points × " + std::to_string(tracks.num_frames) + " frames");
   }
+  if (!tracks.seen.empty() && tracks.seen.size() != tracks.p_image.size()) {
+    throw Error(source + ": holds " + std::to_string(tracks.seen.size()) + " visibility flags for " +
+                std::to_string(tracks.p_image.size()) + " positions");
+  }
+}
+
+int Trajectories::seen_frames(int i) const {
+  if (seen.empty()) return num_frames;
+  const uint8_t* s = seen.data() + static_cast<size_t>(i) * num_frames;
+  return static_cast<int>(std::count(s, s + num_frames, uint8_t{1}));
+}
+
+Trajectories complete_tracks(const Trajectories& tracks, std::vector<int>* dropped) {
+  if (dropped) dropped->clear();
+  if (tracks.complete()) return tracks;
+  Trajectories out;
+  out.num_frames = tracks.num_frames;
+  for (int i = 0; i < tracks.num_points(); ++i) {
+    if (tracks.seen_frames(i) < tracks.num_frames) {
+      if (dropped) dropped->push_back(tracks.point_ids[i]);
+      continue;
+    }
+    out.point_ids.push_back(tracks.point_ids[i]);
+    out.p_image.insert(out.p_image.end(), tracks.track(i), tracks.track(i) + tracks.num_frames);
+  }
+  return out;
 }
 
 void validate_trajectories(const Trajectories& tracks, const std::string& source) {
@@ -68,7 +94,7 @@ void validate_trajectories(const Trajectories& tracks, const std::string& source
   const bool finite = all_finite(tracks.p_image.data()->data(), 2 * tracks.p_image.size());
   for (int t = 0; !finite && t < tracks.num_frames; ++t) {
     for (int i = 0; i < n; ++i) {
-      if (!tracks.at(t, i).allFinite()) {
+      if (tracks.visible(t, i) && !tracks.at(t, i).allFinite()) {
         std::ostringstream msg;
         msg << source << ": point " << tracks.point_ids[i] << " at frame " << t
             << " has a non-finite position (" << tracks.at(t, i).x() << ", " << tracks.at(t, i).y()
@@ -77,14 +103,16 @@ void validate_trajectories(const Trajectories& tracks, const std::string& source
       }
     }
   }
-  std::vector<int> order(n);
-  std::iota(order.begin(), order.end(), 0);
+  std::vector<int> order;
+  for (int i = 0; i < n; ++i) {
+    if (tracks.visible(0, i)) order.push_back(i);
+  }
   auto less = [&](int a, int b) {
     const auto &p = tracks.at(0, a), &q = tracks.at(0, b);
     return p.x() < q.x() || (p.x() == q.x() && p.y() < q.y());
   };
   std::sort(order.begin(), order.end(), less);
-  for (int k = 1; k < n; ++k) {
+  for (size_t k = 1; k < order.size(); ++k) {
     if (tracks.at(0, order[k - 1]) == tracks.at(0, order[k])) {
       const int a = std::min(tracks.point_ids[order[k - 1]], tracks.point_ids[order[k]]);
       const int b = std::max(tracks.point_ids[order[k - 1]], tracks.point_ids[order[k]]);

@@ -81,10 +81,18 @@ struct Model {
   std::vector<ModelJoint> joints;
   std::vector<std::array<int, 2>> tree;  // [parent, child] part ids
   std::vector<int> unassigned;           // point ids in no part
+  // Ids of the input's tracks that miss some frame, which the method left out (extractable_tracks).
+  std::vector<int> incomplete;
   StageTimings timings;
 };
 
-// Throws Error on invalid options or trajectories that cannot be extracted from. `groups` > 0
+// The tracks the method works on: those seen in every frame, as in the paper, in input order;
+// `dropped` gets the ids of the others. Throws Error, saying how many were dropped, when fewer
+// than 3 remain.
+Trajectories extractable_tracks(const Trajectories& input, std::vector<int>* dropped);
+
+// Throws Error on invalid options or trajectories that cannot be extracted from. Incomplete
+// tracks are left out (extractable_tracks) and listed in Model::incomplete. `groups` > 0
 // tells stage 5b the number of rigid parts (motion.h, step 2c); it needs motion_groups.
 Model extract(const Trajectories& tracks, const ExtractOptions& options, int groups = 0);
 
@@ -93,7 +101,7 @@ Model extract(const Trajectories& tracks, const ExtractOptions& options, int gro
 // baseline_joints.h) instead of stages 6 and 7. With ExtractOptions::paper(), the paper's.
 Model baseline_triangles(const Trajectories& tracks, const ExtractOptions& options);
 
-// The model of a given partition, such as a peer method's labels (ssc.h): each label's points
+// The model of a given partition of complete tracks, such as a peer method's labels (ssc.h): each label's points
 // (per point index; −1: none) a part framed by their least-squares rigid motion
 // (fit_rigid_frames), then the joint stages (hypotheses, verification, tree) with `options`.
 // The parts have no triangles and all one object. Throws Error on bad tracks or labels.

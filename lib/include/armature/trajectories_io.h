@@ -2,9 +2,10 @@
 // reader by the file's extension.
 //
 // Trajectories CSV (.csv): a header `frame,point,x,y`, then one row per observation; frame and
-// point are integer ids ≥ 0, x and y pixels; rows in any order. Every point needs a row in every
-// frame 0..F−1 (incomplete tracks are not supported yet). Blank lines and CRLF line ends are
-// accepted.
+// point are integer ids ≥ 0, x and y pixels; rows in any order. F is the largest frame id + 1; a
+// point without a row in some frame is not seen there (Trajectories::seen), which is no error,
+// but a table of points × frames that the rows leave mostly empty (below 1/64 seen) is refused.
+// Blank lines and CRLF line ends are accepted.
 //
 // Hopkins 155 (.mat; Tron & Vidal, CVPR 2007), the MATLAB files as shipped, read with matio:
 // y (3 × P × F homogeneous pixel coordinates, divided by the third row here) and s (P motion-group

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -21,7 +22,8 @@ class Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Complete trajectories of N feature points over F frames.
+// Trajectories of N feature points over F frames, complete or with gaps (a tracker loses points
+// and finds new ones).
 struct Trajectories {
   int num_frames = 0;
   // External id of each point (as in the input file); the library works with indices 0..N-1.
@@ -38,16 +40,29 @@ struct Trajectories {
   // The trajectory of point i: num_frames positions.
   const Eigen::Vector2d* track(int i) const { return p_image.data() + static_cast<size_t>(i) * num_frames; }
 
+  // Whether point i is seen in frame t, laid out as p_image; empty when every point is seen in
+  // every frame (then nothing is stored). An unseen position is NaN.
+  std::vector<uint8_t> seen;
+  bool complete() const { return seen.empty(); }
+  bool visible(int t, int i) const { return seen.empty() || seen[static_cast<size_t>(i) * num_frames + t]; }
+  // Frames in which point i is seen.
+  int seen_frames(int i) const;
+
   // Builds trajectories from positions indexed [t][i]; point ids are 0..N-1.
   static Trajectories from_frames(const std::vector<std::vector<Eigen::Vector2d>>& p_frames);
 };
 
+// The tracks seen in every frame, ids kept, in input order; `dropped` (if given) gets the ids of
+// the others.
+Trajectories complete_tracks(const Trajectories& tracks, std::vector<int>* dropped = nullptr);
+
 // Throws Error unless the trajectories can be extracted from: at least 3 points, at least 2
-// frames, finite coordinates, unique ids, and no two points at the same position in frame 0.
+// frames, finite coordinates where seen, unique ids, and no two points at the
+// same position in frame 0 (among those seen there).
 // `source` names the input in the message (a file name, or "trajectories").
 void validate_trajectories(const Trajectories& tracks, const std::string& source);
-// Its first part: at least 3 points, at least 2 frames, and N × F positions (what makes every
-// position, frame 0's among them, safe to read).
+// Its first part: at least 3 points, at least 2 frames, and N × F positions and visibility flags
+// (what makes every position, frame 0's among them, safe to read).
 void validate_layout(const Trajectories& tracks, const std::string& source);
 
 // Seconds spent in each stage of extract(); `triangulate` includes checking the input, which runs
