@@ -46,3 +46,12 @@ endfunction()
 
 armature_core_library(armature_core)
 add_library(armature::core ALIAS armature_core)
+
+# armature::track — KLT tracks from a video or a folder of frames (track.h): the input side of the
+# method, apart from the core so that the core needs no video I/O.
+add_library(armature_track src/track.cc)
+add_library(armature::track ALIAS armature_track)
+target_include_directories(armature_track PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(armature_track PUBLIC armature::core opencv_core
+  PRIVATE opencv_imgproc opencv_imgcodecs opencv_video opencv_videoio)
+target_compile_options(armature_track PRIVATE ${ARMATURE_WARNINGS})

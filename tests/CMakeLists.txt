@@ -43,6 +43,7 @@ armature_add_test(gate_test armature::eval)
 add_dependencies(sweep_test armature)
 add_dependencies(gate_test armature)
 armature_add_test(hopkins_test armature::eval)
+armature_add_test(track_test armature::track armature::eval opencv_imgproc opencv_imgcodecs)
 
 # The same extraction from every build of the library: SIMD clones picked at load time (the
 # library everyone links), baseline x86-64 only, and AVX2 only. Their outputs must be identical

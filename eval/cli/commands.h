@@ -27,5 +27,7 @@ void add_score_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_gate_command(CLI::App& app);
 void add_hopkins_command(CLI::App& app);
+void add_track_command(CLI::App& app);
+void add_label_command(CLI::App& app);
 
 }  // namespace armature::cli

@@ -3,6 +3,7 @@
 #include "settings_flags.h"
 
 #include "armature/synth/generate.h"
+#include "armature/synth/render.h"
 
 #include <iomanip>
 #include <iostream>
@@ -13,6 +14,8 @@ namespace {
 
 struct SynthArgs {
   synth::SynthOptions options;
+  synth::RenderOptions render;
+  std::string render_dir;
   std::vector<std::string> params;
   std::string dir;
   bool list = false;
@@ -60,7 +63,15 @@ void run_synth(const SynthArgs& given) {
   }
   if (args.dir.empty()) throw Error("synth: -o DIR is required (or --list)");
   args.options.params = parse_params(args.params);
+  if (const std::string error = args.render.validate(); !error.empty()) throw Error(error);
   const synth::SynthOutput out = synth::generate(args.options);
+  if (!args.render_dir.empty()) {
+    const synth::VideoRenderer renderer(out.scene, out.simulation, out.features, args.render);
+    synth::write_video(renderer, args.render_dir);
+    std::cout << "rendered " << renderer.frames() << " frames of " << out.scene.width << " x " << out.scene.height
+              << " px to " << args.render_dir << "/frames, their label maps to " << args.render_dir
+              << "/labels and " << args.render_dir << "/video.avi\n";
+  }
   synth::write_synth_output(out, args.dir);
   std::cout << "scene " << out.truth.scene << ", seed " << out.truth.seed << ": "
             << out.tracks.num_points() << " points, " << out.truth.frames << " frames, "
@@ -80,6 +91,11 @@ void add_synth_command(CLI::App& app) {
   cmd->add_option("-p,--param", args->params, "Scene parameter NAME=VALUE (repeatable; see --list)");
   add_setting_flags(cmd, synth::synth_settings(), &args->options);
   cmd->add_option("-o,--output", args->dir, "Directory to write");
+  cmd->add_option("--render", args->render_dir,
+                  "Also render the scene as a video into this directory: frames/NNNNNN.png, "
+                  "labels/NNNNNN.png (16-bit: 1 + link id, or 1 + links for the background) and "
+                  "video.avi; each body textured with its own seeded pattern");
+  add_setting_flags(cmd, synth::render_settings(), &args->render);
 }
 
 }  // namespace armature::cli

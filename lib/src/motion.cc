@@ -363,6 +363,19 @@ double noise_of(const std::vector<double>& own) {
   return v.empty() ? -1 : upper_median(std::move(v));
 }
 
+// The noise scale of parts: the median over parts of each part's median residual, so that one
+// large part (a still, precisely tracked background of thousands of points) does not set the
+// scale for every other; −1 when no part has a residual.
+double part_noise(const PartsResult& parts, const std::vector<double>& own) {
+  std::vector<double> medians;
+  for (const Part& part : parts.parts) {
+    std::vector<double> e;
+    for (int i : part.points) e.push_back(own[i]);
+    if (const double m = noise_of(e); m >= 0) medians.push_back(m);
+  }
+  return medians.empty() ? -1 : upper_median(std::move(medians));
+}
+
 // The fewest points whose fit under the model leaves them some freedom: 2 planar, 5 affine
 // (freedom depends on the number of frames only through its being more than one; the probe has
 // two, since an affine one holds a 2F × 2F scatter).
@@ -813,7 +826,7 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   constexpr int kFinerScales = 12;
   const PartsResult given = told > 0 ? *result : PartsResult();
   auto rounds = [&](auto fits) {
-    out.noise = std::max(noise_of(trimmed_own(tracks, *result, fits, origin, threads)), floor);
+    out.noise = std::max(part_noise(*result, trimmed_own(tracks, *result, fits, origin, threads)), floor);
     MotionOptions scaled = options;
     PartsResult best;
     int best_found = -1, best_merges = 0;

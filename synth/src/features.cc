@@ -16,11 +16,6 @@ constexpr uint32_t kSamplingStream = 303, kElasticStream = 304, kNoiseStream = 3
                    kExtraStream = 306;
 constexpr int kWaves = 4;
 
-struct Wave {
-  Eigen::Vector2d direction, wave_vector;
-  double cycles, phase;
-};
-
 struct Attachment {
   int link;
   Eigen::Vector2d q;  // px, in the link's frame
@@ -61,6 +56,37 @@ std::string to_string(PointKind kind) {
   return "?";
 }
 
+ElasticField::ElasticField(int links, const FeatureOptions& options)
+    : gain_(options.elastic * std::sqrt(2.0 / kWaves)) {
+  Random random(options.seed, kElasticStream);
+  fields_.resize(links);
+  for (auto& field : fields_) {
+    for (int k = 0; k < kWaves; ++k) {
+      Wave w;
+      const double a = random.uniform(0, 2 * M_PI), b = random.uniform(0, 2 * M_PI);
+      const double lambda = random.uniform(40, 120);
+      w.direction = {std::cos(a), std::sin(a)};
+      w.wave_vector = (2 * M_PI / lambda) * Eigen::Vector2d(std::cos(b), std::sin(b));
+      w.cycles = random.uniform(1, 4);
+      w.phase = random.uniform(0, 2 * M_PI);
+      field.push_back(w);
+    }
+  }
+}
+
+void ElasticField::add(int link, const Eigen::Vector2d& q, double s, Eigen::Vector2d* out) const {
+  for (const Wave& w : fields_[link]) {
+    *out += gain_ * w.direction * std::sin(w.wave_vector.dot(q) + 2 * M_PI * w.cycles * s + w.phase);
+  }
+}
+
+Eigen::Vector2d background_translation(const SceneSpec& scene, uint64_t seed) {
+  if (scene.background_points <= 0) return Eigen::Vector2d::Zero();
+  Random extra(seed, kExtraStream);
+  const double heading = extra.uniform(0, 2 * M_PI);
+  return scene.background_shift * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+}
+
 Features render_features(const SceneSpec& scene, const Simulation& sim,
                          const FeatureOptions& options) {
   // Links of all bodies in global order, with their body and the hinges in their own frame.
@@ -98,20 +124,7 @@ Features render_features(const SceneSpec& scene, const Simulation& sim,
     for (const auto& q : points) attached.push_back({static_cast<int>(l), q});
   }
 
-  // One elastic field per link.
-  Random elastic_random(options.seed, kElasticStream);
-  std::vector<std::array<Wave, kWaves>> fields(links.size());
-  for (auto& field : fields) {
-    for (Wave& w : field) {
-      const double a = elastic_random.uniform(0, 2 * M_PI), b = elastic_random.uniform(0, 2 * M_PI);
-      const double lambda = elastic_random.uniform(40, 120);
-      w.direction = {std::cos(a), std::sin(a)};
-      w.wave_vector = (2 * M_PI / lambda) * Eigen::Vector2d(std::cos(b), std::sin(b));
-      w.cycles = elastic_random.uniform(1, 4);
-      w.phase = elastic_random.uniform(0, 2 * M_PI);
-    }
-  }
-  const double elastic_gain = options.elastic * std::sqrt(2.0 / kWaves);
+  const ElasticField elastic(static_cast<int>(links.size()), options);
 
   Features out;
   std::vector<std::vector<Eigen::Vector2d>> p(frames);
@@ -119,11 +132,7 @@ Features render_features(const SceneSpec& scene, const Simulation& sim,
     const double s = frames > 1 ? static_cast<double>(t) / (frames - 1) : 0.0;
     for (const Attachment& a : attached) {
       Eigen::Vector2d q = a.q;
-      if (options.elastic > 0) {
-        for (const Wave& w : fields[a.link]) {
-          q += elastic_gain * w.direction * std::sin(w.wave_vector.dot(a.q) + 2 * M_PI * w.cycles * s + w.phase);
-        }
-      }
+      if (!elastic.zero()) elastic.add(a.link, a.q, s, &q);
       const LinkPose& pose = sim.poses[t][a.link];
       p[t].push_back(pose.hinge + Eigen::Rotation2Dd(pose.angle) * q);
     }
@@ -134,8 +143,8 @@ Features render_features(const SceneSpec& scene, const Simulation& sim,
   if (scene.background_points > 0) {
     out.background_part = static_cast<int>(links.size());
     const int object = static_cast<int>(scene.bodies.size());
-    const double heading = extra.uniform(0, 2 * M_PI);
-    const Eigen::Vector2d shift = scene.background_shift * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+    const Eigen::Vector2d shift = background_translation(scene, options.seed);
+    extra.uniform();  // the heading's draw, which background_translation made
     for (int k = 0; k < scene.background_points; ++k) {
       const Eigen::Vector2d start(extra.uniform(0, scene.width), extra.uniform(0, scene.height));
       for (int t = 0; t < frames; ++t) p[t].push_back(start + shift * t / std::max(1, frames - 1));

@@ -76,18 +76,30 @@ SynthOutput generate(const SynthOptions& options) {
   for (size_t b = 0; b < scene.bodies.size(); ++b) {
     const int first = id;
     for (const LinkSpec& l : scene.bodies[b].links) {
-      t.parts.push_back({id++, static_cast<int>(b), l.parent < 0 ? -1 : first + l.parent, l.name,
-                         l.length, l.width, false});
+      t.parts.push_back({id, static_cast<int>(b), l.parent < 0 ? -1 : first + l.parent, l.name,
+                         l.length, l.width, false, {}});
+      for (const auto& frame : sim.poses) {
+        t.parts.back().pose.emplace_back(frame[id].hinge.x(), frame[id].hinge.y(), frame[id].angle);
+      }
+      ++id;
     }
   }
   if (features.background_part >= 0) {
     t.parts.push_back({features.background_part, static_cast<int>(scene.bodies.size()), -1,
-                       "background", 0, 0, true});
+                       "background", 0, 0, true, {}});
+    const Eigen::Vector2d shift = background_translation(scene, options.seed);
+    for (int f = 0; f < options.frames; ++f) {
+      const Eigen::Vector2d d = shift * f / std::max(1, options.frames - 1);
+      t.parts.back().pose.emplace_back(d.x(), d.y(), 0.0);
+    }
   }
   for (const JointTrack& j : sim.joints) {
     t.joints.push_back({{j.parent, j.child}, j.track, j.constraint_error});
   }
   t.max_constraint_error = sim.max_constraint_error;
+  out.scene = scene;
+  out.simulation = sim;
+  out.features = feature_options;
   return out;
 }
 

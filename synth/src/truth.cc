@@ -35,6 +35,11 @@ Json truth_to_json(const Truth& t) {
   for (const TruthPart& p : t.parts) {
     j["parts"].push_back({{"id", p.id}, {"object", p.object}, {"parent", p.parent}, {"name", p.name},
                           {"length", p.length}, {"width", p.width}, {"background", p.background}});
+    if (!p.pose.empty()) {
+      Json pose = Json::array();
+      for (const Eigen::Vector3d& q : p.pose) pose.push_back({q.x(), q.y(), q.z()});
+      j["parts"].back()["pose"] = std::move(pose);
+    }
   }
   j["joints"] = Json::array();
   j["tree"] = Json::array();
@@ -55,6 +60,12 @@ Truth parse_truth_json(const std::string& text, const std::string& source) {
   t.frames = json_field<int>(j, "frames", source);
   if (t.frames < 1) throw Error(source + ".frames: must be ≥ 1");
   if (j.contains("settings")) t.settings = j["settings"];
+  if (j.contains("image")) {
+    const auto image = json_field<std::array<int, 2>>(j, "image", source);
+    if (image[0] < 1 || image[1] < 1) throw Error(source + ".image: expected [width, height] ≥ 1 px");
+    t.width = image[0];
+    t.height = image[1];
+  }
   const Json& points = json_array(j, "points", source);
   for (size_t i = 0; i < points.size(); ++i) {
     const std::string where = source + ": points[" + std::to_string(i) + "]";
@@ -77,6 +88,15 @@ Truth parse_truth_json(const std::string& text, const std::string& source) {
     p.length = json_field<double>(parts[i], "length", where);
     p.width = json_field<double>(parts[i], "width", where);
     p.background = json_field<bool>(parts[i], "background", where);
+    if (parts[i].contains("pose")) {
+      for (const auto& q : json_field<std::vector<std::array<double, 3>>>(parts[i], "pose", where)) {
+        p.pose.emplace_back(q[0], q[1], q[2]);
+      }
+      if (static_cast<int>(p.pose.size()) != t.frames) {
+        throw Error(where + ".pose: expected " + std::to_string(t.frames) + " frames, got " +
+                    std::to_string(p.pose.size()));
+      }
+    }
     t.parts.push_back(p);
   }
   for (const TruthPoint& p : t.points) {

@@ -64,4 +64,29 @@ struct Features {
 Features render_features(const SceneSpec& scene, const Simulation& sim,
                          const FeatureOptions& options);
 
+// The elastic fields e_l(q, s) above, one per link, as render_features draws them from
+// options.seed (and so as a rendered video shows them).
+class ElasticField {
+ public:
+  ElasticField(int links, const FeatureOptions& options);
+  // Adds the displacement of attachment q (px, link frame) of `link` at normalised time s to
+  // *out, wave by wave.
+  void add(int link, const Eigen::Vector2d& q, double s, Eigen::Vector2d* out) const;
+  bool zero() const { return gain_ == 0; }
+  // A bound on |e|: every wave adds at most gain.
+  double max_displacement() const { return fields_.empty() ? 0 : gain_ * static_cast<double>(fields_[0].size()); }
+
+ private:
+  struct Wave {
+    Eigen::Vector2d direction, wave_vector;
+    double cycles, phase;
+  };
+  std::vector<std::vector<Wave>> fields_;
+  double gain_ = 0;
+};
+
+// How far the background translates over the whole sequence, px: background_shift along a
+// heading drawn from the seed (as render_features draws it); zero without background points.
+Eigen::Vector2d background_translation(const SceneSpec& scene, uint64_t seed);
+
 }  // namespace armature::synth

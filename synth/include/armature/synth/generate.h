@@ -32,6 +32,10 @@ const SettingsTable<SynthOptions>& synth_settings();
 struct SynthOutput {
   Trajectories tracks;
   Truth truth;
+  // What made them, for rendering the video (render.h).
+  SceneSpec scene;
+  Simulation simulation;
+  FeatureOptions features;  // with the seed used
 };
 
 // Throws Error on invalid options, an unknown scene or parameter.

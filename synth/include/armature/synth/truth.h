@@ -2,7 +2,9 @@
 //
 //   scene, seed, frames, fps, pixels_per_meter, image [w, h], settings {scene parameters, noise},
 //   points[{id, kind, part, object}]       kind: link | background | sliding | outlier
-//   parts[{id, object, parent, name, length, width, background}]
+//   parts[{id, object, parent, name, length, width, background, pose}]
+//       pose: [[x, y, angle] per frame], the link frame's origin (its hinge, px) and x-axis
+//       (rad) in the image; for the background its translation since frame 0 and 0
 //   joints[{parts:[parent, child], track:[[x,y] per frame], constraint_error}]
 //   tree[[parent, child]], max_constraint_error   (px; Box2D's joint anchor distance)
 #pragma once
@@ -30,6 +32,7 @@ struct TruthPart {
   std::string name;
   double length = 0, width = 0;  // px; 0 for the background
   bool background = false;
+  std::vector<Eigen::Vector3d> pose;  // per frame, as above; empty when not known
 };
 
 struct TruthJoint {
