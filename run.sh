@@ -2,7 +2,7 @@
 # armature's entry point. Each command first sets up a fresh Debian 12 machine (installs the
 # missing packages as root), configures and builds in Release on every core, then runs.
 #
-#   ./run.sh demo   synthesise a human, extract its articulated model, draw it, say where it is
+#   ./run.sh demo   render a human to video, track it, extract its articulated model, score it, draw it
 #   ./run.sh test   run the whole test suite (ctest); non-zero exit on any failure
 #   ./run.sh test --sanitize   the same, built with AddressSanitizer and UBSan (build-sanitize/)
 #   ./run.sh fuzz SECONDS [TARGET...]   run each libFuzzer target (tests/fuzz; all when none are
@@ -46,19 +46,27 @@ demo() {
   local out="$BUILD_DIR/demo" armature="$BUILD_DIR/eval/armature"
   rm -rf "$out" && mkdir -p "$out"
   echo
-  echo "== armature synth: a Box2D human (torso, head, arms, legs), 1 px tracker noise, 2 px elastic"
-  "$armature" synth --scene human --frames 300 --sigma 1 --elastic 2 --seed 7 -o "$out"
+  echo "== armature synth: a Box2D human (torso, head, arms, legs), 2 px elastic noise, rendered as a video"
+  "$armature" synth --scene human --frames 300 --sigma 1 --elastic 2 --seed 7 -o "$out" --render "$out/video"
+  echo
+  echo "== armature track: KLT tracks of the rendered frames"
+  "$armature" track "$out/video/frames" -o "$out/klt.csv"
+  "$armature" label "$out/klt.csv" --truth "$out/truth.json" --maps "$out/video/labels" -o "$out/klt_truth.json"
   echo
   echo "== armature extract"
-  "$armature" extract "$out/tracks.csv" -o "$out/model.json"
+  "$armature" extract "$out/klt.csv" -o "$out/model.json"
   echo
-  echo "== armature score (against Box2D's truth)"
-  "$armature" score "$out/truth.json" "$out/model.json" --text
+  echo "== armature score (against Box2D's truth, each track labelled by the part under it)"
+  "$armature" score "$out/klt_truth.json" "$out/model.json" --text
   echo
-  "$armature" overlay "$out/tracks.csv" --model "$out/model.json" --truth "$out/truth.json" \
-    -o "$out/overlay.png"
+  "$armature" overlay "$out/klt.csv" --model "$out/model.json" --truth "$out/klt_truth.json" \
+    --images "$out/video/frames" -o "$out/overlay.png" --video "$out/overlay.avi"
   echo
-  echo "outputs: $out/tracks.csv $out/truth.json $out/model.json $out/overlay.png"
+  echo "== the same human from the simulator's own tracks (1 px tracker noise), for comparison"
+  "$armature" extract "$out/tracks.csv" -o "$out/model_synth_tracks.json"
+  "$armature" score "$out/truth.json" "$out/model_synth_tracks.json" --text
+  echo
+  echo "outputs: $out/video/ (frames, label maps, video.avi) $out/klt.csv $out/model.json $out/overlay.png $out/overlay.avi"
 }
 
 bench() {

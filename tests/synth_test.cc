@@ -170,6 +170,38 @@ TEST(Synth, ExtraTracksAreLabelled) {
   EXPECT_EQ(outliers, static_cast<int>(std::lround(0.1 * (links + sliding))));
 }
 
+TEST(Synth, DropoutHidesOneIntervalOfEachCutTrackAndNothingElse) {
+  SynthOptions o = options("human", 3, 100);
+  o.features.sigma = 0.5;
+  const SynthOutput whole = generate(o);
+  o.features.dropout = 0.3;
+  const SynthOutput cut = generate(o);
+  ASSERT_FALSE(cut.tracks.complete());
+  ASSERT_EQ(cut.tracks.num_points(), whole.tracks.num_points());
+  int gapped = 0;
+  for (int i = 0; i < cut.tracks.num_points(); ++i) {
+    int runs = 0, hidden = 0;
+    for (int t = 0; t < cut.tracks.num_frames; ++t) {
+      if (cut.tracks.visible(t, i)) {
+        EXPECT_EQ(cut.tracks.at(t, i), whole.tracks.at(t, i)) << "the other draws do not move";
+      } else {
+        ++hidden;
+        runs += t == 0 || cut.tracks.visible(t - 1, i);
+      }
+    }
+    EXPECT_LE(runs, 1);
+    if (hidden > 0) {
+      ++gapped;
+      EXPECT_GE(hidden, 10);
+      EXPECT_LE(hidden, 50);
+    }
+  }
+  EXPECT_EQ(gapped, static_cast<int>(std::lround(0.3 * cut.tracks.num_points())));
+  EXPECT_EQ(cut.truth.settings["noise"]["dropout"], 0.3);
+  // The CSV keeps the gaps.
+  EXPECT_EQ(parse_trajectories_csv(trajectories_to_csv(cut.tracks), "c").seen, cut.tracks.seen);
+}
+
 TEST(Synth, TruthJsonRoundTrips) {
   const Truth t = generate(options("two-objects", 3, 40)).truth;
   const std::string text = truth_to_json(t).dump();

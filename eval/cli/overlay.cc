@@ -5,7 +5,9 @@
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
+#include <filesystem>
 #include <map>
 
 namespace armature::cli {
@@ -19,13 +21,12 @@ cv::Scalar part_colour(int part) {
   return cv::Scalar(c[0], c[1], c[2]);
 }
 
-cv::Point px(const Eigen::Vector2d& p) {
-  return cv::Point(static_cast<int>(std::lround(p.x() * 4)), static_cast<int>(std::lround(p.y() * 4)));
-}
-
-void draw_frame(cv::Mat& img, const OverlayInput& in, int t) {
+void draw_frame(cv::Mat& img, const OverlayInput& in, int t, double sx, double sy) {
   const Trajectories& tracks = *in.tracks;
   const int shift = 2;  // sub-pixel drawing: coordinates carry 2 fractional bits
+  auto px = [sx, sy](const Eigen::Vector2d& p) {
+    return cv::Point(static_cast<int>(std::lround(p.x() * sx * 4)), static_cast<int>(std::lround(p.y() * sy * 4)));
+  };
   std::map<int, int> index_of;
   for (int i = 0; i < tracks.num_points(); ++i) index_of[tracks.point_ids[i]] = i;
   std::vector<int> part_of(tracks.num_points(), -1);
@@ -33,7 +34,9 @@ void draw_frame(cv::Mat& img, const OverlayInput& in, int t) {
     for (const ModelPart& part : in.model->parts) {
       const cv::Scalar colour = part_colour(part.id) * 0.55;
       for (const auto& tri : part.triangles) {
-        for (int k = 0; k < 3; ++k) {
+        const bool seen = tracks.visible(t, index_of.at(tri[0])) && tracks.visible(t, index_of.at(tri[1])) &&
+                          tracks.visible(t, index_of.at(tri[2]));
+        for (int k = 0; k < 3 && seen; ++k) {
           cv::line(img, px(tracks.at(t, index_of.at(tri[k]))), px(tracks.at(t, index_of.at(tri[(k + 1) % 3]))),
                    colour, 1, cv::LINE_AA, shift);
         }
@@ -42,6 +45,7 @@ void draw_frame(cv::Mat& img, const OverlayInput& in, int t) {
     }
   }
   for (int i = 0; i < tracks.num_points(); ++i) {
+    if (!tracks.visible(t, i)) continue;
     const cv::Scalar colour = part_of[i] < 0 ? cv::Scalar(140, 140, 140) : part_colour(part_of[i]);
     cv::circle(img, px(tracks.at(t, i)), 3 * 4, colour, cv::FILLED, cv::LINE_AA, shift);
   }
@@ -62,24 +66,58 @@ void draw_frame(cv::Mat& img, const OverlayInput& in, int t) {
 
 }  // namespace
 
+cv::Mat overlay_frame(const OverlayInput& in, int t, int width, int height) {
+  if (t < 0 || t >= in.tracks->num_frames) {
+    throw Error("overlay: frame " + std::to_string(t) + " is outside 0.." + std::to_string(in.tracks->num_frames - 1));
+  }
+  cv::Mat img;
+  int image_width = in.image_width, image_height = in.image_height;
+  if (in.frame_image) {
+    const cv::Mat frame = in.frame_image(t);
+    image_width = frame.cols;
+    image_height = frame.rows;
+    cv::resize(frame, img, cv::Size(width > 0 ? width : frame.cols, height > 0 ? height : frame.rows), 0, 0,
+               cv::INTER_AREA);
+    img = img * 0.6;  // dimmed, so that the drawing stands out
+  } else {
+    img = cv::Mat(height > 0 ? height : image_height, width > 0 ? width : image_width, CV_8UC3, cv::Scalar(30, 30, 30));
+  }
+  draw_frame(img, in, t, static_cast<double>(img.cols) / image_width, static_cast<double>(img.rows) / image_height);
+  return img;
+}
+
 void write_overlay_png(const OverlayInput& in, const std::vector<int>& frames, int width, int height,
                        const std::string& path) {
   if (frames.empty()) throw Error("overlay: no frame to draw");
   std::vector<cv::Mat> tiles;
-  for (int t : frames) {
-    if (t < 0 || t >= in.tracks->num_frames) {
-      throw Error("overlay: frame " + std::to_string(t) + " is outside 0.." +
-                  std::to_string(in.tracks->num_frames - 1));
-    }
-    cv::Mat img(height, width, CV_8UC3, cv::Scalar(30, 30, 30));
-    draw_frame(img, in, t);
-    tiles.push_back(img);
-  }
+  for (int t : frames) tiles.push_back(overlay_frame(in, t, width, height));
   cv::Mat strip;
   cv::hconcat(tiles, strip);
   std::vector<uchar> png;
   if (!cv::imencode(".png", strip, png)) throw Error(path + ": PNG encoding failed");
   write_text_file_atomic(path, std::string(png.begin(), png.end()));
+}
+
+void write_overlay_video(const OverlayInput& in, int width, int height, const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path final(path);
+  const fs::path tmp = final.parent_path() / (".tmp." + final.filename().string());
+  const cv::Mat first = overlay_frame(in, 0, width, height);
+  cv::VideoWriter video(tmp.string(), cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 30,
+                        first.size());
+  if (!video.isOpened()) throw Error(path + ": cannot open a Motion JPEG video for writing");
+  try {
+    video.write(first);
+    for (int t = 1; t < in.tracks->num_frames; ++t) video.write(overlay_frame(in, t, width, height));
+    video.release();
+    std::error_code ec;
+    fs::rename(tmp, final, ec);
+    if (ec) throw Error(path + ": cannot write: " + ec.message());
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw;
+  }
 }
 
 }  // namespace armature::cli

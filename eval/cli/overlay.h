@@ -7,6 +7,9 @@
 #include "armature/types.h"
 
 #include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include <functional>
 
 #include <optional>
 #include <string>
@@ -18,12 +21,18 @@ struct OverlayInput {
   const Trajectories* tracks = nullptr;
   const Model* model = nullptr;                                // optional
   std::vector<std::vector<Eigen::Vector2d>> true_joint_tracks;  // optional, per joint per frame
+  // The video frame t to draw over (8-bit BGR, the data's pixels), when there is a video.
+  std::function<cv::Mat(int t)> frame_image;
+  int image_width = 640, image_height = 480;  // the data's image, px, when there is no video frame
 };
 
-// Renders the given frames side by side (each image_width × image_height px, coordinates as in
-// the data) and writes a PNG. Throws Error if a frame is out of range or the file can't be
-// written.
-void write_overlay_png(const OverlayInput& input, const std::vector<int>& frames, int image_width,
-                       int image_height, const std::string& path);
+// Draws the given frames side by side and writes a PNG. Each is width × height px (0: the
+// image's size), the image (the video frame, or image_width × image_height) scaled to it. Points
+// not seen in a frame are not drawn there. Throws Error if a frame is out of range or the file
+// can't be written.
+void write_overlay_png(const OverlayInput& input, const std::vector<int>& frames, int width, int height,
+                       const std::string& path);
+// Every frame so drawn, as a Motion JPEG AVI at 30 fps (written to a temporary beside it first).
+void write_overlay_video(const OverlayInput& input, int width, int height, const std::string& path);
 
 }  // namespace armature::cli

@@ -7,6 +7,10 @@
 #include "overlay.h"
 
 #include <algorithm>
+#include <filesystem>
+#include <functional>
+
+#include <opencv2/imgcodecs.hpp>
 #include <iostream>
 #include <memory>
 
@@ -14,10 +18,34 @@ namespace armature::cli {
 namespace {
 
 struct OverlayArgs {
-  std::string tracks, model, truth, output;
+  std::string tracks, model, truth, output, video, images;
   std::vector<int> frames;
-  int width = 640, height = 480;
+  int width = 0, height = 0;
 };
+
+// The images of a folder in name order, read when asked for.
+std::function<cv::Mat(int)> folder_frames(const std::string& dir, int frames) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw Error(dir + ": not a folder of frames");
+  std::vector<std::string> files;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    const std::string ext = e.path().extension().string();
+    if (e.is_regular_file() && e.path().filename().string()[0] != '.' &&
+        (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tif" || ext == ".tiff")) {
+      files.push_back(e.path().string());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  if (static_cast<int>(files.size()) < frames) {
+    throw Error(dir + ": " + std::to_string(files.size()) + " images for " + std::to_string(frames) + " frames of tracks");
+  }
+  return [files](int t) {
+    const cv::Mat image = cv::imread(files.at(t), cv::IMREAD_COLOR);
+    if (image.empty()) throw Error(files.at(t) + ": cannot read the image");
+    return image;
+  };
+}
 
 void run_overlay(const OverlayArgs& args) {
   const Trajectories tracks = read_trajectories(args.tracks);
@@ -54,11 +82,21 @@ void run_overlay(const OverlayArgs& args) {
                   " has " + std::to_string(tracks.num_frames));
     }
     for (const auto& j : truth.joints) in.true_joint_tracks.push_back(j.track);
+    in.image_width = truth.width;
+    in.image_height = truth.height;
   }
+  if (!args.images.empty()) in.frame_image = folder_frames(args.images, tracks.num_frames);
+  if (args.output.empty() && args.video.empty()) throw Error("overlay: -o PICTURE and/or --video VIDEO is required");
   std::vector<int> frames = args.frames;
   if (frames.empty()) frames = {0, (tracks.num_frames - 1) / 2, tracks.num_frames - 1};
-  write_overlay_png(in, frames, args.width, args.height, args.output);
-  std::cout << "wrote " << args.output << "\n";
+  if (!args.output.empty()) {
+    write_overlay_png(in, frames, args.width, args.height, args.output);
+    std::cout << "wrote " << args.output << "\n";
+  }
+  if (!args.video.empty()) {
+    write_overlay_video(in, args.width, args.height, args.video);
+    std::cout << "wrote " << args.video << " (" << tracks.num_frames << " frames)\n";
+  }
 }
 
 }  // namespace
@@ -72,9 +110,15 @@ void add_overlay_command(CLI::App& app) {
   cmd->add_option("--model", args->model, "Model JSON from armature extract");
   cmd->add_option("--truth", args->truth, "Truth JSON from armature synth");
   cmd->add_option("--frames", args->frames, "Frames to draw (default: first, middle, last)")->delimiter(',');
-  cmd->add_option("--width", args->width, "Width of each frame's picture, px")->check(CLI::Range(16, 8192))->capture_default_str();
-  cmd->add_option("--height", args->height, "Height of each frame's picture, px")->check(CLI::Range(16, 8192))->capture_default_str();
-  cmd->add_option("-o,--output", args->output, "PNG to write")->required();
+  cmd->add_option("--images", args->images,
+                  "Folder of the video's frames (in name order, one per frame) to draw over, e.g. the "
+                  "frames/ of synth --render");
+  cmd->add_option("--width", args->width, "Width of each frame's picture, px (default: the image's); the image is scaled to it")
+      ->check(CLI::Range(16, 8192));
+  cmd->add_option("--height", args->height, "Height of each frame's picture, px (default: the image's)")
+      ->check(CLI::Range(16, 8192));
+  cmd->add_option("-o,--output", args->output, "PNG to write (the frames side by side)");
+  cmd->add_option("--video", args->video, "Motion JPEG AVI to write, every frame drawn");
 }
 
 }  // namespace armature::cli

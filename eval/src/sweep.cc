@@ -75,6 +75,7 @@ NoisePoint grid_point(const std::vector<std::pair<std::string, Json>>& values, i
   so.frames = frames;
   so.features.sigma = so.features.elastic = so.features.outliers = 0;
   so.features.sliding = 0;
+  so.features.dropout = 0;
   NoisePoint n;
   for (const auto& [key, value] : values) {
     if (is_synth_axis(key)) {
@@ -91,20 +92,21 @@ NoisePoint grid_point(const std::vector<std::pair<std::string, Json>>& values, i
   n.density = so.features.density;
   n.spacing = so.features.spacing;
   n.amplitude = so.simulation.amplitude;
+  n.dropout = so.features.dropout;
   return n;
 }
 
 std::string point_text(const NoisePoint& n) {
   return std::to_string(n.frames) + "," + shortest_text(n.sigma) + "," + shortest_text(n.elastic) + "," +
          shortest_text(n.outliers) + "," + std::to_string(n.sliding) + "," + shortest_text(n.density) + "," +
-         shortest_text(n.spacing) + "," + shortest_text(n.amplitude);
+         shortest_text(n.spacing) + "," + shortest_text(n.amplitude) + "," + shortest_text(n.dropout);
 }
 
 }  // namespace
 
 const std::vector<std::string>& synth_axes() {
   static const std::vector<std::string> axes = {"frames",  "sigma",   "elastic", "outliers",
-                                                "sliding", "density", "spacing", "amplitude"};
+                                                "sliding", "density", "spacing", "amplitude", "dropout"};
   return axes;
 }
 
@@ -378,6 +380,7 @@ std::vector<RunResult> execute_run(const SweepConfig& c, const Run& run) {
   so.features.sliding = run.noise.sliding;
   so.features.density = run.noise.density;
   so.features.spacing = run.noise.spacing;
+  so.features.dropout = run.noise.dropout;
   so.simulation.amplitude = run.noise.amplitude;
   const auto start = std::chrono::steady_clock::now();
   const synth::SynthOutput data = synth::generate(so);

@@ -363,17 +363,22 @@ double noise_of(const std::vector<double>& own) {
   return v.empty() ? -1 : upper_median(std::move(v));
 }
 
-// The noise scale of parts: the median over parts of each part's median residual, so that one
-// large part (a still, precisely tracked background of thousands of points) does not set the
-// scale for every other; −1 when no part has a residual.
-double part_noise(const PartsResult& parts, const std::vector<double>& own) {
-  std::vector<double> medians;
+// The noise scale: the median residual of each object's points (the filter's objects; seeds,
+// which have objects of their own, are left out), then the upper median over objects, so that
+// one object tracked far more precisely than the others (a still background, thousands of KLT
+// tracks at 0.02 px) does not set the scale for the bodies in front of it; the median over
+// every point when no object has a residual.
+double part_noise(const PartsResult& parts, const std::vector<double>& own, int num_objects) {
+  std::vector<std::vector<double>> by_object(num_objects);
   for (const Part& part : parts.parts) {
-    std::vector<double> e;
-    for (int i : part.points) e.push_back(own[i]);
+    if (part.object >= num_objects) continue;  // a seed
+    for (int i : part.points) by_object[part.object].push_back(own[i]);
+  }
+  std::vector<double> medians;
+  for (const auto& e : by_object) {
     if (const double m = noise_of(e); m >= 0) medians.push_back(m);
   }
-  return medians.empty() ? -1 : upper_median(std::move(medians));
+  return medians.empty() ? noise_of(own) : upper_median(std::move(medians));
 }
 
 // The fewest points whose fit under the model leaves them some freedom: 2 planar, 5 affine
@@ -826,7 +831,7 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   constexpr int kFinerScales = 12;
   const PartsResult given = told > 0 ? *result : PartsResult();
   auto rounds = [&](auto fits) {
-    out.noise = std::max(part_noise(*result, trimmed_own(tracks, *result, fits, origin, threads)), floor);
+    out.noise = std::max(part_noise(*result, trimmed_own(tracks, *result, fits, origin, threads), filter.num_objects), floor);
     MotionOptions scaled = options;
     PartsResult best;
     int best_found = -1, best_merges = 0;

@@ -13,7 +13,7 @@ namespace armature::synth {
 namespace {
 
 constexpr uint32_t kSamplingStream = 303, kElasticStream = 304, kNoiseStream = 305,
-                   kExtraStream = 306;
+                   kExtraStream = 306, kDropoutStream = 307;
 constexpr int kWaves = 4;
 
 struct Attachment {
@@ -40,6 +40,8 @@ const SettingsTable<FeatureOptions>& feature_settings() {
                      "Random-walk tracks as a fraction of the other points"),
       member_setting("sliding", &FeatureOptions::sliding, "", {0, 1000},
                      "Points fixed in the image near joints (the paper's chin case)"),
+      member_setting("dropout", &FeatureOptions::dropout, "fraction", {0, 1},
+                     "Tracks not seen over one interval of frames (occluded, then found again)"),
   };
   return table;
 }
@@ -179,6 +181,24 @@ Features render_features(const SceneSpec& scene, const Simulation& sim,
     }
   }
   out.tracks = Trajectories::from_frames(p);
+  const int n = out.tracks.num_points();
+  const int cut = static_cast<int>(std::lround(options.dropout * n));
+  if (cut > 0) {
+    Random dropout(options.seed, kDropoutStream);
+    std::vector<int> order(n);
+    for (int i = 0; i < n; ++i) order[i] = i;
+    for (int k = 0; k < cut; ++k) std::swap(order[k], order[dropout.integer(k, n - 1)]);  // Fisher–Yates
+    out.tracks.seen.assign(out.tracks.p_image.size(), 1);
+    for (int k = 0; k < cut; ++k) {
+      const int length = std::max(1, static_cast<int>(std::lround(dropout.uniform(0.1, 0.5) * frames)));
+      const int start = dropout.integer(0, frames - length);
+      for (int t = start; t < start + length; ++t) {
+        const size_t slot = static_cast<size_t>(order[k]) * frames + t;
+        out.tracks.seen[slot] = 0;
+        out.tracks.p_image[slot] = Eigen::Vector2d::Constant(std::nan(""));
+      }
+    }
+  }
   return out;
 }
 

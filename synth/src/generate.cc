@@ -65,6 +65,7 @@ SynthOutput generate(const SynthOptions& options) {
   t.settings["features"] = {{"density", f.density}, {"spacing", f.spacing}, {"clearance", f.clearance}};
   t.settings["noise"] = {{"sigma", f.sigma}, {"elastic", f.elastic}, {"outliers", f.outliers},
                          {"sliding", f.sliding}};
+  if (f.dropout > 0) t.settings["noise"]["dropout"] = f.dropout;
   t.settings["simulation"] = {{"substeps", sim_options.substeps}, {"amplitude", sim_options.amplitude},
                               {"velocity_iterations", sim_options.velocity_iterations},
                               {"position_iterations", sim_options.position_iterations}};

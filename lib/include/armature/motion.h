@@ -9,8 +9,11 @@
 // argument of Σ conj(x̃_i(0)) x̃_i(t), x̃ centred). A point's residual under P is the RMS over
 // frames of the distance between its position and P's motion applied to its frame-0 position:
 //     e_i(P) = sqrt(mean_t ‖R_t (x_i(0) − x̄(0)) + x̄(t) − x_i(t)‖²).
-// The noise scale s is the median of e_i(own part) over the labelled points: tracker and
-// elastic noise as the parts see it, in pixels, whatever the density, length or amplitude. Each
+// The noise scale s is the median of e_i(own part) over each object's labelled points (the
+// filter's objects), then the upper median over objects: tracker and elastic noise as the parts
+// see it, in pixels, whatever the density, length or amplitude; per object, so that one object
+// tracked far more precisely than the others (a still background, thousands of KLT tracks at
+// 0.02 px) does not set the scale for the bodies in front of it. Each
 // part's fit for it is robust: least trimmed squares (refitted three times to the half of its
 // points that fit best, Rousseeuw's C-steps), then reweighted (refitted twice to its points
 // within twice their median residual), so that a pyramid part across a hinge, which fits neither

@@ -7,7 +7,7 @@
 //    "methods": {"paper": {"paper": true}, "robust": {"criterion": "part-signal", "alpha": 2}}}
 // Each grid is the product of its axes; the points are the union of the grids' points, in order,
 // without repeats. Axes are synth's settings frames, sigma, elastic, outliers, sliding, density,
-// spacing and amplitude (an axis left out is the config's frames, 0 for the four noise axes,
+// spacing, amplitude and dropout (an axis left out is the config's frames, 0 for the five noise axes,
 // synth's default for the others), and any method setting below, which then applies to every
 // extracting method on top of its own settings. Method settings: paper (true: start from
 // ExtractOptions::paper(), whatever its place), then any key of extract_settings() that changes
@@ -65,6 +65,7 @@ struct NoisePoint {
   double density = synth::FeatureOptions{}.density;
   double spacing = synth::FeatureOptions{}.spacing;
   double amplitude = synth::SimulationOptions{}.amplitude;
+  double dropout = 0;
   nlohmann::ordered_json settings = nlohmann::ordered_json::object();  // method settings, by key
 };
 

@@ -17,6 +17,10 @@
 // that stay fixed in the image within 4–14 px of a random joint (the paper's chin case); and
 // round(outliers · N) random walks (velocity v ← 0.9 v + 2 px · n, from a uniform start).
 // Tracker noise σ applies to all of them, the elastic field to link points only.
+//
+// Dropout: round(dropout · N) tracks, drawn at random, are not seen over one interval of frames,
+// its length uniform in [F/10, F/2] (at least one frame), its start uniform where it fits: a
+// point that something covers for a while, and that the tracker then finds again.
 #pragma once
 
 #include "armature/synth/scene.h"
@@ -38,12 +42,14 @@ struct FeatureOptions {
   double sigma = 0;       // tracker noise, standard deviation per coordinate, px, [0, 50]
   double outliers = 0;    // random-walk tracks as a fraction of the other points, [0, 1]
   int sliding = 0;        // points fixed in the image near joints, [0, 1000]
+  double dropout = 0;     // fraction of tracks with a gap (occluded for a while), [0, 1]
   uint64_t seed = 0;
 
   std::string validate() const;
 };
 
-// density, spacing, clearance, elastic, sigma, outliers, sliding (the seed is SynthOptions').
+// density, spacing, clearance, elastic, sigma, outliers, sliding, dropout (the seed is
+// SynthOptions').
 const SettingsTable<FeatureOptions>& feature_settings();
 
 enum class PointKind { kLink, kBackground, kSliding, kOutlier };
