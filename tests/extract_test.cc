@@ -2,11 +2,14 @@
 #include "armature/extract.h"
 
 #include "armature/model_json.h"
+#include "armature/eval/score.h"
 #include "armature/synth/analytic.h"
+#include "armature/synth/generate.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <map>
 #include <set>
 
@@ -120,30 +123,75 @@ TEST_P(ExtractBoth, UnrelatedObjectsAreSeparatedAndNotJoined) {
   EXPECT_LT(in_parts, tri.triangles.size());
 }
 
-TEST_P(ExtractBoth, IncompleteTracksAreLeftOutAndListed) {
-  // A 3-link chain with every fifth track cut short: the model is that of the complete tracks
-  // alone, and names the ones it left out.
+TEST_P(ExtractBoth, IncompleteTracksJoinTheirLinksOrAreLeftOut) {
+  // A 3-link chain with every fifth track cut short. Parts and joints are those of the complete
+  // tracks alone; the paper leaves the cut tracks out, the default gives each the link it is on.
   const Scene scene = synth::make_chain(synth::chain_options(3));
   Trajectories cut = scene.tracks;
   cut.seen.assign(cut.p_image.size(), 1);
   std::vector<int> cut_ids;
   for (int i = 0; i < cut.num_points(); i += 5) {
-    const int from = (7 * i) % cut.num_frames;
+    const int from = 10 + (7 * i) % (cut.num_frames - 10);
     for (int t = from; t < cut.num_frames; ++t) {
       cut.seen[static_cast<size_t>(i) * cut.num_frames + t] = 0;
       cut.at(t, i) = Eigen::Vector2d::Constant(std::nan(""));
     }
-    if (from < cut.num_frames) cut_ids.push_back(cut.point_ids[i]);
+    cut_ids.push_back(cut.point_ids[i]);
   }
-  ASSERT_FALSE(cut_ids.empty());
   const Model model = extract(cut, options());
   EXPECT_EQ(model.incomplete, cut_ids);
   EXPECT_EQ(model.num_points, cut.num_points());
-  const Model alone = extract(complete_tracks(cut), options());
-  EXPECT_EQ(model_to_json(alone, false)["parts"], model_to_json(model, false)["parts"]);
-  EXPECT_EQ(model_to_json(alone, false)["joints"], model_to_json(model, false)["joints"]);
-  EXPECT_EQ(model.joints.size(), 2u);
   EXPECT_EQ(parse_model_json(model_to_json(model, false).dump(), "m").incomplete, cut_ids);
+  const Model alone = extract(complete_tracks(cut), options());
+  EXPECT_EQ(model_to_json(alone, false)["joints"], model_to_json(model, false)["joints"]);
+  ASSERT_EQ(model.parts.size(), alone.parts.size());
+  ASSERT_EQ(model.joints.size(), 2u);
+  const std::vector<int> links = true_link_of_parts(model, scene);  // fails on a part that mixes links
+  int assigned = 0;
+  for (size_t p = 0; p < model.parts.size(); ++p) {
+    for (int id : model.parts[p].points) {
+      const bool was_cut = std::binary_search(cut_ids.begin(), cut_ids.end(), id);
+      assigned += was_cut;
+      EXPECT_TRUE(was_cut || std::binary_search(alone.parts[p].points.begin(), alone.parts[p].points.end(), id));
+    }
+  }
+  if (GetParam()) {  // the paper
+    EXPECT_EQ(assigned, 0);
+  } else {
+    EXPECT_EQ(assigned, static_cast<int>(cut_ids.size())) << "each noiseless cut track fits its link alone";
+  }
+}
+
+TEST(Extract, ThirtyPercentDropoutKeepsTheJointsAndTheGrouping) {
+  // Issue 14's dropout target, over chain, finger, human and random, 3 seeds each: the joints as
+  // found from complete tracks (mean recall >= 0.95, mean error within 1.2x), and the cut tracks
+  // back in their parts.
+  double recall = 0, error = 0, error_whole = 0, mis = 0, mis_whole = 0;
+  int runs = 0;
+  for (const char* scene : {"chain", "finger", "human", "random"}) {
+    for (uint64_t seed : {1, 2, 3}) {
+      synth::SynthOptions o;
+      o.scene = scene;
+      o.frames = 200;
+      o.seed = seed;
+      o.features.sigma = 0.5;
+      o.features.elastic = 1;
+      const synth::SynthOutput whole = synth::generate(o);
+      o.features.dropout = 0.3;
+      const synth::SynthOutput cut = synth::generate(o);
+      const eval::Metrics a = eval::score(whole.truth, extract(whole.tracks, {}));
+      const eval::Metrics b = eval::score(cut.truth, extract(cut.tracks, {}));
+      recall += b.joints.recall;
+      error += b.joints.error_mean;
+      error_whole += a.joints.error_mean;
+      mis += b.grouping.misclassification;
+      mis_whole += a.grouping.misclassification;
+      ++runs;
+    }
+  }
+  EXPECT_GE(recall / runs, 0.95);
+  EXPECT_LE(error, 1.2 * error_whole);
+  EXPECT_LE(mis / runs, mis_whole / runs + 0.01);
 }
 
 TEST(Extract, SameInputGivesTheSameModel) {

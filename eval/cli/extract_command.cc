@@ -7,6 +7,7 @@
 #include "armature/model_json.h"
 #include "armature/trajectories_io.h"
 
+#include <algorithm>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -52,8 +53,18 @@ void run_extract(const ExtractArgs& args) {
             << " part(s), " << model.joints.size() << " joint(s), "
             << model.unassigned.size() << " unassigned point(s)\n";
   if (!model.incomplete.empty()) {
-    std::cout << "  left out " << model.incomplete.size() << " of " << model.num_points
-              << " tracks, which miss some frame (the method uses tracks seen in every frame)\n";
+    size_t assigned = 0;
+    for (const ModelPart& p : model.parts) {
+      for (int id : p.points) assigned += std::binary_search(model.incomplete.begin(), model.incomplete.end(), id);
+    }
+    std::cout << "  " << model.incomplete.size() << " of " << model.num_points
+              << " tracks miss some frame: parts and joints are found from the others";
+    if (options.motion.enabled) {
+      std::cout << ", then " << assigned << " of them went to the part whose motion they follow";
+    } else {
+      std::cout << " (as the paper; they are left out)";
+    }
+    std::cout << "\n";
   }
   for (const ModelJoint& j : model.joints) {
     std::cout << "  joint " << j.parts[0] << "-" << j.parts[1] << ": mu = " << std::setprecision(3)

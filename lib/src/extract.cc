@@ -11,7 +11,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <exception>
+#include <limits>
 #include <map>
 
 namespace armature {
@@ -142,6 +144,69 @@ void add_joints_and_parts(const Trajectories& tracks, const Triangulation* tri, 
 
 std::string ExtractOptions::validate() const { return validate_settings(extract_settings(), *this); }
 
+namespace {
+
+// Each incomplete track of `input` (the ids in `incomplete`) seen in at least 3 frames goes to
+// the part whose frames carry it best over those frames: its positions in the part's frame,
+// q_t = to_part(t, x_t), scatter about their mean by an RMS e (times sqrt(n / (n − 1)) for the
+// mean fitted from n frames), and the part of least e takes it if e ≤ limit and every other
+// part's e is at least kAmbiguity times as large (with an infinite limit, the told case, the
+// least e); else, as every track seen in fewer frames, it is unassigned.
+constexpr double kAmbiguity = 2;
+
+void assign_incomplete(const Trajectories& input, const std::vector<int>& incomplete, const std::vector<Part>& parts,
+                       double limit, int threads, Model* model) {
+  std::vector<int> index;  // of each incomplete id in input
+  for (int i = 0, k = 0; i < input.num_points() && k < static_cast<int>(incomplete.size()); ++i) {
+    if (input.point_ids[i] == incomplete[k]) index.push_back(i), ++k;
+  }
+  std::vector<int> best_part(index.size(), -1);
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 16)
+  for (int k = 0; k < static_cast<int>(index.size()); ++k) {
+    const int i = index[k];
+    const int n = input.seen_frames(i);
+    if (n < 3) continue;
+    double best = std::numeric_limits<double>::infinity(), second = best;
+    std::vector<Eigen::Vector2d> q;
+    for (size_t p = 0; p < parts.size(); ++p) {
+      q.clear();
+      Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+      for (int t = 0; t < input.num_frames; ++t) {
+        if (!input.visible(t, i)) continue;
+        q.push_back(parts[p].to_part(t, input.at(t, i)));
+        mean += q.back();
+      }
+      mean /= n;
+      double sum = 0;
+      for (const Eigen::Vector2d& v : q) sum += (v - mean).squaredNorm();
+      const double e = std::sqrt(sum / (n - 1));
+      if (e < best) {
+        second = best;
+        best = e;
+        best_part[k] = static_cast<int>(p);
+      } else {
+        second = std::min(second, e);
+      }
+    }
+    // Over a few frames two parts may carry a track about as well (a still background and a body
+    // that hardly moves then): it goes to the best only if that fits at least twice as well as
+    // any other (Lowe's ratio test), unless told.
+    if (best > limit || (!std::isinf(limit) && second < kAmbiguity * best)) best_part[k] = -1;
+  }
+  for (size_t k = 0; k < index.size(); ++k) {
+    const int id = input.point_ids[index[k]];
+    if (best_part[k] >= 0) {
+      model->parts[best_part[k]].points.push_back(id);
+    } else {
+      model->unassigned.push_back(id);
+    }
+  }
+  for (ModelPart& part : model->parts) std::sort(part.points.begin(), part.points.end());
+  std::sort(model->unassigned.begin(), model->unassigned.end());
+}
+
+}  // namespace
+
 Trajectories extractable_tracks(const Trajectories& input, std::vector<int>* dropped) {
   validate_layout(input, "trajectories");
   Trajectories out = complete_tracks(input, dropped);
@@ -210,6 +275,12 @@ Model extract_with(const Trajectories& input, const ExtractOptions& options, int
     add_joints_and_parts(tracks, &tri, parts, options, threads, &clock, &model, &joints);
   } else {
     add_joints_and_parts(tracks, &tri, parts, options, threads, &clock, &model);
+  }
+  if (options.motion.enabled && !model.incomplete.empty()) {
+    // Told the number of parts, stage 5b labels every point; so here.
+    const double limit = groups > 0 ? std::numeric_limits<double>::infinity()
+                                    : options.motion.assign_scale * model.motion_noise;
+    assign_incomplete(input, model.incomplete, parts.parts, limit, threads, &model);
   }
   return model;
 }

@@ -81,7 +81,8 @@ struct Model {
   std::vector<ModelJoint> joints;
   std::vector<std::array<int, 2>> tree;  // [parent, child] part ids
   std::vector<int> unassigned;           // point ids in no part
-  // Ids of the input's tracks that miss some frame, which the method left out (extractable_tracks).
+  // Ids of the input's tracks that miss some frame: left out of the grouping and the joints
+  // (extractable_tracks), then assigned to parts by motion with stage 5b (see extract()).
   std::vector<int> incomplete;
   StageTimings timings;
 };
@@ -91,8 +92,12 @@ struct Model {
 // than 3 remain.
 Trajectories extractable_tracks(const Trajectories& input, std::vector<int>* dropped);
 
-// Throws Error on invalid options or trajectories that cannot be extracted from. Incomplete
-// tracks are left out (extractable_tracks) and listed in Model::incomplete. `groups` > 0
+// Throws Error on invalid options or trajectories that cannot be extracted from. Parts, joints
+// and tree come from the complete tracks (extractable_tracks); the others are listed in
+// Model::incomplete and, with stage 5b (motion_groups, the default; not --paper), each seen in at
+// least 3 frames then goes to the part whose frames carry it over those frames within
+// assign_scale · s (RMS scatter of its positions in the part's frame), else is unassigned.
+// `groups` > 0
 // tells stage 5b the number of rigid parts (motion.h, step 2c); it needs motion_groups.
 Model extract(const Trajectories& tracks, const ExtractOptions& options, int groups = 0);
 
