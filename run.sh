@@ -65,8 +65,10 @@ demo() {
   echo "== the same human from the simulator's own tracks (1 px tracker noise), for comparison"
   "$armature" extract "$out/tracks.csv" -o "$out/model_synth_tracks.json"
   "$armature" score "$out/truth.json" "$out/model_synth_tracks.json" --text
+  "$armature" overlay "$out/tracks.csv" --model "$out/model_synth_tracks.json" --truth "$out/truth.json" \
+    -o "$out/overlay_synth_tracks.png"
   echo
-  echo "outputs: $out/video/ (frames, label maps, video.avi) $out/klt.csv $out/model.json $out/overlay.png $out/overlay.avi"
+  echo "outputs: $out/video/ (frames, label maps, video.avi) $out/klt.csv $out/model.json $out/overlay.png $out/overlay.avi $out/overlay_synth_tracks.png"
 }
 
 bench() {

@@ -173,6 +173,40 @@ TEST_F(Cli, SynthWritesTracksAndTruthThatExtractReads) {
   EXPECT_EQ(read_text_file(path("o.png")).substr(1, 3), "PNG");
 }
 
+TEST_F(Cli, VideoPathRenderTrackLabelExtractScoreOverlay) {
+  // ./run.sh demo's path on a small chain: every command's output read by the next.
+  const CliRun synth = run("synth --scene chain -p links=3 --frames 60 --seed 2 -o " + path("s") + " --render " +
+                           path("s/video") + " --render-blur 0.5");
+  ASSERT_EQ(synth.status, 0) << synth.output;
+  EXPECT_TRUE(fs::exists(path("s/video/frames/000059.png")));
+  EXPECT_TRUE(fs::exists(path("s/video/labels/000059.png")));
+  EXPECT_TRUE(fs::exists(path("s/video/video.avi")));
+  const CliRun track = run("track " + path("s/video/frames") + " -o " + path("k.csv"));
+  ASSERT_EQ(track.status, 0) << track.output;
+  EXPECT_NE(track.output.find("60 frames; tracks started "), std::string::npos) << track.output;
+  ASSERT_EQ(run("label " + path("k.csv") + " --truth " + path("s/truth.json") + " --maps " + path("s/video/labels") +
+                " -o " + path("kt.json")).status, 0);
+  const CliRun extract = run("extract " + path("k.csv") + " -o " + path("m.json"));
+  ASSERT_EQ(extract.status, 0) << extract.output;
+  const auto metrics = nlohmann::json::parse(run("score " + path("kt.json") + " " + path("m.json")).output);
+  EXPECT_EQ(metrics["joints"]["matched"], 2) << metrics.dump();
+  const CliRun overlay = run("overlay " + path("k.csv") + " --model " + path("m.json") + " --truth " + path("kt.json") +
+                             " --images " + path("s/video/frames") + " --width 320 --height 240 --frames 0,59 -o " +
+                             path("o.jpg") + " --video " + path("o.avi"));
+  ASSERT_EQ(overlay.status, 0) << overlay.output;
+  EXPECT_EQ(read_text_file(path("o.jpg")).substr(0, 2), "\xff\xd8");  // JPEG
+  EXPECT_EQ(read_text_file(path("o.avi")).substr(0, 4), "RIFF");
+  // Bad input: a message, a non-zero exit, nothing written.
+  const CliRun none = run("track " + path("no/such/video.avi") + " -o " + path("t.csv"));
+  EXPECT_NE(none.status, 0);
+  EXPECT_NE(none.output.find("no such file or folder"), std::string::npos) << none.output;
+  EXPECT_FALSE(fs::exists(path("t.csv")));
+  const CliRun type = run("overlay " + path("k.csv") + " -o " + path("o.xyz"));
+  EXPECT_NE(type.status, 0);
+  EXPECT_NE(type.output.find("unknown picture type '.xyz'"), std::string::npos) << type.output;
+  EXPECT_FALSE(fs::exists(path("o.xyz")));
+}
+
 TEST_F(Cli, ScoreReadsTruthAndModelAndRefusesMismatchedOnes) {
   ASSERT_EQ(run("synth --scene chain --frames 100 --sigma 0.5 --seed 2 -o " + path("a")).status, 0);
   ASSERT_EQ(run("synth --scene chain --frames 90 --seed 2 -o " + path("b")).status, 0);

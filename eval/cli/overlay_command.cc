@@ -90,7 +90,7 @@ void run_overlay(const OverlayArgs& args) {
   std::vector<int> frames = args.frames;
   if (frames.empty()) frames = {0, (tracks.num_frames - 1) / 2, tracks.num_frames - 1};
   if (!args.output.empty()) {
-    write_overlay_png(in, frames, args.width, args.height, args.output);
+    write_overlay_picture(in, frames, args.width, args.height, args.output);
     std::cout << "wrote " << args.output << "\n";
   }
   if (!args.video.empty()) {
@@ -117,7 +117,7 @@ void add_overlay_command(CLI::App& app) {
       ->check(CLI::Range(16, 8192));
   cmd->add_option("--height", args->height, "Height of each frame's picture, px (default: the image's)")
       ->check(CLI::Range(16, 8192));
-  cmd->add_option("-o,--output", args->output, "PNG to write (the frames side by side)");
+  cmd->add_option("-o,--output", args->output, "Picture to write, the frames side by side (.png, .jpg, .bmp, .tif)");
   cmd->add_option("--video", args->video, "Motion JPEG AVI to write, every frame drawn");
 }
 
