@@ -12,7 +12,7 @@ add_library(armature_eval
 )
 add_library(armature::eval ALIAS armature_eval)
 target_include_directories(armature_eval PUBLIC include)
-target_link_libraries(armature_eval PUBLIC armature::core armature::synth)
+target_link_libraries(armature_eval PUBLIC armature::core armature::synth PRIVATE armature::track opencv_core)
 target_compile_options(armature_eval PRIVATE ${ARMATURE_WARNINGS})
 
 add_subdirectory(cli)

@@ -74,7 +74,7 @@ TEST(SweepConfig, AxesAreSynthAndMethodSettingsWithTheirDefaults) {
   EXPECT_EQ(method_options(c.methods[0], runs[0]).filter.max_length_variation, 15);
   // The row says what the run was.
   const std::string prefix = csv_run_prefix(c, runs[2], "paper");
-  EXPECT_EQ(prefix, "2,paper,chain(links=2),1,30,0,0,0,0,30,1.5,1,0");  // ..., amplitude, dropout
+  EXPECT_EQ(prefix, "2,paper,chain(links=2),1,30,0,0,0,0,30,1.5,1,0,synth");  // ..., amplitude, dropout, tracker
 }
 
 TEST(SweepConfig, RejectsUnknownKeysAndBadValues) {
@@ -84,6 +84,9 @@ TEST(SweepConfig, RejectsUnknownKeysAndBadValues) {
   j = small_config();
   j["grids"][0]["jitter"] = {1};
   expect_config_error(j, "grids[0]: unknown axis \"jitter\" (expected one of: frames, sigma");
+  j = small_config();
+  j["grids"][0]["tracker"] = {"sift"};
+  expect_config_error(j, "grids[0].tracker: expected \"synth\" (the simulator's tracks) or \"klt\"");
   j = small_config();
   j["grids"][0]["amplitude"] = {0};
   expect_config_error(j, "grids[0]: amplitude: must be in [0.05, 4], got 0");
@@ -151,6 +154,25 @@ std::vector<std::string> without_timings(const std::string& csv) {
     start = end + 1;
   }
   return out;
+}
+
+TEST(Sweep, TheTrackerAxisRunsOnKltTracksOfTheRenderedVideo) {
+  nlohmann::ordered_json j = {{"name", "v"}, {"frames", 80}, {"seeds", {2}}};
+  j["scenes"] = nlohmann::ordered_json::parse(R"([{"scene": "chain", "params": {"links": 3}}])");
+  j["grids"] = nlohmann::ordered_json::parse(R"([{"tracker": ["synth", "klt"]}])");
+  j["methods"] = nlohmann::ordered_json::parse(R"({"default": {}, "oracle": {"method": "oracle"}})");
+  const SweepConfig c = parse_sweep_config(j, "v.json");
+  const std::vector<eval::Run> runs = plan_runs(c);
+  ASSERT_EQ(runs.size(), 2u);
+  ASSERT_EQ(runs[1].noise.tracker, "klt");
+  EXPECT_NE(csv_run_prefix(c, runs[1], "default").find(",klt"), std::string::npos);
+  const std::vector<RunResult> synth = execute_run(c, runs[0]), klt = execute_run(c, runs[1]);
+  for (const RunResult& r : klt) ASSERT_TRUE(r.error.empty()) << r.error;
+  // KLT finds its own points, far more than the simulator samples, and they are scored.
+  EXPECT_GT(klt[0].metrics.grouping.points, 3 * synth[0].metrics.grouping.points);
+  EXPECT_EQ(klt[0].metrics.joints.matched, 2);
+  EXPECT_LT(klt[0].metrics.joints.error_mean, 3.0);
+  EXPECT_EQ(klt[1].metrics.joints.matched, 2);  // the oracle
 }
 
 TEST(Sweep, MethodsToldTheNumberOfParts) {

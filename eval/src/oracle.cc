@@ -48,6 +48,7 @@ Model oracle_model(const Trajectories& tracks, const synth::Truth& truth) {
   }
   std::map<int, int> model_part;  // true part -> model part id
   std::vector<Part> frames;
+  std::vector<bool> framed;  // whether the part has the 2 complete tracks a frame needs
   std::set<int> objects;
   for (const auto& [part, points] : members) {
     model_part[part] = static_cast<int>(model.parts.size());
@@ -57,13 +58,20 @@ Model oracle_model(const Trajectories& tracks, const synth::Truth& truth) {
     objects.insert(mp.object);
     for (int i : points) mp.points.push_back(tracks.point_ids[i]);
     model.parts.push_back(std::move(mp));
+    // Frames from the part's tracks seen in every frame, as the methods have them.
+    std::vector<int> complete;
+    for (int i : points) {
+      if (tracks.seen_frames(i) == tracks.num_frames) complete.push_back(i);
+    }
     frames.emplace_back();
-    fit_rigid_frames(tracks, points, &frames.back());
+    framed.push_back(complete.size() >= 2);
+    if (framed.back()) fit_rigid_frames(tracks, complete, &frames.back());
   }
   model.num_objects = static_cast<int>(objects.size());
   for (const synth::TruthJoint& tj : truth.joints) {
     const auto a = model_part.find(tj.parts[0]), b = model_part.find(tj.parts[1]);
     if (a == model_part.end() || b == model_part.end()) continue;  // a part without points
+    if (!framed[a->second] || !framed[b->second]) continue;
     std::array<int, 2> ids{std::min(a->second, b->second), std::max(a->second, b->second)};
     model.joints.push_back(fit_joint(frames[ids[0]], frames[ids[1]], ids));
     model.tree.push_back({a->second, b->second});

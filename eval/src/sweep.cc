@@ -7,6 +7,8 @@
 #include "armature/json.h"
 #include "armature/model_json.h"
 #include "armature/synth/generate.h"
+#include "armature/synth/render.h"
+#include "armature/track.h"
 #include "armature/trajectories_io.h"
 
 #include <unistd.h>
@@ -58,7 +60,12 @@ bool is_synth_axis(const std::string& key) {
 std::vector<Json> axis_values(const std::string& key, const Json& values, const std::string& where) {
   if (!values.is_array() || values.empty()) throw Error(where + "." + key + ": expected an array of at least one value");
   for (const Json& v : values) {
-    if (is_synth_axis(key)) {
+    if (key == "tracker") {
+      if (!v.is_string() || (v != "synth" && v != "klt")) {
+        throw Error(where + ".tracker: expected \"synth\" (the simulator's tracks) or \"klt\" (KLT tracks of the "
+                    "rendered video), got " + v.dump());
+      }
+    } else if (is_synth_axis(key)) {
       synth::SynthOptions check;
       apply_setting(synth::synth_settings(), key, v, where, &check);
     } else {
@@ -78,7 +85,9 @@ NoisePoint grid_point(const std::vector<std::pair<std::string, Json>>& values, i
   so.features.dropout = 0;
   NoisePoint n;
   for (const auto& [key, value] : values) {
-    if (is_synth_axis(key)) {
+    if (key == "tracker") {
+      n.tracker = value.get<std::string>();
+    } else if (is_synth_axis(key)) {
       apply_setting(synth::synth_settings(), key, value, where, &so);
     } else {
       n.settings[key] = value;
@@ -99,14 +108,15 @@ NoisePoint grid_point(const std::vector<std::pair<std::string, Json>>& values, i
 std::string point_text(const NoisePoint& n) {
   return std::to_string(n.frames) + "," + shortest_text(n.sigma) + "," + shortest_text(n.elastic) + "," +
          shortest_text(n.outliers) + "," + std::to_string(n.sliding) + "," + shortest_text(n.density) + "," +
-         shortest_text(n.spacing) + "," + shortest_text(n.amplitude) + "," + shortest_text(n.dropout);
+         shortest_text(n.spacing) + "," + shortest_text(n.amplitude) + "," + shortest_text(n.dropout) + "," + n.tracker;
 }
 
 }  // namespace
 
 const std::vector<std::string>& synth_axes() {
   static const std::vector<std::string> axes = {"frames",  "sigma",   "elastic", "outliers",
-                                                "sliding", "density", "spacing", "amplitude", "dropout"};
+                                                "sliding", "density", "spacing", "amplitude", "dropout",
+                                                "tracker"};
   return axes;
 }
 
@@ -368,6 +378,28 @@ Model command_model(const MethodSpec& m, const synth::SynthOutput& data, int run
 
 }  // namespace
 
+namespace {
+
+// The run's data as a tracker sees it: the scene rendered (render.h, default options), KLT tracks
+// of the frames (track.h, default options), and their truth from the frames' label maps.
+void klt_data(synth::SynthOutput* data) {
+  const synth::VideoRenderer renderer(data->scene, data->simulation, data->features, synth::RenderOptions{});
+  Tracker tracker(TrackOptions{});
+  std::vector<cv::Mat> maps(renderer.frames());  // 8-bit: a scene has far fewer than 254 links
+  for (int t = 0; t < renderer.frames(); ++t) {
+    cv::Mat image, labels;
+    renderer.render(t, &image, &labels);
+    labels.convertTo(maps[t], CV_8U);
+    tracker.add(image);
+  }
+  data->tracks = tracker.tracks();
+  data->truth = synth::label_tracks(data->truth, data->tracks, [&maps](int t, int x, int y) {
+    return x < 0 || y < 0 || x >= maps[t].cols || y >= maps[t].rows ? 0 : maps[t].at<uint8_t>(y, x);
+  });
+}
+
+}  // namespace
+
 std::vector<RunResult> execute_run(const SweepConfig& c, const Run& run) {
   synth::SynthOptions so;
   so.scene = c.scenes[run.scene].scene;
@@ -383,7 +415,8 @@ std::vector<RunResult> execute_run(const SweepConfig& c, const Run& run) {
   so.features.dropout = run.noise.dropout;
   so.simulation.amplitude = run.noise.amplitude;
   const auto start = std::chrono::steady_clock::now();
-  const synth::SynthOutput data = synth::generate(so);
+  synth::SynthOutput data = synth::generate(so);
+  if (run.noise.tracker == "klt") klt_data(&data);
   const double synth_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::vector<RunResult> out;
   for (const MethodSpec& m : c.methods) {

@@ -6,7 +6,8 @@
 // unassigned). Part frames: for each part and frame t the least-squares rigid motion of its
 // points from frame 0 (2D Kabsch: the rotation θ(t) = atan2(Σ p × q, Σ p · q) of the centred
 // positions p at frame 0 and q at t, the translation the centroid m(t); fit_rigid_frames in
-// armature/motion.h, which stage 5b uses too):
+// armature/motion.h, which stage 5b uses too), over the part's tracks seen in every frame, as the
+// methods have them (a part with fewer than 2 of those has no frames, and its joints are left out):
 //     p_world(t) = m(t) + R(θ(t)) p_part,   p_part in frame-0 coordinates about m(0).
 // Joints: for each true joint (a, b) the local positions c_a, c_b that minimise
 //     Σ_t ‖m_a(t) + R_a(t) c_a − m_b(t) − R_b(t) c_b‖²
