@@ -184,10 +184,15 @@ Trajectories track_video(const std::string& path, const TrackOptions& options, T
         if (progress) progress(static_cast<int>(k) + 1, static_cast<int>(files.size()));
       }
     } else {
-      // OpenCV logs each back end's failure to open a file; the message below says it once.
+      // File back ends only, FFmpeg first (any container and codec it has), then OpenCV's own
+      // Motion JPEG reader: CAP_ANY would also start the camera back ends, whose libraries (libusb)
+      // leak at start-up. OpenCV logs each back end's failure; the message below says it once.
       const cv::utils::logging::LogLevel level = cv::utils::logging::getLogLevel();
       cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-      cv::VideoCapture video(path);
+      cv::VideoCapture video;
+      for (const int api : {cv::CAP_FFMPEG, cv::CAP_OPENCV_MJPEG}) {
+        if (video.open(path, api)) break;
+      }
       cv::utils::logging::setLogLevel(level);
       if (!video.isOpened()) throw Error(path + ": cannot read it as a video (OpenCV's video I/O cannot open it)");
       const double total = video.get(cv::CAP_PROP_FRAME_COUNT);
