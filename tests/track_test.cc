@@ -169,6 +169,16 @@ TEST(Track, UnreadableInputIsAnErrorNamingIt) {
     cv::imwrite((dir / "blank" / (std::to_string(t) + ".png")).string(), cv::Mat(60, 80, CV_8UC1, cv::Scalar(90)));
   }
   expect_error((dir / "blank").string(), "nothing trackable");
+  // Every corner of frame 0 is gone in frames 1 and 2 (flat grey): every track is lost.
+  fs::create_directories(dir / "jump");
+  cv::Mat texture(120, 160, CV_8UC1);
+  cv::RNG(1).fill(texture, cv::RNG::UNIFORM, 0, 255);
+  cv::resize(texture, texture, cv::Size(640, 480), 0, 0, cv::INTER_NEAREST);
+  cv::imwrite((dir / "jump" / "0.png").string(), texture);
+  for (int t = 1; t < 3; ++t) {
+    cv::imwrite((dir / "jump" / (std::to_string(t) + ".png")).string(), cv::Mat(480, 640, CV_8UC1, cv::Scalar(90)));
+  }
+  expect_error((dir / "jump").string(), "tracks started was lost within 1 frame(s)");
   cv::imwrite((dir / "sizes" / "0.png").string(), cv::Mat(60, 80, CV_8UC1, cv::Scalar(90)));
   cv::imwrite((dir / "sizes" / "1.png").string(), cv::Mat(70, 80, CV_8UC1, cv::Scalar(90)));
   expect_error((dir / "sizes").string(), "the earlier frames are 80 x 60");

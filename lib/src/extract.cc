@@ -208,7 +208,7 @@ void assign_incomplete(const Trajectories& input, const std::vector<int>& incomp
 }  // namespace
 
 Trajectories extractable_tracks(const Trajectories& input, std::vector<int>* dropped) {
-  validate_layout(input, "trajectories");
+  validate_trajectories(input, "trajectories");  // ids and seen positions of every track
   Trajectories out = complete_tracks(input, dropped);
   if (out.num_points() < 3) {
     throw Error("trajectories: " + std::to_string(out.num_points()) + " of " + std::to_string(input.num_points()) +
