@@ -1,9 +1,13 @@
-// A fixture with a fresh folder of its own for each test, named after the test, removed after it.
+// A fixture with a fresh folder of its own for each test, named after the test and the process
+// (two runs of the suite at once, say a build and a sanitizer build, must not share one), removed
+// after it.
 #pragma once
 
 #include "armature/json.h"
 
 #include <gtest/gtest.h>
+
+#include <unistd.h>
 
 #include <filesystem>
 #include <string>
@@ -15,7 +19,7 @@ class TempDirTest : public ::testing::Test {
   void SetUp() override {
     dir_ = std::filesystem::temp_directory_path() /
            ("armature_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->test_suite_name()) +
-            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }
