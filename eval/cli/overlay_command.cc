@@ -2,6 +2,7 @@
 #include "commands.h"
 
 #include "armature/model_json.h"
+#include "armature/track.h"
 #include "armature/trajectories_io.h"
 #include "armature/eval/hopkins.h"
 #include "overlay.h"
@@ -23,20 +24,11 @@ struct OverlayArgs {
   int width = 0, height = 0;
 };
 
-// The images of a folder in name order, read when asked for.
+// The images of a folder in name order (image_files, track.h), read when asked for.
 std::function<cv::Mat(int)> folder_frames(const std::string& dir, int frames) {
-  namespace fs = std::filesystem;
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw Error(dir + ": not a folder of frames");
-  std::vector<std::string> files;
-  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
-    const std::string ext = e.path().extension().string();
-    if (e.is_regular_file() && e.path().filename().string()[0] != '.' &&
-        (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tif" || ext == ".tiff")) {
-      files.push_back(e.path().string());
-    }
-  }
-  std::sort(files.begin(), files.end());
+  if (!std::filesystem::is_directory(dir, ec)) throw Error(dir + ": not a folder of frames");
+  const std::vector<std::string> files = image_files(dir);
   if (static_cast<int>(files.size()) < frames) {
     throw Error(dir + ": " + std::to_string(files.size()) + " images for " + std::to_string(frames) + " frames of tracks");
   }

@@ -368,7 +368,7 @@ double noise_of(const std::vector<double>& own) {
 // one object tracked far more precisely than the others (a still background, thousands of KLT
 // tracks at 0.02 px) does not set the scale for the bodies in front of it; the median over
 // every point when no object has a residual.
-double part_noise(const PartsResult& parts, const std::vector<double>& own, int num_objects) {
+double object_noise(const PartsResult& parts, const std::vector<double>& own, int num_objects) {
   std::vector<std::vector<double>> by_object(num_objects);
   for (const Part& part : parts.parts) {
     if (part.object >= num_objects) continue;  // a seed
@@ -831,7 +831,7 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   constexpr int kFinerScales = 12;
   const PartsResult given = told > 0 ? *result : PartsResult();
   auto rounds = [&](auto fits) {
-    out.noise = std::max(part_noise(*result, trimmed_own(tracks, *result, fits, origin, threads), filter.num_objects), floor);
+    out.noise = std::max(object_noise(*result, trimmed_own(tracks, *result, fits, origin, threads), filter.num_objects), floor);
     MotionOptions scaled = options;
     PartsResult best;
     int best_found = -1, best_merges = 0;

@@ -153,6 +153,24 @@ Trajectories Tracker::tracks(TrackCounts* counts) const {
   return out;
 }
 
+std::vector<std::string> image_files(const std::string& dir) {
+  namespace fs = std::filesystem;
+  static const std::set<std::string> kImages = {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".pgm", ".ppm"};
+  std::error_code ec;
+  std::vector<std::string> files;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    std::string ext = e.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (e.is_regular_file() && kImages.count(ext) && e.path().filename().string()[0] != '.') {
+      files.push_back(e.path().string());
+    }
+  }
+  if (ec) throw Error(dir + ": cannot list the folder: " + ec.message());
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw Error(dir + ": a folder without images (.png, .jpg, .bmp, .tif, .pgm, .ppm)");
+  return files;
+}
+
 Trajectories track_video(const std::string& path, const TrackOptions& options, TrackCounts* counts,
                          const std::function<void(int, int)>& progress) {
   namespace fs = std::filesystem;
@@ -161,25 +179,14 @@ Trajectories track_video(const std::string& path, const TrackOptions& options, T
   if (!fs::exists(path, ec)) throw Error(path + ": no such file or folder");
   try {
     if (fs::is_directory(path, ec)) {
-      static const std::set<std::string> kImages = {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".pgm", ".ppm"};
-      std::vector<fs::path> files;
-      for (const fs::directory_entry& e : fs::directory_iterator(path, ec)) {
-        std::string ext = e.path().extension().string();
-        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-        if (e.is_regular_file() && kImages.count(ext) && e.path().filename().string()[0] != '.') {
-          files.push_back(e.path());
-        }
-      }
-      if (ec) throw Error(path + ": cannot list the folder: " + ec.message());
-      std::sort(files.begin(), files.end());
-      if (files.empty()) throw Error(path + ": a folder without images (.png, .jpg, .bmp, .tif, .pgm, .ppm)");
+      const std::vector<std::string> files = image_files(path);
       for (size_t k = 0; k < files.size(); ++k) {
-        const cv::Mat frame = cv::imread(files[k].string(), cv::IMREAD_GRAYSCALE);
-        if (frame.empty()) throw Error(files[k].string() + ": cannot read the image");
+        const cv::Mat frame = cv::imread(files[k], cv::IMREAD_GRAYSCALE);
+        if (frame.empty()) throw Error(files[k] + ": cannot read the image");
         try {
           tracker.add(frame);
         } catch (const Error& e) {
-          throw Error(files[k].string() + ": " + e.what());
+          throw Error(files[k] + ": " + e.what());
         }
         if (progress) progress(static_cast<int>(k) + 1, static_cast<int>(files.size()));
       }

@@ -78,6 +78,11 @@ class Tracker {
   int lost_ = 0;
 };
 
+// The image files of a folder (.png, .jpg, .jpeg, .bmp, .tif, .tiff, .pgm, .ppm, any case; not
+// hidden ones), in name order: a video as a folder of frames. Throws Error naming the folder
+// when it cannot be listed or holds no image.
+std::vector<std::string> image_files(const std::string& dir);
+
 // The frames of a video file (anything OpenCV's video I/O reads) or of a folder of images
 // (.png, .jpg, .jpeg, .bmp, .tif, .tiff, .pgm, .ppm, in name order), tracked. `progress`, when
 // given, is called after each frame with (frames done, frames in all or 0 when unknown). Throws
