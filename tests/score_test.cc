@@ -16,7 +16,7 @@ synth::Truth truth3(int frames = 5) {
   synth::Truth t;
   t.frames = frames;
   for (int p = 0; p < 3; ++p) {
-    t.parts.push_back({p, 0, p - 1, "l" + std::to_string(p), 100.0, 20.0, false});
+    t.parts.push_back({p, 0, p - 1, "l" + std::to_string(p), 100.0, 20.0, false, {}});
     for (int k = 0; k < 4; ++k) t.points.push_back({4 * p + k, synth::PointKind::kLink, p, 0});
   }
   for (int j = 0; j < 2; ++j) {
@@ -131,7 +131,7 @@ TEST(Score, ThreePartsOnOnePivotAreFoundByAnyTwoOfTheirJoints) {
 
 TEST(Score, UnlabelledPointsAreRightWhenUnassignedAndBackgroundCanBeLeftOut) {
   synth::Truth t = truth3();
-  t.parts.push_back({3, 1, -1, "background", 0, 0, true});
+  t.parts.push_back({3, 1, -1, "background", 0, 0, true, {}});
   t.points.push_back({12, synth::PointKind::kBackground, 3, 1});
   t.points.push_back({13, synth::PointKind::kOutlier, -1, -1});
   Model m = model_with({{0, 1, 2, 3}, {4, 5, 6, 7}, {8, 9, 10, 11, 12}});
