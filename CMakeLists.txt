@@ -45,11 +45,25 @@ endif()
 set(ARMATURE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
 
 include(CTest)
+include(GNUInstallDirs)
 
 add_subdirectory(lib)
 add_subdirectory(synth)
 add_subdirectory(eval)
 add_subdirectory(bench)
+
+# cmake --install: the libraries, their headers, the tool and a CMake package, so that a
+# project finds them with find_package(armature) and links armature::core, ::track, ::synth and
+# ::eval (lib/armatureConfig.cmake.in finds their dependencies).
+include(CMakePackageConfigHelpers)
+set(ARMATURE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/armature)
+install(EXPORT armatureTargets NAMESPACE armature:: DESTINATION ${ARMATURE_CMAKE_DIR})
+configure_package_config_file(lib/armatureConfig.cmake.in ${PROJECT_BINARY_DIR}/armatureConfig.cmake
+                              INSTALL_DESTINATION ${ARMATURE_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/armatureConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/armatureConfig.cmake ${PROJECT_BINARY_DIR}/armatureConfigVersion.cmake
+        DESTINATION ${ARMATURE_CMAKE_DIR})
 
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)

@@ -11,8 +11,13 @@ add_library(armature_eval
   src/process.cc
 )
 add_library(armature::eval ALIAS armature_eval)
-target_include_directories(armature_eval PUBLIC include)
+set_target_properties(armature_eval PROPERTIES EXPORT_NAME eval)
+target_include_directories(armature_eval PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(armature_eval PUBLIC armature::core armature::synth PRIVATE armature::track opencv_core)
 target_compile_options(armature_eval PRIVATE ${ARMATURE_WARNINGS})
+
+install(TARGETS armature_eval EXPORT armatureTargets)
+install(DIRECTORY include/ TYPE INCLUDE)
 
 add_subdirectory(cli)

@@ -31,7 +31,8 @@ set(ARMATURE_CORE_SOURCES "${ARMATURE_CORE_SOURCES}" PARENT_SCOPE)  # for the te
 # instruction set at a time (ARMATURE_NO_CLONES) to check that every build gives the same bits.
 function(armature_core_library name)
   add_library(${name} ${ARMATURE_CORE_SOURCES})
-  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/include
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_FUNCTION_LIST_DIR}/include>
+                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                              PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/src)
   target_link_libraries(${name}
     PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
@@ -46,12 +47,18 @@ endfunction()
 
 armature_core_library(armature_core)
 add_library(armature::core ALIAS armature_core)
+set_target_properties(armature_core PROPERTIES EXPORT_NAME core)
 
 # armature::track — KLT tracks from a video or a folder of frames (track.h): the input side of the
 # method, apart from the core so that the core needs no video I/O.
 add_library(armature_track src/track.cc)
 add_library(armature::track ALIAS armature_track)
-target_include_directories(armature_track PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+set_target_properties(armature_track PROPERTIES EXPORT_NAME track)
+target_include_directories(armature_track PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(armature_track PUBLIC armature::core opencv_core
   PRIVATE opencv_imgproc opencv_imgcodecs opencv_video opencv_videoio)
 target_compile_options(armature_track PRIVATE ${ARMATURE_WARNINGS})
+
+install(TARGETS armature_core armature_track EXPORT armatureTargets)
+install(DIRECTORY include/ TYPE INCLUDE)

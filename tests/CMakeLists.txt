@@ -33,6 +33,7 @@ armature_add_test(extract_test armature::eval)
 armature_add_test(io_test)
 armature_add_test(settings_test armature::eval armature_cli)
 armature_add_test(cli_test)
+target_compile_definitions(cli_test PRIVATE ARMATURE_VERSION="${PROJECT_VERSION}")
 add_dependencies(cli_test armature)
 armature_add_test(golden_test)
 armature_add_test(synth_test armature::synth)
@@ -72,5 +73,14 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/isa_probe
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_outputs.cmake)
 endif()
+
+# The installed package, as another project uses it: its headers, libraries and
+# armatureConfig.cmake alone (tests/data/consumer, built against the install prefix).
+add_test(NAME Install.AProjectBuildsAgainstTheInstalledPackage
+         COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DCONSUMER=${CMAKE_CURRENT_SOURCE_DIR}/data/consumer
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_test -DGENERATOR=${CMAKE_GENERATOR}
+                 -DVERSION=${PROJECT_VERSION} -DSANITIZE=${ARMATURE_SANITIZE}
+                 "-DEXPECTED=3 parts, 2 joints\njoint 0-1 within 1e-6 px: yes\njoint 1-2 within 1e-6 px: yes\n"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 
 add_subdirectory(fuzz)

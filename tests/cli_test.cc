@@ -150,6 +150,51 @@ TEST_F(Cli, BadInputFilesAreRefused) {
                  "2 of 3 tracks are seen in every frame 0..1; the method uses only those, and needs at least 3");
 }
 
+TEST_F(Cli, VersionUsageErrorsAndBadInputExitWithTheirOwnStatus) {
+  const CliRun version = run("--version");
+  EXPECT_EQ(version.status, 0);
+  EXPECT_EQ(version.output, "armature " ARMATURE_VERSION "\n");
+  EXPECT_EQ(run("extract --help").status, 0);
+  // Usage errors: 2, whichever rule of the command line failed.
+  EXPECT_EQ(run("extract " + chain_csv() + " --no-such-flag -o " + path("m.json")).status, 2);
+  EXPECT_EQ(run("extract " + chain_csv() + " --eps-r -1 -o " + path("m.json")).status, 2);
+  EXPECT_EQ(run("extract " + chain_csv()).status, 2);  // no -o
+  EXPECT_EQ(run("").status, 2);                         // no command
+  // Bad input: 1.
+  EXPECT_EQ(run("extract " + file("bad.csv", "frame,point,x,y\n0,0,zero,0\n") + " -o " + path("m.json")).status, 1);
+  EXPECT_EQ(run("extract " + path("missing.csv") + " -o " + path("m.json")).status, 1);
+  EXPECT_FALSE(fs::exists(path("m.json")));
+}
+
+TEST_F(Cli, DashReadsStandardInputAndWritesStandardOutput) {
+  const std::string csv = chain_csv();
+  ASSERT_EQ(run("extract " + csv + " --no-timings -o " + path("file.json")).status, 0);
+  // Tracks from standard input, the model to standard output and the summary to standard error.
+  ASSERT_EQ(testing::run_cli_with_streams("extract - --no-timings -o -", csv, path("out.json"), path("err.txt")), 0)
+      << read_text_file(path("err.txt"));
+  const std::string err = read_text_file(path("err.txt"));
+  EXPECT_NE(err.find("-: 84 points, 100 frames"), std::string::npos) << err;
+  // Byte for byte the model written to a file.
+  EXPECT_EQ(read_text_file(path("out.json")), read_text_file(path("file.json")));
+  // A model read from standard input scores like one read from a file.
+  ASSERT_EQ(run("synth --scene chain --frames 60 --seed 2 -o " + path("s")).status, 0);
+  ASSERT_EQ(run("extract " + path("s/tracks.csv") + " -o " + path("s/model.json")).status, 0);
+  const CliRun from_file = run("score " + path("s/truth.json") + " " + path("s/model.json"));
+  ASSERT_EQ(from_file.status, 0) << from_file.output;
+  ASSERT_EQ(testing::run_cli_with_streams("score " + path("s/truth.json") + " -", path("s/model.json"),
+                                          path("score.txt"), path("score_err.txt")),
+            0)
+      << read_text_file(path("score_err.txt"));
+  EXPECT_EQ(read_text_file(path("score.txt")), from_file.output);
+  // Bad input on standard input is named "-".
+  ASSERT_EQ(testing::run_cli_with_streams("extract - -o -", file("bad.csv", "frame,point,x,y\n0,0,zero,0\n"),
+                                          path("bad_out.json"), path("bad_err.txt")),
+            1);
+  EXPECT_NE(read_text_file(path("bad_err.txt")).find("-:2: x must be a number"), std::string::npos)
+      << read_text_file(path("bad_err.txt"));
+  EXPECT_EQ(read_text_file(path("bad_out.json")), "");
+}
+
 TEST_F(Cli, UnwritableOutputIsAnError) {
   const CliRun r = run("extract " + chain_csv() + " -o " + path("no/such/dir/model.json"));
   EXPECT_NE(r.status, 0);

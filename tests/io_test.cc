@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <functional>
 
 #include <filesystem>
@@ -83,6 +84,32 @@ TEST(Csv, RoundTripsExactly) {
   EXPECT_EQ(back.p_image, tracks.p_image);
   EXPECT_EQ(back.point_ids, tracks.point_ids);
   EXPECT_EQ(trajectories_to_csv(back), csv);
+}
+
+// What numpy.savetxt(f, rows, delimiter=",", header="frame,point,x,y") writes for a float
+// array: a "#" header, every cell as %.18e; then a column of its own after the four, and a comment.
+TEST(Csv, ReadsNumpySavetxtOutputExtraColumnsAndComments) {
+  auto e = [](double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.18e", v);
+    return std::string(buf);
+  };
+  std::string numpy = "# frame,point,x,y\n";
+  const double rows[6][4] = {{0, 0, 0, 0}, {0, 1, 10, 0}, {0, 2, 0, 10}, {1, 0, 1, 0}, {1, 1, 11, 0}, {1, 2, 1, 10}};
+  for (const auto& r : rows) numpy += e(r[0]) + "," + e(r[1]) + "," + e(r[2]) + "," + e(r[3]) + "\n";
+  const Trajectories good = parse_trajectories_csv(kGood, "good");
+  const Trajectories a = parse_trajectories_csv(numpy, "numpy");
+  EXPECT_EQ(a.p_image, good.p_image);
+  EXPECT_EQ(a.point_ids, good.point_ids);
+  const Trajectories b = parse_trajectories_csv(
+      "frame,point,x,y,confidence\n# a comment\n0,0,0,0,0.9\n0,1,10,0,1\n0,2,0,10,0.5\n"
+      "1,0,1,0,1\n  # another\n1,1,11,0,1\n1,2,1,10,0.7\n", "extra");
+  EXPECT_EQ(b.p_image, good.p_image);
+  expect_parse_error("frame,point,x,y,confidence\n0,0,0,0\n", "t.csv:2: expected 5 fields (frame,point,x,y, then");
+  expect_parse_error("# frame,point,x,yz\n0,0,0,0\n", "t.csv:1: expected the header 'frame,point,x,y'");
+  expect_parse_error("frame,point,x,y\n1.5e+00,0,1,2\n", "t.csv:2: frame must be an integer id, got '1.5e+00'");
+  expect_parse_error("frame,point,x,y\n0,3e+10,1,2\n", "t.csv:2: point id out of range: '3e+10'");
+  expect_parse_error("frame,point,x,y\n0,-1.0,1,2\n", "t.csv:2: point id must be ≥ 0, got -1");
 }
 
 TEST(Csv, RejectsMalformedInputNamingFileLineAndField) {

@@ -9,7 +9,12 @@ target_compile_options(armature_cli PRIVATE ${ARMATURE_WARNINGS})
 add_executable(armature main.cc extract_command.cc synth_command.cc overlay_command.cc overlay.cc
   score_command.cc sweep_command.cc gate_command.cc hopkins_command.cc track_command.cc)
 set_target_properties(armature PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/eval)
-target_compile_definitions(armature PRIVATE ARMATURE_SWEEP_REPORT="${CMAKE_CURRENT_SOURCE_DIR}/sweep_report.py")
+# The sweep report script: beside the installed tool in share/armature, else in the sources.
+target_compile_definitions(armature PRIVATE ARMATURE_SWEEP_REPORT="${CMAKE_CURRENT_SOURCE_DIR}/sweep_report.py"
+  ARMATURE_INSTALLED_REPORT="${CMAKE_INSTALL_DATADIR}/armature/sweep_report.py"
+  ARMATURE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(armature PRIVATE armature_cli armature::eval armature::track armature::synth opencv_core opencv_imgproc
   opencv_imgcodecs)
 target_compile_options(armature PRIVATE ${ARMATURE_WARNINGS})
+install(TARGETS armature)
+install(FILES sweep_report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/armature)

@@ -48,7 +48,9 @@ void run_extract(const ExtractArgs& args) {
   }
   write_model_json(model, args.model, !args.no_timings);
 
-  std::cout << args.tracks << ": " << model.num_points << " points, " << model.frames
+  // With the model on standard output (-o -), the summary goes to standard error.
+  std::ostream& say = args.model == "-" ? std::cerr : std::cout;
+  say << args.tracks << ": " << model.num_points << " points, " << model.frames
             << " frames -> " << model.num_objects << " object(s), " << model.parts.size()
             << " part(s), " << model.joints.size() << " joint(s), "
             << model.unassigned.size() << " unassigned point(s)\n";
@@ -57,25 +59,25 @@ void run_extract(const ExtractArgs& args) {
     for (const ModelPart& p : model.parts) {
       for (int id : p.points) assigned += std::binary_search(model.incomplete.begin(), model.incomplete.end(), id);
     }
-    std::cout << "  " << model.incomplete.size() << " of " << model.num_points
+    say << "  " << model.incomplete.size() << " of " << model.num_points
               << " tracks miss some frame: parts and joints are found from the others";
     if (options.motion.enabled) {
-      std::cout << ", then " << assigned << " of them went to the part whose motion they follow";
+      say << ", then " << assigned << " of them went to the part whose motion they follow";
     } else {
-      std::cout << " (as the paper; they are left out)";
+      say << " (as the paper; they are left out)";
     }
-    std::cout << "\n";
+    say << "\n";
   }
   for (const ModelJoint& j : model.joints) {
-    std::cout << "  joint " << j.parts[0] << "-" << j.parts[1] << ": mu = " << std::setprecision(3)
+    say << "  joint " << j.parts[0] << "-" << j.parts[1] << ": mu = " << std::setprecision(3)
               << j.inaccuracy << " px, at frame 0 (" << std::fixed << std::setprecision(1)
               << j.track[0].x() << ", " << j.track[0].y() << ")\n"
               << std::defaultfloat;
   }
-  std::cout << "  tree:";
-  for (const auto& [parent, child] : model.tree) std::cout << " " << parent << "->" << child;
-  std::cout << (model.tree.empty() ? " (no joints)" : "") << "\n";
-  std::cout << "wrote " << args.model << "\n";
+  say << "  tree:";
+  for (const auto& [parent, child] : model.tree) say << " " << parent << "->" << child;
+  say << (model.tree.empty() ? " (no joints)" : "") << "\n";
+  say << "wrote " << args.model << "\n";
   if (model.parts.empty()) {
     std::cerr << "armature: note: no part found: either every triangle has an edge whose length "
                  "varies by "
@@ -96,9 +98,9 @@ void add_extract_command(CLI::App& app) {
                       "sequence); grouping defaults to the part-signal criterion, which measured "
                       "better (--paper for the paper's).",
                       run_extract);
-  cmd->add_option("tracks", args->tracks, "Trajectories: a CSV (header frame,point,x,y; pixels) or a Hopkins 155 .mat")
+  cmd->add_option("tracks", args->tracks, "Trajectories: a CSV (header frame,point,x,y; pixels; - reads standard input) or a Hopkins 155 .mat")
       ->required();
-  cmd->add_option("-o,--output", args->model, "Model JSON to write (nothing is written on error)")
+  cmd->add_option("-o,--output", args->model, "Model JSON to write (nothing is written on error; - writes standard output)")
       ->required();
   // Before the settings, so that they refine the paper's method (flags apply in this order).
   std::string paper;

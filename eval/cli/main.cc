@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
       "(Artner, Ion & Kropatsch, \"Spatio-Temporal Extraction of Articulated Models in a Graph\n"
       "Pyramid\", GbRPR 2011). Lengths are pixels, angles radians, time frames."};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "armature " ARMATURE_VERSION);
   armature::cli::add_extract_command(app);
   armature::cli::add_synth_command(app);
   armature::cli::add_overlay_command(app);
@@ -23,7 +24,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // Help and --version exit 0; a usage error 2 (CLI11's own codes, 104–114, say which rule
+    // failed, which its message says too), bad input 1.
+    return app.exit(e) == 0 ? 0 : 2;
   } catch (const armature::Error& e) {
     std::cerr << "armature: error: " << e.what() << "\n";
     return 1;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "armature/settings.h"
+#include "armature/types.h"
 
 #include <CLI/CLI.hpp>
 
@@ -13,6 +14,17 @@ namespace armature::cli {
 
 // The text of a value for --help: numbers and choices as written, flags true/false.
 std::string default_text(const Json& value);
+
+// Runs `apply`; a setting it refuses (out of range, not a number, no such choice) is a usage
+// error, as CLI11's own checks are: exit status 2, not 1 (main.cc).
+template <typename Apply>
+void usage_error_of(const Apply& apply) {
+  try {
+    apply();
+  } catch (const Error& e) {
+    throw CLI::ValidationError(e.what());
+  }
+}
 
 // Adds the table's settings to `cmd`; each is applied to *options when given, after the callbacks
 // of options added before it (so that a preset such as --paper, added first, can be refined).
@@ -31,14 +43,14 @@ void add_setting_flags(CLI::App* cmd, const SettingsTable<Options>& table, Optio
       opt = cmd->add_flag_function(
           s.flag() + ",!" + negated,
           [t = &table, key, where, options](std::int64_t count) {
-            apply_setting(*t, key, Json(count > 0), where, options);
+            usage_error_of([&] { apply_setting(*t, key, Json(count > 0), where, options); });
           },
           help);
     } else {
       opt = cmd->add_option_function<std::string>(
           s.flag(),
           [t = &table, key, where, options](const std::string& text) {
-            apply_setting_text(*t, key, text, where, options);
+            usage_error_of([&] { apply_setting_text(*t, key, text, where, options); });
           },
           help);
       opt->type_name(s.type == SettingType::kChoice ? "NAME" : s.type == SettingType::kInteger ? "INT" : "NUMBER");

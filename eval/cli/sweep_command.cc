@@ -52,9 +52,21 @@ class Progress {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
+// The report script of an installed tool (PREFIX/bin/armature) is PREFIX/share/armature's; a
+// tool run from its build tree reads the sources'.
+std::string report_script() {
+  std::error_code error;
+  const std::filesystem::path tool = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    const std::filesystem::path installed = tool.parent_path().parent_path() / ARMATURE_INSTALLED_REPORT;
+    if (std::filesystem::is_regular_file(installed, error)) return installed.string();
+  }
+  return ARMATURE_SWEEP_REPORT;
+}
+
 // The report script, run with an argument vector (no shell: names and paths are never parsed).
 void write_report(const std::string& csv, const std::string& dir, const std::string& name) {
-  const std::vector<std::string> args = {"/usr/bin/python3", ARMATURE_SWEEP_REPORT, csv,
+  const std::vector<std::string> args = {"/usr/bin/python3", report_script(), csv,
                                          eval::columns_path(csv), dir, name};
   std::cout.flush();
   const eval::ProgramRun r = eval::run_program(args);

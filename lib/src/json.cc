@@ -11,6 +11,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <iterator>
 #include <memory>
 #include <system_error>
 
@@ -42,6 +44,19 @@ std::pair<std::unique_ptr<char[]>, size_t> read_file(const std::string& path) {
 }  // namespace
 
 std::string read_text_file(const std::string& path) {
+  struct stat st {};
+  if (path == "-" || (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode))) {
+    // Standard input, a pipe or a device: no size to take first.
+    std::ifstream named;
+    if (path != "-") {
+      named.open(path, std::ios::binary);
+      if (!named) throw Error(path + ": cannot open for reading");
+    }
+    std::istream& in = path == "-" ? std::cin : named;
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (in.bad()) throw Error(path + ": read error");
+    return text;
+  }
   const auto [buffer, size] = read_file(path);
   return std::string(buffer.get(), size);
 }

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 
 namespace armature {
@@ -49,7 +50,17 @@ class RowParser {
     const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), value);
     if (ec == std::errc::result_out_of_range) fail(std::string(name) + " id out of range: '" + std::string(field) + "'");
     if (ec != std::errc() || end != field.data() + field.size() || field.empty()) {
-      fail(std::string(name) + " must be an integer id, got '" + std::string(field) + "'");
+      // An integral number written as a float is an id too: numpy's savetxt writes every cell
+      // of a float array as 3.000000000000000000e+00.
+      double number = 0;
+      const auto [stop, error] = std::from_chars(field.data(), field.data() + field.size(), number);
+      if (error != std::errc() || stop != field.data() + field.size() || field.empty() || number != std::floor(number)) {
+        fail(std::string(name) + " must be an integer id, got '" + std::string(field) + "'");
+      }
+      if (!(number >= std::numeric_limits<int>::min() && number <= std::numeric_limits<int>::max())) {
+        fail(std::string(name) + " id out of range: '" + std::string(field) + "'");
+      }
+      value = static_cast<int>(number);
     }
     if (value < 0) fail(std::string(name) + " id must be ≥ 0, got " + std::to_string(value));
     return value;
@@ -82,7 +93,8 @@ struct Chunk {
   std::string error;
 };
 
-void parse_chunk(Chunk& chunk) {
+// `columns` is the header's number of fields: four named, then any the reader leaves alone.
+void parse_chunk(Chunk& chunk, size_t columns) {
   std::string_view text = chunk.text;
   chunk.rows.reserve(text.size() / 32);
   const char* p = text.data();
@@ -103,10 +115,14 @@ void parse_chunk(Chunk& chunk) {
     const std::string_view raw(fields[0].data(), p - fields[0].data());
     if (p < end) ++p;  // the newline
     ++chunk.lines;
-    if (count == 1 && trim(raw).empty()) continue;  // a blank line
+    const std::string_view content = trim(raw);
+    if ((count == 1 && content.empty()) || (!content.empty() && content.front() == '#')) continue;  // blank, comment
     try {
       const RowParser parser;
-      if (count != 4) parser.fail("expected 4 fields (frame,point,x,y), got " + std::to_string(count));
+      if (count != columns) {
+        parser.fail("expected " + std::to_string(columns) + " fields (frame,point,x,y" +
+                    (columns > 4 ? ", then the header's other columns" : "") + "), got " + std::to_string(count));
+      }
       chunk.rows.push_back({parser.parse_id(fields[0], "frame"), parser.parse_id(fields[1], "point"),
                             parser.parse_coordinate(fields[2], "x"), parser.parse_coordinate(fields[3], "y"),
                             static_cast<uint32_t>(chunk.lines)});
@@ -121,8 +137,10 @@ void parse_chunk(Chunk& chunk) {
 }  // namespace
 
 Trajectories parse_trajectories_csv(std::string_view text, const std::string& source, int threads) {
-  // The header is the first non-blank line.
+  // The header is the first non-blank line, "#" before it allowed (numpy's savetxt writes
+  // "# frame,point,x,y"); columns after the four named ones are read past.
   size_t header_line = 0;
+  size_t columns = 4;
   for (bool found = false; !found;) {
     if (text.empty()) throw Error(source + ": empty file; expected the header '" + std::string(kHeader) + "'");
     const size_t eol = text.find('\n');
@@ -134,10 +152,13 @@ Trajectories parse_trajectories_csv(std::string_view text, const std::string& so
     for (char c : content) {
       if (c != ' ' && c != '\t') header += c;
     }
-    if (header != kHeader) {
+    if (!header.empty() && header.front() == '#') header.erase(0, 1);
+    const bool extra = header.size() > kHeader.size() && header[kHeader.size()] == ',';
+    if (header.compare(0, kHeader.size(), kHeader) != 0 || (header.size() > kHeader.size() && !extra)) {
       throw Error(source + ":" + std::to_string(header_line) + ": expected the header '" +
-                  std::string(kHeader) + "', got '" + std::string(content) + "'");
+                  std::string(kHeader) + "' (other columns may follow), got '" + std::string(content) + "'");
     }
+    columns = 1 + static_cast<size_t>(std::count(header.begin(), header.end(), ','));
     found = true;
   }
   if (text.size() >= UINT32_MAX) throw Error(source + ": larger than 4 GiB");
@@ -154,7 +175,7 @@ Trajectories parse_trajectories_csv(std::string_view text, const std::string& so
     start = end;
   }
 #pragma omp parallel for num_threads(count) schedule(static, 1)
-  for (int k = 0; k < count; ++k) parse_chunk(chunks[k]);
+  for (int k = 0; k < count; ++k) parse_chunk(chunks[k], columns);
   size_t first_line = header_line;  // lines before the chunk
   size_t total = 0;
   for (Chunk& c : chunks) {
@@ -239,6 +260,7 @@ Trajectories parse_trajectories_csv(std::string_view text, const std::string& so
 
 
 Trajectories read_trajectories_csv(const std::string& path, int threads) {
+  if (path == "-") return parse_trajectories_csv(read_text_file(path), path, threads);
   // Mapped rather than read: the text is scanned once, and copying it would cost as much.
   const int fd = ::open(path.c_str(), O_RDONLY);
   if (fd < 0) throw Error(path + ": cannot open for reading");

@@ -89,8 +89,8 @@ SynthOutput generate(const SynthOptions& options) {
     t.parts.push_back({features.background_part, static_cast<int>(scene.bodies.size()), -1,
                        "background", 0, 0, true, {}});
     const Eigen::Vector2d shift = background_translation(scene, options.seed);
-    for (int f = 0; f < options.frames; ++f) {
-      const Eigen::Vector2d d = shift * f / std::max(1, options.frames - 1);
+    for (int frame = 0; frame < options.frames; ++frame) {
+      const Eigen::Vector2d d = shift * frame / std::max(1, options.frames - 1);
       t.parts.back().pose.emplace_back(d.x(), d.y(), 0.0);
     }
   }

@@ -129,7 +129,7 @@ void VideoRenderer::render(int t, cv::Mat* image, cv::Mat* labels) const {
     const Eigen::Matrix2d back = rotation.toRotationMatrix().transpose();
     // The box's image bounds, widened by what the elastic field can move it.
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-    for (const Eigen::Vector2d corner : {Eigen::Vector2d(0, -link.width / 2), Eigen::Vector2d(0, link.width / 2),
+    for (const Eigen::Vector2d& corner : {Eigen::Vector2d(0, -link.width / 2), Eigen::Vector2d(0, link.width / 2),
                                          Eigen::Vector2d(link.length, -link.width / 2),
                                          Eigen::Vector2d(link.length, link.width / 2)}) {
       const Eigen::Vector2d p = pose.hinge + rotation * corner;

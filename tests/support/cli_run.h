@@ -13,5 +13,9 @@ struct CliRun {
 // Runs `armature ARGS`, ARGS split at spaces into its argument vector: no shell, so no quoting
 // or redirection (either is refused).
 CliRun run_cli(const std::string& args);
+// The same, with standard input read from the file `in` and standard output and error written to
+// the files `out` and `err`; returns the exit status (−1 if it did not exit normally).
+int run_cli_with_streams(const std::string& args, const std::string& in, const std::string& out,
+                         const std::string& err);
 
 }  // namespace armature::testing

@@ -27,6 +27,8 @@ std::string shortest_text(double v);
 // A whole number's every digit, without exponent (2^64 is 18446744073709551616).
 std::string whole_number_text(double v);
 
+// The whole file; "-" is standard input, and a pipe or a device is read to its end. Throws
+// Error naming the path.
 std::string read_text_file(const std::string& path);
 // Every file the tool writes goes through here. A regular file (or none) is replaced whole or
 // not at all: the text goes to a temporary beside it, named unpredictably and created
