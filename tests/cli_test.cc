@@ -195,6 +195,69 @@ TEST_F(Cli, DashReadsStandardInputAndWritesStandardOutput) {
   EXPECT_EQ(read_text_file(path("bad_out.json")), "");
 }
 
+// A user's own labelled tracks: points[{id, part}] is truth enough for the grouping metrics,
+// which come out as with the simulator's whole truth; the joints, of which it says nothing,
+// are not scored.
+TEST_F(Cli, ScoresTheUsersOwnPointLabels) {
+  ASSERT_EQ(run("synth --scene human --frames 120 --sigma 0.5 --elastic 1 --seed 5 --outliers 0.05 -o " + path("s")).status, 0);
+  ASSERT_EQ(run("extract " + path("s/tracks.csv") + " -o " + path("model.json")).status, 0);
+  const auto truth = nlohmann::json::parse(read_text_file(path("s/truth.json")));
+  nlohmann::json mine = {{"points", nlohmann::json::array()}};
+  for (const auto& p : truth["points"]) {
+    if (p["kind"] == "outlier") {
+      mine["points"].push_back({{"id", p["id"]}, {"part", -1}});  // kind: "outlier", as the simulator says
+    } else {
+      mine["points"].push_back({{"id", p["id"]}, {"part", p["part"]}});
+    }
+  }
+  const std::string labels = file("labels.json", mine.dump());
+  const CliRun full = run("score " + path("s/truth.json") + " " + path("model.json"));
+  const CliRun own = run("score " + labels + " " + path("model.json"));
+  ASSERT_EQ(full.status, 0) << full.output;
+  ASSERT_EQ(own.status, 0) << own.output;
+  const auto a = nlohmann::json::parse(full.output), b = nlohmann::json::parse(own.output);
+  EXPECT_EQ(a["grouping"], b["grouping"]);
+  EXPECT_GT(a["joints"]["true"].get<int>(), 0);
+  EXPECT_EQ(b["joints"]["true"], 0);
+  EXPECT_TRUE(b["joints"]["precision"].is_null()) << b.dump();
+  EXPECT_TRUE(b["tree"]["precision"].is_null()) << b.dump();
+  const CliRun text = run("score " + labels + " " + path("model.json") + " --text");
+  EXPECT_NE(text.output.find("joint precision –"), std::string::npos) << text.output;
+  EXPECT_EQ(text.output.find("nan"), std::string::npos) << text.output;
+  // What it does give is checked as the simulator's truth is.
+  const CliRun bad = run("score " + file("bad.json", R"({"points": [{"id": 0, "part": -2}]})") + " " + path("model.json"));
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.output.find("bad.json: points[0].part: expected a part id ≥ 0, or −1 for none"), std::string::npos)
+      << bad.output;
+  const CliRun no_frames = run("score " + file("j.json", R"({"points": [], "joints": [{"parts": [0, 1], "track": []}]})") +
+                               " " + path("model.json"));
+  EXPECT_NE(no_frames.output.find("j.json.frames: needed to score the joints' tracks"), std::string::npos)
+      << no_frames.output;
+}
+
+// A Hopkins sequence to the CSV and the truth every command reads: the same model from either,
+// the same score against the labels as against the .mat.
+TEST_F(Cli, ConvertsAHopkinsSequenceToTracksAndLabels) {
+  const std::string mat = ARMATURE_SOURCE_DIR "/tests/data/hopkins155/arm/arm_truth.mat";
+  const CliRun convert = run("convert " + mat + " " + path("arm.csv") + " --labels " + path("arm.json"));
+  ASSERT_EQ(convert.status, 0) << convert.output;
+  EXPECT_NE(convert.output.find("77 points, 30 frames"), std::string::npos) << convert.output;
+  ASSERT_EQ(run("extract " + mat + " --no-timings -o " + path("from_mat.json")).status, 0);
+  ASSERT_EQ(run("extract " + path("arm.csv") + " --no-timings -o " + path("from_csv.json")).status, 0);
+  EXPECT_EQ(read_text_file(path("from_csv.json")), read_text_file(path("from_mat.json")));
+  const CliRun by_mat = run("score " + mat + " " + path("from_csv.json"));
+  const CliRun by_labels = run("score " + path("arm.json") + " " + path("from_csv.json"));
+  ASSERT_EQ(by_labels.status, 0) << by_labels.output;
+  EXPECT_EQ(by_labels.output, by_mat.output);
+  // Only CSV is written, and only a .mat has labels; either mistake writes nothing.
+  const CliRun to_mat = run("convert " + path("arm.csv") + " " + path("out.mat"));
+  EXPECT_EQ(to_mat.status, 1);
+  EXPECT_NE(to_mat.output.find("out.mat: trajectories are written as CSV"), std::string::npos) << to_mat.output;
+  const CliRun no_labels = run("convert " + path("arm.csv") + " " + path("out.csv") + " --labels " + path("l.json"));
+  EXPECT_EQ(no_labels.status, 1);
+  EXPECT_FALSE(fs::exists(path("out.mat")) || fs::exists(path("out.csv")) || fs::exists(path("l.json")));
+}
+
 TEST_F(Cli, UnwritableOutputIsAnError) {
   const CliRun r = run("extract " + chain_csv() + " -o " + path("no/such/dir/model.json"));
   EXPECT_NE(r.status, 0);

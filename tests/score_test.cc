@@ -181,7 +181,7 @@ TEST(Score, TextReportShowsEveryMetricInItsUnit) {
   for (const MetricSpec& s : metric_table()) EXPECT_NE(text.find(s.label + " "), std::string::npos) << s.name;
   EXPECT_NE(text.find("misclassification 25.0 %"), std::string::npos) << text;
   EXPECT_NE(text.find("joint error 1.5 px"), std::string::npos) << text;
-  EXPECT_NE(text.find("joint error (median) none"), std::string::npos) << text;
+  EXPECT_NE(text.find("joint error (median) –"), std::string::npos) << text;
   EXPECT_NE(text.find("true joints 3,"), std::string::npos) << text;
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 3);
 }

@@ -7,7 +7,7 @@ target_link_libraries(armature_cli PUBLIC armature::core CLI11::CLI11)
 target_compile_options(armature_cli PRIVATE ${ARMATURE_WARNINGS})
 
 add_executable(armature main.cc extract_command.cc synth_command.cc overlay_command.cc overlay.cc
-  score_command.cc sweep_command.cc gate_command.cc hopkins_command.cc track_command.cc)
+  score_command.cc sweep_command.cc gate_command.cc hopkins_command.cc track_command.cc convert_command.cc)
 set_target_properties(armature PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/eval)
 # The sweep report script: beside the installed tool in share/armature, else in the sources.
 target_compile_definitions(armature PRIVATE ARMATURE_SWEEP_REPORT="${CMAKE_CURRENT_SOURCE_DIR}/sweep_report.py"

@@ -29,5 +29,6 @@ void add_gate_command(CLI::App& app);
 void add_hopkins_command(CLI::App& app);
 void add_track_command(CLI::App& app);
 void add_label_command(CLI::App& app);
+void add_convert_command(CLI::App& app);
 
 }  // namespace armature::cli

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   armature::cli::add_hopkins_command(app);
   armature::cli::add_track_command(app);
   armature::cli::add_label_command(app);
+  armature::cli::add_convert_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

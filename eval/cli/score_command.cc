@@ -45,9 +45,9 @@ void add_score_command(CLI::App& app) {
                     "joints (recall, precision, localisation error in px and in link lengths), tree "
                     "edges",
                     run_score);
-  cmd->add_option("truth", args->truth, "Truth JSON from armature synth, or a Hopkins 155 .mat (its motion groups)")
+  cmd->add_option("truth", args->truth, "Truth JSON: armature synth's, or your own (points[{id, part}] at least; README \"Files\"), or a Hopkins 155 .mat (its motion groups)")
       ->required();
-  cmd->add_option("model", args->model, "Model JSON from armature extract")->required();
+  cmd->add_option("model", args->model, "Model JSON from armature extract (- reads standard input)")->required();
   cmd->add_flag("--text", args->text, "A readable summary instead of JSON");
   add_setting_flags(cmd, eval::score_settings(), &args->options);
 }

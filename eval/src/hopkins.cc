@@ -12,6 +12,7 @@ synth::Truth hopkins_truth(const HopkinsMat& mat, const std::string& name) {
   synth::Truth t;
   t.scene = name;
   t.frames = mat.tracks.num_frames;
+  t.joints_given = false;  // motion groups, not joints
   for (int g = 0; g < mat.groups; ++g) {
     synth::TruthPart part;
     part.id = part.object = g;

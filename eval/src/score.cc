@@ -167,7 +167,7 @@ struct PointLabels {
 };
 
 PointLabels point_labels(const synth::Truth& truth, const Model& model) {
-  if (model.frames != truth.frames) {
+  if (truth.frames != 0 && model.frames != truth.frames) {  // 0: the truth does not say
     throw Error("score: the model has " + std::to_string(model.frames) + " frames, the truth " +
                 std::to_string(truth.frames));
   }
@@ -321,7 +321,7 @@ JointMetrics joint_metrics(const synth::Truth& truth, const Model& model, const 
   }
   jm.matched = static_cast<int>(errors.size());
   jm.recall = jm.true_joints ? static_cast<double>(jm.matched) / jm.true_joints : kNaN;
-  jm.precision = jm.found_joints ? static_cast<double>(jm.matched) / jm.found_joints : kNaN;
+  jm.precision = jm.found_joints && truth.joints_given ? static_cast<double>(jm.matched) / jm.found_joints : kNaN;
   if (errors.empty()) {
     jm.error_mean = jm.error_median = jm.error_max = jm.relative_error_mean = kNaN;
     return jm;
@@ -348,7 +348,7 @@ TreeMetrics tree_metrics(const synth::Truth& truth, const Model& model, const st
   for (const auto& [a, b] : model.tree) pairs.push_back(mapped(stands_for, a, b));
   const int num_parts = static_cast<int>(truth.parts.size());
   for (const Pivot& pivot : pivots(truth)) tm.matched += static_cast<int>(spanning(pivot, pairs, num_parts).size());
-  tm.precision = tm.found_edges ? static_cast<double>(tm.matched) / tm.found_edges : kNaN;
+  tm.precision = tm.found_edges && truth.joints_given ? static_cast<double>(tm.matched) / tm.found_edges : kNaN;
   tm.recall = tm.true_edges ? static_cast<double>(tm.matched) / tm.true_edges : kNaN;
   return tm;
 }
@@ -454,7 +454,7 @@ nlohmann::ordered_json metrics_to_json(const Metrics& m) {
 
 std::string brief_report(const Metrics& m) {
   // One line per group of the metric table, each value in its unit: fractions as percentages,
-  // counts as integers, "none" where a metric is undefined (no joint matched, none found).
+  // counts as integers, "–" where a metric is undefined (no joint matched, none found).
   std::ostringstream s;
   std::string group;
   for (const MetricField& f : flatten(m)) {
@@ -464,7 +464,7 @@ std::string brief_report(const Metrics& m) {
     group = g;
     char buf[64];
     if (std::isnan(f.value)) {
-      s << "none";
+      s << "–";
     } else if (f.spec->count()) {
       s << static_cast<long>(f.value);
     } else if (f.spec->unit == "fraction") {

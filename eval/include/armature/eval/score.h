@@ -1,4 +1,6 @@
-// Scoring a model against the ground truth of a synthesised sequence.
+// Scoring a model against the ground truth of a synthesised sequence, or against any truth
+// that gives point labels (a user's, a Hopkins sequence's): joints and the tree are scored only
+// when the truth gives joints (Truth::joints_given; else their rates are NaN).
 //
 // Grouping. Each scored point has a true class (its part; outliers and sliding points form the
 // class "no part", whose right answer is to be unassigned) and a found label (its model part,

@@ -7,6 +7,8 @@
 //       (rad) in the image; for the background its translation since frame 0 and 0
 //   joints[{parts:[parent, child], track:[[x,y] per frame], constraint_error}]
 //   tree[[parent, child]], max_constraint_error   (px; Box2D's joint anchor distance)
+// Read back, only points[{id, part}] is required (a user's own labelled tracks); see
+// parse_truth_json.
 #pragma once
 
 #include "armature/synth/features.h"
@@ -50,6 +52,9 @@ struct Truth {
   std::vector<TruthPoint> points;
   std::vector<TruthPart> parts;
   std::vector<TruthJoint> joints;
+  // False when the truth says nothing of joints (a user's point labels, a Hopkins sequence):
+  // the joint and tree metrics are then not scored (NaN), rather than every found joint wrong.
+  bool joints_given = true;
   double max_constraint_error = 0;
 };
 
