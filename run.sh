@@ -17,7 +17,8 @@ BUILD_DIR=${ARMATURE_BUILD_DIR:-build}
 JOBS=$(nproc)
 PACKAGES=(cmake ninja-build g++ pkg-config
           libeigen3-dev libopencv-dev libbox2d-dev libgtest-dev libbenchmark-dev
-          nlohmann-json3-dev libcli11-dev libmatio-dev zlib1g-dev python3-matplotlib)
+          nlohmann-json3-dev libcli11-dev libmatio-dev zlib1g-dev python3-matplotlib
+          pybind11-dev python3-dev python3-numpy)
 
 install_packages() {
   local missing=()

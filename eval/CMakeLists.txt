@@ -21,3 +21,12 @@ install(TARGETS armature_eval EXPORT armatureTargets)
 install(DIRECTORY include/ TYPE INCLUDE)
 
 add_subdirectory(cli)
+
+# Python bindings; not in sanitizer or fuzz builds, whose libraries a plain Python cannot load.
+option(ARMATURE_PYTHON "Build the Python package (pybind11)" ON)
+if(ARMATURE_PYTHON AND NOT ARMATURE_SANITIZE AND NOT ARMATURE_FUZZ)
+  add_subdirectory(python)
+  set(ARMATURE_PYTHON_BUILT ON PARENT_SCOPE)
+  set(ARMATURE_PYTHON_INSTALL_DIR "${ARMATURE_PYTHON_INSTALL_DIR}" PARENT_SCOPE)
+  set(Python_EXECUTABLE "${Python_EXECUTABLE}" PARENT_SCOPE)
+endif()

@@ -80,7 +80,17 @@ add_test(NAME Install.AProjectBuildsAgainstTheInstalledPackage
          COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DCONSUMER=${CMAKE_CURRENT_SOURCE_DIR}/data/consumer
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_test -DGENERATOR=${CMAKE_GENERATOR}
                  -DVERSION=${PROJECT_VERSION} -DSANITIZE=${ARMATURE_SANITIZE}
+                 -DPYTHON=$<$<BOOL:${ARMATURE_PYTHON_BUILT}>:${Python_EXECUTABLE}>
+                 -DPYTHON_DIR=${ARMATURE_PYTHON_INSTALL_DIR}
                  "-DEXPECTED=3 parts, 2 joints\njoint 0-1 within 1e-6 px: yes\njoint 1-2 within 1e-6 px: yes\n"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+
+# The Python package against the tool: the same models, scores and files (tests/python).
+if(ARMATURE_PYTHON_BUILT)
+  add_test(NAME Python.TheBindingsGiveTheToolsModelsScoresAndFiles
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_armature.py -v)
+  set_tests_properties(Python.TheBindingsGiveTheToolsModelsScoresAndFiles PROPERTIES
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ARMATURE_CLI=$<TARGET_FILE:armature>")
+endif()
 
 add_subdirectory(fuzz)

@@ -1,6 +1,7 @@
 # cmake --install of BUILD into WORK/prefix, then the project CONSUMER configured and built against
 # that prefix alone (find_package(armature)) and run; fails unless it prints EXPECTED. The
-# installed tool must report the version. SANITIZE: the libraries were built with the
+# installed tool must report the version, and with PYTHON, the installed Python package (under
+# PYTHON_DIR of the prefix) must import and extract. SANITIZE: the libraries were built with the
 # sanitizers, so the consumer links their runtimes.
 file(REMOVE_RECURSE "${WORK}")
 function(run)
@@ -28,4 +29,11 @@ message(STATUS "the consumer built against ${WORK}/prefix and printed:\n${out}")
 run("${WORK}/prefix/bin/armature" --version)
 if(NOT out STREQUAL "armature ${VERSION}\n")
   message(FATAL_ERROR "the installed tool's --version printed '${out}', expected 'armature ${VERSION}'")
+endif()
+if(PYTHON)
+  run("${CMAKE_COMMAND}" -E env "PYTHONPATH=${WORK}/prefix/${PYTHON_DIR}" "${PYTHON}" -c
+      "import armature\nt, v, i, truth = armature.synth(scene='chain', frames=60, seed=1)\nm = armature.extract(t, v, i)\nprint(armature.__file__, len(m['parts']), 'parts')")
+  if(NOT out MATCHES "^${WORK}/prefix/${PYTHON_DIR}/armature/__init__.py 3 parts\n$")
+    message(FATAL_ERROR "the installed Python package printed '${out}'")
+  endif()
 endif()
