@@ -302,6 +302,8 @@ TEST_F(SweepCli, WritesCsvSummaryAndPlotsAndResumes) {
   EXPECT_TRUE(fs::exists(path("out/t.md")));
   EXPECT_TRUE(fs::exists(path("out/t-sigma.png")));
   EXPECT_TRUE(fs::exists(path("out/t-elastic.png")));
+  EXPECT_TRUE(fs::exists(path("out/t-sigma.svg")));
+  EXPECT_TRUE(fs::exists(path("out/t-elastic.svg")));
   // Interrupted after 4 runs (8 rows) and half of the fifth: resume redoes the fifth.
   size_t pos = 0;
   for (int line = 0; line < 9; ++line) pos = csv.find('\n', pos) + 1;

@@ -20,6 +20,8 @@ from collections import defaultdict, Counter
 import matplotlib
 
 matplotlib.use("Agg")
+# SVG text stays text (a tenth of the size of glyphs drawn as paths), and is editable.
+matplotlib.rcParams["svg.fonttype"] = "none"
 import matplotlib.pyplot as plt  # noqa: E402
 
 UNITS = {"sigma": "px", "elastic": "px", "spacing": "px", "density": "per 1000 px²"}
@@ -64,14 +66,31 @@ def number(text):
 
 
 def summary_metrics(columns):
-    """(column, label, format, better) of each metric the tool marks for the summary."""
+    """(column, label, format, better, unit) of each metric the tool marks for the summary."""
     out = []
     for m in columns["metrics"]:
         if not m["summary"]:
             continue
         label = m["label"] + (f" ({m['unit']})" if m["unit"] not in ("", "fraction", "count") else "")
-        out.append((m["name"], label, "{:.1%}" if m["unit"] == "fraction" else "{:.2f}", m["better"]))
+        out.append((m["name"], label, "{:.1%}" if m["unit"] == "fraction" else "{:.2f}", m["better"], m["unit"]))
     return out
+
+
+# Each method its own line style and marker, so that a line that coincides with another's
+# still shows; noise axes, which start at 0 and span decades, on a symmetric-log scale.
+STYLES = ["-", "--", ":", "-."]
+MARKERS = ["o", "s", "^", "D", "v", "x", "P", "*"]
+LOG_AXES = ("density", "frames")
+SYMLOG_AXES = ("sigma", "elastic", "outliers", "dropout")
+
+
+def set_y_range(ax, key, unit, highest):
+    """Rates (recall, precision) on [0, 1]; fractions (misclassification) from 0, never on a
+    range narrower than 5 points, so that a constant does not fill the axis with noise."""
+    if key.endswith(".recall") or key.endswith(".precision"):
+        ax.set_ylim(-0.03, 1.03)
+    elif unit == "fraction":
+        ax.set_ylim(-0.002, max(0.05, 1.1 * highest))
 
 
 def value(row, key):
@@ -130,7 +149,7 @@ def main():
     md.append("|---|" + "---|" * len(metrics))
     for meth in methods:
         cells = []
-        for key, _, f_, _ in metrics:
+        for key, _, f_, _, _ in metrics:
             m, sd, _ = mean_sd([value(r, key) for r in rows if r["method"] == meth])
             cells.append(fmt(f_, m, sd))
         md.append(f"| {meth} | " + " | ".join(cells) + " |")
@@ -145,7 +164,7 @@ def main():
                 g = groups.get((scene, p, meth))
                 if not g:
                     continue
-                cells = [fmt(f_, *mean_sd([value(r, key) for r in g])[:2]) for key, _, f_, _ in metrics]
+                cells = [fmt(f_, *mean_sd([value(r, key) for r in g])[:2]) for key, _, f_, _, _ in metrics]
                 md.append("| " + " | ".join(p) + f" | {meth} | " + " | ".join(cells) + " |")
         md.append("")
 
@@ -164,13 +183,18 @@ def main():
         fixed = ", ".join(f"{AXES[k]} = {others[k]}" for k in range(len(AXES)) if k != ai)
         fig, axes_ = plt.subplots(len(scenes), len(metrics), figsize=(3.2 * len(metrics), 2.6 * len(scenes)),
                                   squeeze=False)
+        runs = set()  # runs per point
         for si, scene in enumerate(scenes):
-            for mi, (key, label, _, better) in enumerate(metrics):
+            for mi, (key, label, _, better, unit) in enumerate(metrics):
                 ax = axes_[si][mi]
-                for meth in methods:
+                highest = 0.0
+                for mk, meth in enumerate(methods):
                     xs, ms, lo, hi = [], [], [], []
                     for p in line_points:
-                        vals = [value(r, key) for r in groups.get((scene, p, meth), [])]
+                        rows_here = groups.get((scene, p, meth), [])
+                        if rows_here:
+                            runs.add(len(rows_here))
+                        vals = [value(r, key) for r in rows_here]
                         vals = [v for v in vals if not math.isnan(v)]
                         if not vals:
                             continue
@@ -179,21 +203,31 @@ def main():
                         lo.append(min(vals))
                         hi.append(max(vals))
                     if xs:
-                        line, = ax.plot(xs, ms, marker="o", ms=3, label=meth)
-                        ax.fill_between(xs, lo, hi, color=line.get_color(), alpha=0.15)
+                        line, = ax.plot(xs, ms, linestyle=STYLES[mk % len(STYLES)],
+                                        marker=MARKERS[mk % len(MARKERS)], ms=4, mfc="none", lw=1.2, label=meth)
+                        ax.fill_between(xs, lo, hi, color=line.get_color(), alpha=0.12)
+                        highest = max(highest, max(hi))
+                set_y_range(ax, key, unit, highest)
                 ax.set_title(f"{scene}: {label}" if mi == 0 else label, fontsize=8)
                 ax.tick_params(labelsize=7)
                 ax.grid(alpha=0.3)
+                if axis in LOG_AXES:
+                    ax.set_xscale("log")
+                elif axis in SYMLOG_AXES:
+                    positive = sorted(float(v) for v in values if float(v) > 0)
+                    if positive:
+                        ax.set_xscale("symlog", linthresh=positive[0])
+                        ax.set_xlim(min(0.0, positive[0]), positive[-1] * 1.15)
                 if si == len(scenes) - 1:
                     ax.set_xlabel(f"{axis} ({UNITS[axis]})" if axis in UNITS else axis, fontsize=8)
-                    if axis in ("density", "frames"):
-                        ax.set_xscale("log")
         axes_[0][0].legend(fontsize=7)
-        fig.suptitle(f"{name}: metrics vs {axis} ({fixed}); line = mean over seeds, band = min–max",
-                     fontsize=9)
+        n = (f"{min(runs)}" if len(runs) == 1 else f"{min(runs)}–{max(runs)}") if runs else "0"
+        fig.suptitle(f"{name}: metrics vs {axis} ({fixed}); line = mean over {n} runs per point, "
+                     "band = min–max", fontsize=9)
         fig.tight_layout(rect=(0, 0, 1, 0.97))
         png = f"{outdir}/{name}-{axis}.png"
         write_atomic(png, lambda f: fig.savefig(f, dpi=90, format="png"))
+        write_atomic(f"{outdir}/{name}-{axis}.svg", lambda f: fig.savefig(f, format="svg"))
         plt.close(fig)
         md.append(f"![{axis}]({name}-{axis}.png)")
         md.append("")
