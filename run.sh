@@ -9,6 +9,9 @@
 #                           named) that long, built with clang (build-fuzz/); findings in
 #                           build-fuzz/findings/<time of the run>/
 #   ./run.sh bench  run the benchmarks; write results/bench.json and results/BENCH.md
+#   ./run.sh slurm  bring up a single-node Slurm (slurm-wlm, munge; as root), run a small sweep
+#                   as a 4-task array and its merge, and compare with one process's (exit 3:
+#                   Slurm could not start here, and why)
 #   ./run.sh build  only set up and build
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -158,11 +161,18 @@ fuzz() {
   fi
 }
 
+slurm() {
+  PACKAGES+=(slurm-wlm munge)
+  build
+  eval/slurm/single_node.sh "$BUILD_DIR/eval/armature" tests/data/slurm_sweep.json "$BUILD_DIR/slurm" 4
+}
+
 case "${1:-}" in
   demo) demo ;;
+  slurm) slurm ;;
   test) run_tests "${2:-}" ;;
   fuzz) fuzz "${@:2}" ;;
   bench) bench ;;
   build) build ;;
-  *) echo "usage: ./run.sh demo|test [--sanitize]|fuzz SECONDS [TARGET...]|bench|build" >&2; exit 2 ;;
+  *) echo "usage: ./run.sh demo|test [--sanitize]|fuzz SECONDS [TARGET...]|bench|slurm|build" >&2; exit 2 ;;
 esac

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include <unistd.h>
 
 #include <filesystem>
@@ -353,6 +355,39 @@ TEST_F(SweepCli, BadConfigsAndShardsAreRefused) {
   r = run("sweep " + path("c.json") + " -o " + path("out") + " --shard 4/3");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("--shard expects K/N"), std::string::npos) << r.output;
+}
+
+// --shard auto: a Slurm array task's shard, from 0-based and 1-based arrays alike.
+TEST(SweepFiles, ShardAutoIsTheSlurmArrayTasks) {
+  auto from = [](std::map<std::string, std::string> vars) {
+    return [vars](const char* name) -> const char* {
+      const auto it = vars.find(name);
+      return it == vars.end() ? nullptr : it->second.c_str();
+    };
+  };
+  const Shard a = slurm_array_shard(from({{"SLURM_ARRAY_TASK_ID", "0"}, {"SLURM_ARRAY_TASK_COUNT", "4"},
+                                          {"SLURM_ARRAY_TASK_MIN", "0"}}));
+  EXPECT_EQ(a.index, 1);
+  EXPECT_EQ(a.count, 4);
+  const Shard b = slurm_array_shard(from({{"SLURM_ARRAY_TASK_ID", "4"}, {"SLURM_ARRAY_TASK_COUNT", "4"},
+                                          {"SLURM_ARRAY_TASK_MIN", "1"}}));
+  EXPECT_EQ(b.index, 4);
+  EXPECT_EQ(b.count, 4);
+  auto message = [&](std::map<std::string, std::string> vars) {
+    try {
+      slurm_array_shard(from(std::move(vars)));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message({}).find("SLURM_ARRAY_TASK_ID is not set (not a Slurm array job)"), std::string::npos);
+  EXPECT_NE(message({{"SLURM_ARRAY_TASK_ID", "2"}}).find("SLURM_ARRAY_TASK_COUNT is not set"), std::string::npos);
+  EXPECT_NE(message({{"SLURM_ARRAY_TASK_ID", "x"}, {"SLURM_ARRAY_TASK_COUNT", "4"}}).find("must be an integer"),
+            std::string::npos);
+  EXPECT_NE(message({{"SLURM_ARRAY_TASK_ID", "5"}, {"SLURM_ARRAY_TASK_COUNT", "4"}, {"SLURM_ARRAY_TASK_MIN", "1"}})
+                .find("task 5 is not among the 4 tasks from 1"),
+            std::string::npos);
 }
 
 TEST(SweepFiles, ShardsPartitionThePlan) {

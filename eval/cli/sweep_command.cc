@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -82,7 +83,9 @@ void run_sweep(const SweepArgs& args) {
     if (!args.no_report) write_report(csv, args.dir, config.name);
     return;
   }
-  const eval::Shard shard = args.shard.empty() ? eval::Shard{} : eval::parse_shard(args.shard);
+  const eval::Shard shard = args.shard.empty()       ? eval::Shard{}
+                            : args.shard == "auto" ? eval::slurm_array_shard(std::getenv)
+                                                   : eval::parse_shard(args.shard);
   std::unique_ptr<Progress> progress;
   const eval::ShardOutcome outcome = eval::run_sweep_shard(
       config, args.dir, shard, args.threads,
@@ -108,7 +111,9 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("config", args->config, "Sweep config JSON (see eval/include/armature/eval/sweep.h)")->required();
   cmd->add_option("-o,--output", args->dir, "Directory for the CSV, summary and plots")->capture_default_str();
   add_threads_flag(cmd, &args->threads, "the runs (each extraction runs on one)");
-  cmd->add_option("--shard", args->shard, "K/N: run only every N-th run, starting with the K-th (1-based)");
+  cmd->add_option("--shard", args->shard,
+                  "K/N: run only every N-th run, starting with the K-th (1-based); auto: the Slurm array "
+                  "task's (SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_COUNT; eval/slurm/)");
   cmd->add_option("--merge", args->merge, "Join these shard CSVs into DIR/NAME.csv and report");
   cmd->add_flag("--no-report", args->no_report, "Write only the CSV");
 }

@@ -4,7 +4,9 @@
 #include "armature/json.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -20,6 +22,32 @@ Shard parse_shard(const std::string& text) {
     throw Error("--shard expects K/N with 1 <= K <= N, got '" + text + "'");
   }
   return s;
+}
+
+Shard slurm_array_shard(const std::function<const char*(const char*)>& env) {
+  auto integer = [&env](const char* name, bool required, long fallback) {
+    const char* text = env(name);
+    if (text == nullptr || *text == 0) {
+      if (required) throw Error(std::string("--shard auto: ") + name + " is not set (not a Slurm array job)");
+      return fallback;
+    }
+    char* end = nullptr;
+    errno = 0;
+    const long v = std::strtol(text, &end, 10);
+    if (errno != 0 || *end != 0 || v < 0 || v > 1000000) {
+      throw Error(std::string("--shard auto: ") + name + " must be an integer in [0, 10^6], got '" + text + "'");
+    }
+    return v;
+  };
+  const long id = integer("SLURM_ARRAY_TASK_ID", true, 0);
+  const long count = integer("SLURM_ARRAY_TASK_COUNT", true, 0);
+  const long first = integer("SLURM_ARRAY_TASK_MIN", false, 0);
+  if (count < 1 || id < first || id - first >= count) {
+    throw Error("--shard auto: task " + std::to_string(id) + " is not among the " + std::to_string(count) +
+                " tasks from " + std::to_string(first) + " (submit a dense array, e.g. --array=1-" +
+                std::to_string(std::max(1L, count)) + ")");
+  }
+  return {static_cast<int>(id - first + 1), static_cast<int>(count)};
 }
 
 std::vector<Run> shard_runs(const std::vector<Run>& plan, Shard shard) {

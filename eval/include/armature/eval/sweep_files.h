@@ -22,6 +22,10 @@ struct Shard {
 };
 // "K/N" with 1 ≤ K ≤ N; throws Error otherwise.
 Shard parse_shard(const std::string& text);
+// The shard of a Slurm array task: K = SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN + 1 (the
+// minimum 0 when not set) of N = SLURM_ARRAY_TASK_COUNT, read through `env` (std::getenv, or a
+// test's). Throws Error, naming the variable, outside an array job or on values out of range.
+Shard slurm_array_shard(const std::function<const char*(const char*)>& env);
 std::vector<Run> shard_runs(const std::vector<Run>& plan, Shard shard);
 // DIR/NAME.csv for the whole plan, DIR/NAME.shard-K-of-N.csv for a shard.
 std::string sweep_csv_path(const std::string& dir, const SweepConfig& config, Shard shard);
