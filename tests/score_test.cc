@@ -103,6 +103,21 @@ TEST(Score, JointErrorsRecallPrecisionAndRelativeError) {
   EXPECT_NEAR(s.joints.relative_error_mean, 0.035, 1e-12);
   EXPECT_NEAR(s.tree.precision, 0.5, 1e-12);
   EXPECT_NEAR(s.tree.recall, 0.5, 1e-12);
+  // Per true joint: the found joint matched to it and its error, in the report too.
+  ASSERT_EQ(s.joints.matches.size(), 2u);
+  EXPECT_EQ(s.joints.matches[0].true_parts, (std::array<int, 2>{0, 1}));
+  EXPECT_EQ(s.joints.matches[0].found, 0);
+  EXPECT_NEAR(s.joints.matches[0].error, 5.0, 1e-12);
+  EXPECT_EQ(s.joints.matches[1].found_parts, (std::array<int, 2>{1, 2}));
+  EXPECT_NEAR(s.joints.matches[1].error, 2.0, 1e-12);
+  const std::string text = brief_report(s);
+  EXPECT_NE(text.find("true joint 0-1: matched by joint 0-1, error 5 px"), std::string::npos) << text;
+  EXPECT_NE(text.find("true joint 1-2: matched by joint 1-2, error 2 px"), std::string::npos) << text;
+  m.joints.resize(1);
+  const Metrics one = score(truth3(), m);
+  EXPECT_EQ(one.joints.matches[1].found, -1);
+  EXPECT_NE(brief_report(one).find("true joint 1-2: not matched"), std::string::npos) << brief_report(one);
+  EXPECT_TRUE(metrics_to_json(one)["joints"]["matches"][1]["found"].is_null());
 }
 
 TEST(Score, ThreePartsOnOnePivotAreFoundByAnyTwoOfTheirJoints) {

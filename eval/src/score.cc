@@ -297,6 +297,7 @@ JointMetrics joint_metrics(const synth::Truth& truth, const Model& model, const 
   jm.true_joints = static_cast<int>(truth.joints.size());
   jm.found_joints = static_cast<int>(model.joints.size());
   std::vector<double> errors, relative;
+  for (const synth::TruthJoint& tj : truth.joints) jm.matches.push_back({tj.parts, {-1, -1}, -1, kNaN});
   for (const Pivot& pivot : pivots(truth)) {
     // Each found joint's mean distance to the pivot; the nearest count first.
     const std::vector<Eigen::Vector2d>& at = truth.joints[pivot.joints[0]].track;
@@ -314,6 +315,22 @@ JointMetrics joint_metrics(const synth::Truth& truth, const Model& model, const 
     for (const auto& [e, k] : near) pairs.push_back(mapped(stands_for, model.joints[k].parts[0], model.joints[k].parts[1]));
     for (size_t k : spanning(pivot, pairs, static_cast<int>(truth.parts.size()))) {
       errors.push_back(near[k].first);
+      // The pivot's true joint between the pair's two parts, else its first one left unmatched
+      // (coinciding joints of a pivot are matched by the parts they span, not one by one).
+      int which = -1;
+      for (int t : pivot.joints) {
+        const std::set<int> parts(truth.joints[t].parts.begin(), truth.joints[t].parts.end());
+        if (parts == pairs[k] && jm.matches[t].found < 0) which = t;
+      }
+      for (int t : pivot.joints) {
+        if (which < 0 && jm.matches[t].found < 0) which = t;
+      }
+      if (which >= 0) {
+        const ModelJoint& fj = model.joints[near[k].second];
+        jm.matches[which].found = static_cast<int>(near[k].second);
+        jm.matches[which].found_parts = fj.parts;
+        jm.matches[which].error = near[k].first;
+      }
       const std::set<int>& pair = pairs[k];
       const double length = 0.5 * (truth.parts[*pair.begin()].length + truth.parts[*pair.rbegin()].length);
       relative.push_back(length > 0 ? near[k].first / length : kNaN);
@@ -449,6 +466,12 @@ nlohmann::ordered_json metrics_to_json(const Metrics& m) {
       slot = f.value;
     }
   }
+  auto& matches = j["joints"]["matches"] = nlohmann::ordered_json::array();
+  for (const JointMatch& mt : m.joints.matches) {
+    matches.push_back({{"true", mt.true_parts},
+                       {"found", mt.found < 0 ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(mt.found_parts)},
+                       {"error", std::isnan(mt.error) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(mt.error)}});
+  }
   return j;
 }
 
@@ -476,6 +499,16 @@ std::string brief_report(const Metrics& m) {
     }
   }
   s << "\n";
+  for (const JointMatch& mt : m.joints.matches) {
+    char buf[96];
+    if (mt.found < 0) {
+      std::snprintf(buf, sizeof buf, "  true joint %d-%d: not matched\n", mt.true_parts[0], mt.true_parts[1]);
+    } else {
+      std::snprintf(buf, sizeof buf, "  true joint %d-%d: matched by joint %d-%d, error %.3g px\n", mt.true_parts[0],
+                    mt.true_parts[1], mt.found_parts[0], mt.found_parts[1], mt.error);
+    }
+    s << buf;
+  }
   return s.str();
 }
 

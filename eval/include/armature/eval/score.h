@@ -28,6 +28,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <limits>
 #include <string>
 #include <vector>
@@ -50,8 +51,16 @@ struct GroupingMetrics {
   int over_segmented = 0, under_segmented = 0;
 };
 
+// A true joint and the found joint matched to it (found −1 and error NaN when none was).
+struct JointMatch {
+  std::array<int, 2> true_parts{}, found_parts{-1, -1};  // the truth's part ids, the model's
+  int found = -1;                                        // index into the model's joints
+  double error = std::numeric_limits<double>::quiet_NaN();  // px, as error_mean's terms
+};
+
 struct JointMetrics {
   int true_joints = 0, found_joints = 0, matched = 0;
+  std::vector<JointMatch> matches;  // one per true joint, in the truth's order
   double recall = 0, precision = 0;
   // Over matched joints; NaN when none matched.
   double error_mean = 0, error_median = 0, error_max = 0;  // px
