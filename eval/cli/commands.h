@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <iostream>
 #include <memory>
 #include <string>
 #include <utility>
@@ -19,6 +20,10 @@ std::pair<CLI::App*, std::shared_ptr<Args>> add_command(CLI::App& app, const std
   cmd->callback([args, run] { run(*args); });
   return {cmd, args};
 }
+
+// Where a command's summary goes: standard output, or standard error when its output file is
+// "-" (standard output), so that the two do not mix.
+inline std::ostream& summary_stream(const std::string& output) { return output == "-" ? std::cerr : std::cout; }
 
 void add_extract_command(CLI::App& app);
 void add_synth_command(CLI::App& app);

@@ -41,7 +41,7 @@ void run_convert(const ConvertArgs& args) {
     labels = j.dump(1) + "\n";
   }
   write_trajectories_csv(tracks, args.output);
-  std::ostream& say = args.output == "-" || args.labels == "-" ? std::cerr : std::cout;
+  std::ostream& say = summary_stream(args.output == "-" ? args.output : args.labels);
   say << args.input << ": " << tracks.num_points() << " points, " << tracks.num_frames << " frames -> wrote "
       << args.output << "\n";
   if (!labels.empty()) {

@@ -48,8 +48,7 @@ void run_extract(const ExtractArgs& args) {
   }
   write_model_json(model, args.model, !args.no_timings);
 
-  // With the model on standard output (-o -), the summary goes to standard error.
-  std::ostream& say = args.model == "-" ? std::cerr : std::cout;
+  std::ostream& say = summary_stream(args.model);
   say << args.tracks << ": " << model.num_points << " points, " << model.frames
             << " frames -> " << model.num_objects << " object(s), " << model.parts.size()
             << " part(s), " << model.joints.size() << " joint(s), "

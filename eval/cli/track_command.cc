@@ -47,7 +47,7 @@ void run_track(const TrackArgs& args) {
   write_trajectories_csv(tracks, args.output);
   int complete = 0;
   for (int i = 0; i < tracks.num_points(); ++i) complete += tracks.seen_frames(i) == tracks.num_frames;
-  std::cout << args.input << ": " << counts.frames << " frames; tracks started " << counts.started << ", lost "
+  summary_stream(args.output) << args.input << ": " << counts.frames << " frames; tracks started " << counts.started << ", lost "
             << counts.lost << ", kept " << counts.kept << " (at least " << args.options.min_length
             << " frames), of which " << complete << " are seen in every frame\nwrote " << args.output << "\n";
 }
@@ -68,7 +68,7 @@ void run_label(const LabelArgs& args) {
     background += p.kind == synth::PointKind::kBackground;
     outlier += p.kind == synth::PointKind::kOutlier;
   }
-  std::cout << args.tracks << ": " << link << " tracks on links, " << background << " on the background, "
+  summary_stream(args.output) << args.tracks << ": " << link << " tracks on links, " << background << " on the background, "
             << outlier << " on no one part in " << args.share * 100 << " % of their frames (outliers)\nwrote "
             << args.output << "\n";
 }
