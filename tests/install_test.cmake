@@ -2,7 +2,7 @@
 # that prefix alone (find_package(armature)) and run; fails unless it prints EXPECTED. The
 # installed tool must report the version, and with PYTHON, the installed Python package (under
 # PYTHON_DIR of the prefix) must import and extract. SANITIZE: the libraries were built with the
-# sanitizers, so the consumer links their runtimes.
+# sanitizers, so the consumer is built with them too.
 file(REMOVE_RECURSE "${WORK}")
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -16,7 +16,9 @@ endfunction()
 run("${CMAKE_COMMAND}" --install "${BUILD}" --prefix "${WORK}/prefix")
 set(flags "")
 if(SANITIZE)
-  set(flags "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined")
+  # Compiled with the sanitizers too: Eigen allocates differently under AddressSanitizer, and an
+  # inline destructor of the consumer's must free what the library's code allocated.
+  set(flags "-DCMAKE_CXX_FLAGS=-fsanitize=address,undefined" "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined")
 endif()
 run("${CMAKE_COMMAND}" -S "${CONSUMER}" -B "${WORK}/build" -G "${GENERATOR}" -DCMAKE_BUILD_TYPE=Release
     "-DCMAKE_PREFIX_PATH=${WORK}/prefix" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF ${flags})
