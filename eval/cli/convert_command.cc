@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 namespace armature::cli {
 namespace {
@@ -28,11 +29,14 @@ void run_convert(const ConvertArgs& args) {
   if (!args.labels.empty() && !is_mat(args.input)) {
     throw Error("--labels: " + args.input + " has no labels; only a Hopkins 155 .mat carries them");
   }
-  // Everything is read (and checked) before anything is written.
-  const Trajectories tracks = read_trajectories(args.input);
+  // Everything is read (and checked) before anything is written; a .mat whose labels are
+  // wanted is read once for both.
+  std::optional<HopkinsMat> mat;
+  if (!args.labels.empty()) mat = read_hopkins_mat(args.input);
+  const Trajectories tracks = mat ? mat->tracks : read_trajectories(args.input);
   std::string labels;
-  if (!args.labels.empty()) {
-    const synth::Truth truth = eval::read_truth(args.input);
+  if (mat) {
+    const synth::Truth truth = eval::hopkins_truth(*mat, std::filesystem::path(args.input).stem().string());
     Json j;
     j["scene"] = truth.scene;
     j["frames"] = truth.frames;
