@@ -186,6 +186,21 @@ TEST_F(Cli, DashReadsStandardInputAndWritesStandardOutput) {
             0)
       << read_text_file(path("score_err.txt"));
   EXPECT_EQ(read_text_file(path("score.txt")), from_file.output);
+  // A picture to standard output: PNG unless --format says otherwise, the bytes a file gets.
+  const std::string draw = "overlay " + path("s/tracks.csv") + " --model " + path("s/model.json") + " --frames 0,59";
+  ASSERT_EQ(run(draw + " -o " + path("o.png")).status, 0);
+  ASSERT_EQ(run(draw + " -o " + path("o.picture") + " --format JPG").status, 0);
+  ASSERT_EQ(testing::run_cli_with_streams(draw + " -o -", "/dev/null", path("png.out"), path("png.err")), 0);
+  ASSERT_EQ(testing::run_cli_with_streams(draw + " -o - --format jpg", "/dev/null", path("jpg.out"), path("jpg.err")), 0);
+  EXPECT_EQ(read_text_file(path("png.out")), read_text_file(path("o.png")));
+  EXPECT_EQ(read_text_file(path("jpg.out")), read_text_file(path("o.picture")));
+  EXPECT_EQ(read_text_file(path("jpg.out")).substr(0, 2), "\xff\xd8");  // JPEG
+  EXPECT_NE(read_text_file(path("png.err")).find("wrote -"), std::string::npos) << read_text_file(path("png.err"));
+  EXPECT_EQ(run(draw + " -o - --format gif").status, 2);  // not a type it writes: a usage error
+  const CliRun video = run(draw + " --video -");
+  EXPECT_EQ(video.status, 1);
+  EXPECT_NE(video.output.find("--video: a video cannot be written to standard output"), std::string::npos)
+      << video.output;
   // Bad input on standard input is named "-".
   ASSERT_EQ(testing::run_cli_with_streams("extract - -o -", file("bad.csv", "frame,point,x,y\n0,0,zero,0\n"),
                                           path("bad_out.json"), path("bad_err.txt")),

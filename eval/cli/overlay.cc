@@ -147,17 +147,19 @@ cv::Mat overlay_frame(const OverlayInput& in, int t, int width, int height) {
 }
 
 void write_overlay_picture(const OverlayInput& in, const std::vector<int>& frames, int width, int height,
-                       const std::string& path) {
+                       const std::string& path, const std::string& format) {
+  // The type is checked before anything is drawn, so that a wrong one costs nothing.
+  std::string ext = format.empty() ? (path == "-" ? std::string(".png") : std::filesystem::path(path).extension().string())
+                                   : "." + format;
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".bmp" && ext != ".tif" && ext != ".tiff") {
+    throw Error(path + ": unknown picture type '" + ext + "' (expected .png, .jpg, .jpeg, .bmp, .tif or .tiff)");
+  }
   if (frames.empty()) throw Error("overlay: no frame to draw");
   std::vector<cv::Mat> tiles;
   for (int t : frames) tiles.push_back(overlay_frame(in, t, width, height));
   cv::Mat strip;
   cv::hconcat(tiles, strip);
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".bmp" && ext != ".tif" && ext != ".tiff") {
-    throw Error(path + ": unknown picture type '" + ext + "' (expected .png, .jpg, .jpeg, .bmp, .tif or .tiff)");
-  }
   std::vector<uchar> bytes;
   if (!cv::imencode(ext, strip, bytes)) throw Error(path + ": " + ext + " encoding failed");
   write_text_file_atomic(path, std::string(bytes.begin(), bytes.end()));

@@ -26,13 +26,13 @@ struct OverlayInput {
   int image_width = 640, image_height = 480;  // the data's image, px, when there is no video frame
 };
 
-// Draws the given frames side by side and writes a picture of the path's type (.png, .jpg,
-// .jpeg, .bmp, .tif, .tiff). Each is width × height px (0: the
-// image's size), the image (the video frame, or image_width × image_height) scaled to it. Points
-// not seen in a frame are not drawn there. Throws Error if a frame is out of range or the file
-// can't be written.
+// Draws the given frames side by side and writes a picture of the given format (png, jpg, jpeg,
+// bmp, tif, tiff; empty: the path's extension, png for "-", standard output). Each is width ×
+// height px (0: the image's size), the image (the video frame, or image_width × image_height)
+// scaled to it. Points not seen in a frame are not drawn there. Throws Error if the type is
+// unknown, a frame is out of range or the file can't be written.
 void write_overlay_picture(const OverlayInput& input, const std::vector<int>& frames, int width, int height,
-                       const std::string& path);
+                           const std::string& path, const std::string& format = "");
 // Every frame so drawn, as a Motion JPEG AVI at 30 fps (written to a temporary beside it first).
 void write_overlay_video(const OverlayInput& input, int width, int height, const std::string& path);
 

@@ -19,7 +19,7 @@ namespace armature::cli {
 namespace {
 
 struct OverlayArgs {
-  std::string tracks, model, truth, output, video, images;
+  std::string tracks, model, truth, output, video, images, format;
   std::vector<int> frames;
   int width = 0, height = 0;
 };
@@ -40,6 +40,8 @@ std::function<cv::Mat(int)> folder_frames(const std::string& dir, int frames) {
 }
 
 void run_overlay(const OverlayArgs& args) {
+  // OpenCV's video writer needs a file to seek in.
+  if (args.video == "-") throw Error("--video: a video cannot be written to standard output; name a .avi file");
   const Trajectories tracks = read_trajectories(args.tracks);
   std::optional<Model> model;
   if (!args.model.empty()) {
@@ -82,12 +84,12 @@ void run_overlay(const OverlayArgs& args) {
   std::vector<int> frames = args.frames;
   if (frames.empty()) frames = {0, (tracks.num_frames - 1) / 2, tracks.num_frames - 1};
   if (!args.output.empty()) {
-    write_overlay_picture(in, frames, args.width, args.height, args.output);
-    std::cout << "wrote " << args.output << "\n";
+    write_overlay_picture(in, frames, args.width, args.height, args.output, args.format);
+    summary_stream(args.output) << "wrote " << args.output << "\n";
   }
   if (!args.video.empty()) {
     write_overlay_video(in, args.width, args.height, args.video);
-    std::cout << "wrote " << args.video << " (" << tracks.num_frames << " frames)\n";
+    summary_stream(args.output) << "wrote " << args.video << " (" << tracks.num_frames << " frames)\n";
   }
 }
 
@@ -109,7 +111,10 @@ void add_overlay_command(CLI::App& app) {
       ->check(CLI::Range(16, 8192));
   cmd->add_option("--height", args->height, "Height of each frame's picture, px (default: the image's)")
       ->check(CLI::Range(16, 8192));
-  cmd->add_option("-o,--output", args->output, "Picture to write, the frames side by side (.png, .jpg, .bmp, .tif)");
+  cmd->add_option("-o,--output", args->output,
+                  "Picture to write, the frames side by side (.png, .jpg, .bmp, .tif; - for standard output)");
+  cmd->add_option("--format", args->format, "Picture type (default: the output's extension; png for -)")
+      ->check(CLI::IsMember({"png", "jpg", "jpeg", "bmp", "tif", "tiff"}, CLI::ignore_case));
   cmd->add_option("--video", args->video, "Motion JPEG AVI to write, every frame drawn");
 }
 

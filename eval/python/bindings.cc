@@ -1,17 +1,20 @@
 // The Python module armature._armature: numpy arrays in and out of the library. The package
 // (armature/__init__.py) turns keyword settings into the JSON the settings tables read and the
 // JSON results into Python objects.
+#include "armature/eval/hopkins.h"
 #include "armature/eval/score.h"
 #include "armature/extract.h"
 #include "armature/model_json.h"
 #include "armature/motion.h"
 #include "armature/trajectories_io.h"
+#include "armature/synth/features.h"
 #include "armature/synth/generate.h"
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <string>
@@ -88,29 +91,69 @@ py::tuple arrays_of(const Trajectories& tracks) {
   return py::make_tuple(positions, visible, ids);
 }
 
-// The model as a dict of numpy arrays: labels per point (−1: none), and per part its pose per
-// frame (the least-squares rigid motion of its points seen in every frame: origin and angle,
-// the frame its joints' local positions are in).
-py::dict model_dict(const Model& model, const Trajectories& tracks) {
+// Rows of points as (rows, columns) doubles.
+Array rows_of(const std::vector<Eigen::Vector2d>& points) {
+  Array out({static_cast<py::ssize_t>(points.size()), py::ssize_t{2}});
+  auto r = out.mutable_unchecked<2>();
+  for (size_t t = 0; t < points.size(); ++t) {
+    r(t, 0) = points[t].x();
+    r(t, 1) = points[t].y();
+  }
+  return out;
+}
+
+py::array_t<int> pairs_of(const std::vector<std::array<int, 2>>& pairs) {
+  py::array_t<int> out({static_cast<py::ssize_t>(pairs.size()), py::ssize_t{2}});
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    out.mutable_at(k, 0) = pairs[k][0];
+    out.mutable_at(k, 1) = pairs[k][1];
+  }
+  return out;
+}
+
+// The model as a dict of numpy arrays: ids and labels per point (−1: none; the tracks' points,
+// or without tracks every point the model names, ascending), and per part its pose per frame
+// (the least-squares rigid motion of its points seen in every frame: origin and angle, the frame
+// its joints' local positions are in; None without tracks).
+py::dict model_dict(const Model& model, const Trajectories* tracks) {
+  std::vector<int> ids;
+  if (tracks) {
+    ids = tracks->point_ids;
+  } else {
+    ids = model.unassigned;
+    for (const ModelPart& mp : model.parts) ids.insert(ids.end(), mp.points.begin(), mp.points.end());
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  }
   std::map<int, int> index;
-  for (int i = 0; i < tracks.num_points(); ++i) index[tracks.point_ids[i]] = i;
-  py::array_t<int> labels(tracks.num_points());
-  for (int i = 0; i < tracks.num_points(); ++i) labels.mutable_at(i) = -1;
+  for (size_t i = 0; i < ids.size(); ++i) index[ids[i]] = static_cast<int>(i);
+  auto index_of = [&](int id) {
+    const auto it = index.find(id);
+    if (it == index.end()) throw Error("model: a part names point " + std::to_string(id) + ", which the tracks do not have");
+    return it->second;
+  };
+  py::array_t<int> labels(static_cast<py::ssize_t>(ids.size()));
+  for (size_t i = 0; i < ids.size(); ++i) labels.mutable_at(i) = -1;
   py::list parts;
   for (const ModelPart& mp : model.parts) {
     std::vector<int> complete;
     for (int id : mp.points) {
-      labels.mutable_at(index.at(id)) = mp.id;
-      if (tracks.seen_frames(index.at(id)) == tracks.num_frames) complete.push_back(index.at(id));
+      const int i = index_of(id);
+      labels.mutable_at(i) = mp.id;
+      if (tracks && tracks->seen_frames(i) == tracks->num_frames) complete.push_back(i);
     }
-    Array pose({tracks.num_frames, 3});
-    auto q = pose.mutable_unchecked<2>();
-    Part part;
-    if (!complete.empty()) fit_rigid_frames(tracks, complete, &part);
-    for (int t = 0; t < tracks.num_frames; ++t) {
-      q(t, 0) = complete.empty() ? std::nan("") : part.centroid[t].x();
-      q(t, 1) = complete.empty() ? std::nan("") : part.centroid[t].y();
-      q(t, 2) = complete.empty() ? std::nan("") : part.orientation[t];
+    py::object pose = py::none();
+    if (tracks) {
+      Array q({tracks->num_frames, 3});
+      auto r = q.mutable_unchecked<2>();
+      Part part;
+      if (!complete.empty()) fit_rigid_frames(*tracks, complete, &part);
+      for (int t = 0; t < tracks->num_frames; ++t) {
+        r(t, 0) = complete.empty() ? std::nan("") : part.centroid[t].x();
+        r(t, 1) = complete.empty() ? std::nan("") : part.centroid[t].y();
+        r(t, 2) = complete.empty() ? std::nan("") : part.orientation[t];
+      }
+      pose = q;
     }
     py::dict d;
     d["id"] = mp.id;
@@ -121,37 +164,82 @@ py::dict model_dict(const Model& model, const Trajectories& tracks) {
   }
   py::list joints;
   for (const ModelJoint& j : model.joints) {
-    Array track({static_cast<int>(j.track.size()), 2});
-    auto r = track.mutable_unchecked<2>();
-    for (size_t t = 0; t < j.track.size(); ++t) {
-      r(t, 0) = j.track[t].x();
-      r(t, 1) = j.track[t].y();
-    }
-    Array local({2, 2});
-    auto l = local.mutable_unchecked<2>();
-    l(0, 0) = j.local_a.x();
-    l(0, 1) = j.local_a.y();
-    l(1, 0) = j.local_b.x();
-    l(1, 1) = j.local_b.y();
     py::dict d;
     d["parts"] = py::make_tuple(j.parts[0], j.parts[1]);
     d["inaccuracy"] = j.inaccuracy;
-    d["local"] = local;
-    d["track"] = track;
+    d["local"] = rows_of({j.local_a, j.local_b});
+    d["track"] = rows_of(j.track);
     joints.append(d);
   }
-  py::array_t<int> tree({static_cast<py::ssize_t>(model.tree.size()), py::ssize_t{2}});
-  for (size_t k = 0; k < model.tree.size(); ++k) {
-    tree.mutable_at(k, 0) = model.tree[k][0];
-    tree.mutable_at(k, 1) = model.tree[k][1];
-  }
   py::dict out;
+  out["ids"] = py::array_t<int>(static_cast<py::ssize_t>(ids.size()), ids.data());
   out["labels"] = labels;
   out["parts"] = parts;
   out["joints"] = joints;
-  out["tree"] = tree;
+  out["tree"] = pairs_of(model.tree);
   out["noise"] = model.motion_noise;
   out["json"] = model_to_json(model, false).dump(1);
+  return out;
+}
+
+// The truth as a dict of numpy arrays: ids, labels (true part, −1: none), objects and kinds per
+// point; parts with their parents and, when known, poses; joints and the tree (None when the
+// truth says nothing of joints: a user's labels, a Hopkins sequence).
+py::dict truth_dict(const synth::Truth& truth) {
+  const size_t n = truth.points.size();
+  py::array_t<int> ids(static_cast<py::ssize_t>(n)), labels(static_cast<py::ssize_t>(n)),
+      objects(static_cast<py::ssize_t>(n));
+  py::list kinds;
+  for (size_t i = 0; i < n; ++i) {
+    ids.mutable_at(i) = truth.points[i].id;
+    labels.mutable_at(i) = truth.points[i].part;
+    objects.mutable_at(i) = truth.points[i].object;
+    kinds.append(synth::to_string(truth.points[i].kind));
+  }
+  py::list parts;
+  for (const synth::TruthPart& p : truth.parts) {
+    py::dict d;
+    d["id"] = p.id;
+    d["object"] = p.object;
+    d["parent"] = p.parent;
+    d["name"] = p.name;
+    d["background"] = p.background;
+    py::object pose = py::none();
+    if (!p.pose.empty()) {
+      Array q({static_cast<py::ssize_t>(p.pose.size()), py::ssize_t{3}});
+      auto r = q.mutable_unchecked<2>();
+      for (size_t t = 0; t < p.pose.size(); ++t) {
+        for (int k = 0; k < 3; ++k) r(t, k) = p.pose[t][k];
+      }
+      pose = q;
+    }
+    d["pose"] = pose;
+    parts.append(d);
+  }
+  py::object joints = py::none(), tree = py::none();
+  if (truth.joints_given) {
+    py::list list;
+    std::vector<std::array<int, 2>> edges;
+    for (const synth::TruthJoint& j : truth.joints) {
+      py::dict d;
+      d["parts"] = py::make_tuple(j.parts[0], j.parts[1]);
+      d["track"] = rows_of(j.track);
+      list.append(d);
+      edges.push_back(j.parts);
+    }
+    joints = list;
+    tree = pairs_of(edges);
+  }
+  py::dict out;
+  out["frames"] = truth.frames;
+  out["ids"] = ids;
+  out["labels"] = labels;
+  out["objects"] = objects;
+  out["kinds"] = kinds;
+  out["parts"] = parts;
+  out["joints"] = joints;
+  out["tree"] = tree;
+  out["json"] = synth::truth_to_json(truth).dump(1);
   return out;
 }
 
@@ -174,7 +262,7 @@ PYBIND11_MODULE(_armature, m) {
           py::gil_scoped_release release;
           model = extract(t, options, groups);
         }
-        return model_dict(model, t);
+        return model_dict(model, &t);
       },
       py::arg("tracks"), py::arg("visible"), py::arg("ids"), py::arg("settings"), py::arg("groups"));
   m.def(
@@ -183,7 +271,7 @@ PYBIND11_MODULE(_armature, m) {
         synth::SynthOptions options;
         settings_from_json(synth::synth_settings(), Json::parse(settings), "settings", false, &options);
         const synth::SynthOutput out = synth::generate(options);
-        return py::make_tuple(arrays_of(out.tracks), synth::truth_to_json(out.truth).dump());
+        return py::make_tuple(arrays_of(out.tracks), truth_dict(out.truth));
       },
       py::arg("settings"));
   m.def(
@@ -194,6 +282,21 @@ PYBIND11_MODULE(_armature, m) {
         return eval::metrics_to_json(metrics).dump();
       },
       py::arg("truth"), py::arg("model"));
+  m.def("read_truth", [](const std::string& path) { return truth_dict(eval::read_truth(path)); }, py::arg("path"));
+  m.def(
+      "read_model",
+      [](const std::string& path, const py::object& tracks, const py::object& visible, const py::object& ids) {
+        const Model model = read_model_json(path);
+        if (tracks.is_none()) return model_dict(model, nullptr);
+        const Trajectories t = trajectories_of(py::cast<Array>(tracks), visible, ids);
+        if (model.frames != t.num_frames || model.num_points != t.num_points()) {
+          throw Error(path + ": a model of " + std::to_string(model.num_points) + " points × " +
+                      std::to_string(model.frames) + " frames does not fit tracks of " + std::to_string(t.num_points()) +
+                      " × " + std::to_string(t.num_frames));
+        }
+        return model_dict(model, &t);
+      },
+      py::arg("path"), py::arg("tracks"), py::arg("visible"), py::arg("ids"));
   m.def("paper_settings", [] { return settings_to_json(extract_settings(), ExtractOptions::paper()).dump(); });
   m.def("read_trajectories", [](const std::string& path) { return arrays_of(read_trajectories(path)); },
         py::arg("path"));

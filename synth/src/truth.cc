@@ -24,7 +24,7 @@ Json truth_to_json(const Truth& t) {
   Json j;
   j["scene"] = t.scene;
   j["seed"] = t.seed;
-  j["frames"] = t.frames;
+  if (t.frames > 0) j["frames"] = t.frames;  // 0: a user's labels, which need not say
   j["fps"] = kFramesPerSecond;
   j["pixels_per_meter"] = kPixelsPerMeter;
   j["image"] = {t.width, t.height};
@@ -43,12 +43,15 @@ Json truth_to_json(const Truth& t) {
       j["parts"].back()["pose"] = std::move(pose);
     }
   }
-  j["joints"] = Json::array();
-  j["tree"] = Json::array();
-  for (const TruthJoint& joint : t.joints) {
-    j["joints"].push_back({{"parts", joint.parts}, {"track", track_to_json(joint.track)},
-                           {"constraint_error", joint.constraint_error}});
-    j["tree"].push_back(joint.parts);
+  // A truth that says nothing of joints is written so, not as one whose object has none.
+  if (t.joints_given) {
+    j["joints"] = Json::array();
+    j["tree"] = Json::array();
+    for (const TruthJoint& joint : t.joints) {
+      j["joints"].push_back({{"parts", joint.parts}, {"track", track_to_json(joint.track)},
+                             {"constraint_error", joint.constraint_error}});
+      j["tree"].push_back(joint.parts);
+    }
   }
   j["max_constraint_error"] = t.max_constraint_error;
   return j;

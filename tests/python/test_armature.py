@@ -11,6 +11,7 @@ import numpy as np
 import armature
 
 CLI = os.environ["ARMATURE_CLI"]
+DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data")
 
 
 def cli(*args):
@@ -84,8 +85,69 @@ class Bindings(unittest.TestCase):
         cli("synth", "--scene", "chain", "--frames", "60", "--sigma", "0.5", "--seed", "2", "-o", d)
         t, v, i = armature.read_trajectories(os.path.join(d, "tracks.csv"))
         np.testing.assert_array_equal(tracks, t)
-        with open(os.path.join(d, "truth.json")) as f:
-            self.assertEqual(truth, json.load(f))
+        # The truth made here is the truth read from the tool's file, and writes that file.
+        read = armature.read_truth(os.path.join(d, "truth.json"))
+        self.assertEqual(truth["json"], read["json"])
+        np.testing.assert_array_equal(truth["labels"], read["labels"])
+        out = os.path.join(self.d, "truth_again.json")
+        armature.write_truth(out, truth)
+        with open(out) as a, open(os.path.join(d, "truth.json")) as b:
+            self.assertEqual(a.read(), b.read())
+
+    def test_truth_as_arrays(self):
+        truth = armature.read_truth(os.path.join(self.d, "truth.json"))
+        with open(os.path.join(self.d, "truth.json")) as f:
+            raw = json.load(f)
+        np.testing.assert_array_equal(truth["ids"], [p["id"] for p in raw["points"]])
+        np.testing.assert_array_equal(truth["labels"], [p["part"] for p in raw["points"]])
+        self.assertEqual(truth["kinds"], [p["kind"] for p in raw["points"]])
+        self.assertEqual(len(truth["joints"]), len(raw["joints"]))
+        np.testing.assert_array_equal(truth["joints"][0]["track"], raw["joints"][0]["track"])
+        np.testing.assert_array_equal(truth["tree"], raw["tree"])
+        self.assertEqual(truth["parts"][1]["pose"].shape, (120, 3))
+        # A user's labels and a Hopkins .mat say nothing of joints: None, and score does not
+        # score them, as the tool does not.
+        mine = os.path.join(self.d, "mine.json")
+        with open(mine, "w") as f:
+            json.dump({"points": [{"id": p["id"], "part": p["part"]} for p in raw["points"]]}, f)
+        labels = armature.read_truth(mine)
+        self.assertIsNone(labels["joints"])
+        self.assertIsNone(labels["tree"])
+        np.testing.assert_array_equal(labels["labels"], truth["labels"])
+        model = armature.extract(self.tracks, self.visible, self.ids)
+        self.assertEqual(armature.score(labels, model), armature.score(mine, model))
+        self.assertIsNone(armature.score(labels, model)["joints"]["precision"])
+        mat = os.path.join(DATA, "hopkins155", "arm", "arm_truth.mat")
+        arm = armature.read_truth(mat)
+        self.assertIsNone(arm["joints"])
+        self.assertEqual(set(arm["labels"].tolist()), {0, 1})
+        tracks, visible, ids = armature.read_trajectories(mat)
+        np.testing.assert_array_equal(arm["ids"], ids)
+        arm_model = armature.extract(tracks, visible, ids)
+        path = os.path.join(self.d, "arm_model.json")
+        armature.write_model(path, arm_model)
+        self.assertEqual(armature.score(arm, arm_model), json.loads(cli("score", mat, path)))
+
+    def test_model_read_back_is_the_model_made(self):
+        model = armature.extract(self.tracks, self.visible, self.ids)
+        path = os.path.join(self.d, "written.json")
+        armature.write_model(path, model)
+        tool = os.path.join(self.d, "tool.json")
+        cli("extract", os.path.join(self.d, "tracks.csv"), "--no-timings", "-o", tool)
+        with open(path) as a, open(tool) as b:
+            self.assertEqual(a.read(), b.read())
+        for read in (armature.read_model(tool, self.tracks, self.visible, self.ids), armature.read_model(tool)):
+            np.testing.assert_array_equal(read["ids"], model["ids"])
+            np.testing.assert_array_equal(read["labels"], model["labels"])
+            np.testing.assert_array_equal(read["tree"], model["tree"])
+            self.assertEqual(read["json"], model["json"])
+            for a, b in zip(read["joints"], model["joints"]):
+                np.testing.assert_array_equal(a["track"], b["track"])
+                np.testing.assert_array_equal(a["local"], b["local"])
+        with_tracks = armature.read_model(tool, self.tracks, self.visible, self.ids)
+        for a, b in zip(with_tracks["parts"], model["parts"]):
+            np.testing.assert_array_equal(a["pose"], b["pose"])
+        self.assertIsNone(armature.read_model(tool)["parts"][0]["pose"])
 
     def test_bad_input_raises_naming_it(self):
         with self.assertRaisesRegex(armature.Error, r"tracks: expected an array of shape \(frames, points, 2\)"):
@@ -100,6 +162,20 @@ class Bindings(unittest.TestCase):
             armature.extract(bad)
         with self.assertRaisesRegex(armature.Error, "visible: expected a boolean array of shape"):
             armature.extract(self.tracks, self.visible[:5])
+        bad_model = os.path.join(self.d, "bad_model.json")
+        with open(bad_model, "w") as f:
+            f.write('{"frames": 120, "points": 3, "objects": 1, "parts": [{"id": 0, "object": 0}]}')
+        with self.assertRaisesRegex(armature.Error, r"bad_model.json: parts\[0\]: missing field \"points\""):
+            armature.read_model(bad_model)
+        model = os.path.join(self.d, "short.json")
+        cli("synth", "--scene", "chain", "--frames", "30", "--seed", "2", "-o", os.path.join(self.d, "short"))
+        cli("extract", os.path.join(self.d, "short", "tracks.csv"), "-o", model)
+        with self.assertRaisesRegex(armature.Error, "short.json: a model of .* frames does not fit tracks"):
+            armature.read_model(model, self.tracks, self.visible, self.ids)
+        with self.assertRaisesRegex(armature.Error, "no_such.json"):
+            armature.read_truth(os.path.join(self.d, "no_such.json"))
+        with self.assertRaisesRegex(armature.Error, "cannot write"):
+            armature.write_model(os.path.join(self.d, "no", "such", "folder.json"), {"json": "{}"})
 
 
 if __name__ == "__main__":

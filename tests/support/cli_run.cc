@@ -3,12 +3,8 @@
 
 #include "armature/eval/process.h"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cerrno>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -43,24 +39,11 @@ CliRun run_cli(const std::string& args) {
 int run_cli_with_streams(const std::string& args, const std::string& in, const std::string& out,
                          const std::string& err) {
   if (has_shell_syntax(args)) return -1;
-  const std::vector<std::string> words = cli_argv(args);
-  std::vector<char*> argv;
-  for (const std::string& w : words) argv.push_back(const_cast<char*>(w.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, in.c_str(), O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  pid_t pid = 0;
-  const int e = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (e != 0) return -1;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return -1;
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  eval::ProgramStreams streams;
+  streams.input = in;
+  streams.output = out;
+  streams.error = err;
+  return eval::run_program(cli_argv(args), streams).status;
 }
 
 }  // namespace armature::testing
