@@ -87,6 +87,7 @@ namespace {
 // The rows of one chunk of lines, or the chunk's first error.
 struct Chunk {
   std::string_view text;
+  bool mapped = false;     // text is a read-only file mapping, whose pages may be given back
   std::vector<Row> rows;
   size_t lines = 0;        // lines in the chunk
   size_t error_line = 0;   // chunk-relative, 1-based; 0: none
@@ -99,7 +100,26 @@ void parse_chunk(Chunk& chunk, size_t columns) {
   chunk.rows.reserve(text.size() / 32);
   const char* p = text.data();
   const char* const end = p + text.size();
+  // A mapped file is faulted in a window at a time ahead of the parser (one call, not a fault
+  // per page: these are expensive on virtual machines) and given back behind it, so that a large
+  // file does not stay resident beside the table it becomes. A page touched again (the one a
+  // chunk shares with the next) is read from the page cache again.
+  const uintptr_t page = static_cast<uintptr_t>(::sysconf(_SC_PAGESIZE));
+  constexpr uintptr_t kWindow = uintptr_t{8} << 20;
+  const uintptr_t stop = reinterpret_cast<uintptr_t>(end);
+  uintptr_t released = reinterpret_cast<uintptr_t>(p) / page * page, ahead = released;
   while (p < end) {
+    if (chunk.mapped && reinterpret_cast<uintptr_t>(p) >= ahead) {
+      const uintptr_t here = reinterpret_cast<uintptr_t>(p) / page * page;
+      if (here > released + kWindow) {
+        ::madvise(reinterpret_cast<void*>(released), here - released, MADV_DONTNEED);
+        released = here;
+      }
+      ahead = std::min(here + kWindow, stop);
+#ifdef MADV_POPULATE_READ
+      ::madvise(reinterpret_cast<void*>(here), ahead - here, MADV_POPULATE_READ);  // advice only: may fail
+#endif
+    }
     // One scan of the line, cutting it at commas.
     std::string_view fields[4];
     size_t count = 0;
@@ -136,7 +156,9 @@ void parse_chunk(Chunk& chunk, size_t columns) {
 
 }  // namespace
 
-Trajectories parse_trajectories_csv(std::string_view text, const std::string& source, int threads) {
+namespace {
+
+Trajectories parse_csv(std::string_view text, const std::string& source, int threads, bool mapped) {
   // The header is the first non-blank line, "#" before it allowed (numpy's savetxt writes
   // "# frame,point,x,y"); columns after the four named ones are read past.
   size_t header_line = 0;
@@ -172,6 +194,7 @@ Trajectories parse_trajectories_csv(std::string_view text, const std::string& so
     end = std::min(text.size(), text.find('\n', std::max<size_t>(end, start)) + 1);
     if (end == 0) end = text.size();  // no newline after `end`
     chunks[k].text = text.substr(start, end - start);
+    chunks[k].mapped = mapped;
     start = end;
   }
 #pragma omp parallel for num_threads(count) schedule(static, 1)
@@ -258,6 +281,11 @@ Trajectories parse_trajectories_csv(std::string_view text, const std::string& so
   return tracks;
 }
 
+}  // namespace
+
+Trajectories parse_trajectories_csv(std::string_view text, const std::string& source, int threads) {
+  return parse_csv(text, source, threads, false);
+}
 
 Trajectories read_trajectories_csv(const std::string& path, int threads) {
   if (path == "-") return parse_trajectories_csv(read_text_file(path), path, threads);
@@ -274,15 +302,17 @@ Trajectories read_trajectories_csv(const std::string& path, int threads) {
     ::close(fd);
     return parse_trajectories_csv(std::string_view(), path, threads);
   }
-  void* data = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+  // Faulted in as the parser reads it, read ahead sequentially, and given back behind it.
+  void* data = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
   ::close(fd);
   if (data == MAP_FAILED) throw Error(path + ": cannot map for reading");
+  ::madvise(data, size, MADV_SEQUENTIAL);
   struct Unmap {
     void* data;
     size_t size;
     ~Unmap() { ::munmap(data, size); }
   } unmap{data, size};
-  return parse_trajectories_csv(std::string_view(static_cast<const char*>(data), size), path, threads);
+  return parse_csv(std::string_view(static_cast<const char*>(data), size), path, threads, true);
 }
 
 std::string trajectories_to_csv(const Trajectories& tracks) {

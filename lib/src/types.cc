@@ -68,6 +68,11 @@ Trajectories complete_tracks(const Trajectories& tracks, std::vector<int>* dropp
   if (tracks.complete()) return tracks;
   Trajectories out;
   out.num_frames = tracks.num_frames;
+  // Sized once: grown by doubling, the copy of dense tracks would hold up to twice their size.
+  size_t kept = 0;
+  for (int i = 0; i < tracks.num_points(); ++i) kept += tracks.seen_frames(i) == tracks.num_frames;
+  out.point_ids.reserve(kept);
+  out.p_image.reserve(kept * static_cast<size_t>(tracks.num_frames));
   for (int i = 0; i < tracks.num_points(); ++i) {
     if (tracks.seen_frames(i) < tracks.num_frames) {
       if (dropped) dropped->push_back(tracks.point_ids[i]);
