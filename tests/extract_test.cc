@@ -141,6 +141,15 @@ TEST_P(ExtractBoth, IncompleteTracksJoinTheirLinksOrAreLeftOut) {
   const Model model = extract(cut, options());
   EXPECT_EQ(model.incomplete, cut_ids);
   EXPECT_EQ(model.num_points, cut.num_points());
+  // Given up to it (no copy of the complete tracks), the same model; what is left is the
+  // complete tracks, in order.
+  Trajectories given = cut;
+  const Model moved = extract(std::move(given), options());
+  EXPECT_EQ(model_to_json(moved, false), model_to_json(model, false));
+  const Trajectories complete = complete_tracks(cut);
+  EXPECT_EQ(given.point_ids, complete.point_ids);
+  EXPECT_TRUE(given.complete());
+  EXPECT_EQ(given.p_image, complete.p_image);
   EXPECT_EQ(parse_model_json(model_to_json(model, false).dump(), "m").incomplete, cut_ids);
   const Model alone = extract(complete_tracks(cut), options());
   EXPECT_EQ(model_to_json(alone, false)["joints"], model_to_json(model, false)["joints"]);

@@ -32,7 +32,7 @@ void run_extract(const ExtractArgs& args) {
   if (args.method.rfind("baseline-", 0) == 0 && args.groups != 0) {
     throw Error("--groups: --method " + args.method + " is the paper's baseline and cannot be told the number of parts");
   }
-  const Trajectories tracks = read_trajectories(args.tracks, options.num_threads);
+  Trajectories tracks = read_trajectories(args.tracks, options.num_threads);
   Model model;
   if (args.method == "ssc" || args.method == "ransac") {
     model = eval::peer_model(args.method == "ssc" ? eval::Peer::kSsc : eval::Peer::kRansac, tracks, args.groups,
@@ -44,7 +44,7 @@ void run_extract(const ExtractArgs& args) {
   } else if (args.method == "baseline-triangles") {
     model = baseline_triangles(tracks, options);
   } else {
-    model = extract(tracks, options, args.groups);
+    model = extract(std::move(tracks), options, args.groups);  // spares a copy of dense tracks
   }
   write_model_json(model, args.model, !args.no_timings);
 

@@ -207,25 +207,32 @@ void assign_incomplete(const Trajectories& input, const std::vector<int>& incomp
 
 }  // namespace
 
+namespace {
+
+void require_three(const Trajectories& complete, int num_points) {
+  if (complete.num_points() < 3) {
+    throw Error("trajectories: " + std::to_string(complete.num_points()) + " of " + std::to_string(num_points) +
+                " tracks are seen in every frame 0.." + std::to_string(complete.num_frames - 1) +
+                "; the method uses only those, and needs at least 3");
+  }
+}
+
+}  // namespace
+
 Trajectories extractable_tracks(const Trajectories& input, std::vector<int>* dropped) {
   validate_trajectories(input, "trajectories");  // ids and seen positions of every track
   Trajectories out = complete_tracks(input, dropped);
-  if (out.num_points() < 3) {
-    throw Error("trajectories: " + std::to_string(out.num_points()) + " of " + std::to_string(input.num_points()) +
-                " tracks are seen in every frame 0.." + std::to_string(input.num_frames - 1) +
-                "; the method uses only those, and needs at least 3");
-  }
+  require_three(out, input.num_points());
   return out;
 }
 
 namespace {
 
-// extract(), with the triangle baseline's joints (baseline_joints.h) when `triangle_baseline`.
-Model extract_with(const Trajectories& input, const ExtractOptions& options, int groups, bool triangle_baseline) {
-  if (const std::string error = options.validate(); !error.empty()) throw Error(error);
-  std::vector<int> dropped;
-  const Trajectories complete = input.complete() ? Trajectories() : extractable_tracks(input, &dropped);
-  const Trajectories& tracks = input.complete() ? input : complete;
+// extract() of the complete `tracks` of an input of `num_points`, whose others are `dropped`
+// (their ids) and are read from `incomplete` (which may hold the complete ones too); with the
+// triangle baseline's joints (baseline_joints.h) when `triangle_baseline`.
+Model extract_complete(const Trajectories& tracks, const Trajectories& incomplete, std::vector<int> dropped,
+                       int num_points, const ExtractOptions& options, int groups, bool triangle_baseline) {
   if (groups < 0 || groups > tracks.num_points()) {
     throw Error("groups: " + std::to_string(groups) + " parts told for " + std::to_string(tracks.num_points()) +
                 " points (expected 0, not told, to the number of points)");
@@ -237,7 +244,7 @@ Model extract_with(const Trajectories& input, const ExtractOptions& options, int
   StageClock clock;
   Model model;
   model.frames = tracks.num_frames;
-  model.num_points = input.num_points();
+  model.num_points = num_points;
   model.incomplete = std::move(dropped);
   model.options = options;
   model.groups = groups;
@@ -256,7 +263,7 @@ Model extract_with(const Trajectories& input, const ExtractOptions& options, int
   TriangleSignals signals = triangle_orientations(tracks, tri, graph.triangle_ids, graph.adjacency, threads);
   model.timings.orientation = clock.lap();
   const Pyramid pyramid =
-      build_pyramid(pyramid_input(std::move(graph), std::move(signals)), options.pyramid, threads);
+      build_pyramid(pyramid_input(std::move(graph), std::move(signals)), options.pyramid, threads, false);
   model.timings.pyramid = clock.lap();
   // With stage 5b, min_triangles applies to its merged parts, not to the pyramid's.
   PartsOptions pyramid_parts = options.parts;
@@ -280,15 +287,35 @@ Model extract_with(const Trajectories& input, const ExtractOptions& options, int
     // Told the number of parts, stage 5b labels every point; so here.
     const double limit = groups > 0 ? std::numeric_limits<double>::infinity()
                                     : options.motion.assign_scale * model.motion_noise;
-    assign_incomplete(input, model.incomplete, parts.parts, limit, threads, &model);
+    assign_incomplete(incomplete, model.incomplete, parts.parts, limit, threads, &model);
   }
   return model;
+}
+
+Model extract_with(const Trajectories& input, const ExtractOptions& options, int groups, bool triangle_baseline) {
+  if (const std::string error = options.validate(); !error.empty()) throw Error(error);
+  if (input.complete()) return extract_complete(input, input, {}, input.num_points(), options, groups, triangle_baseline);
+  std::vector<int> dropped;
+  const Trajectories complete = extractable_tracks(input, &dropped);
+  return extract_complete(complete, input, std::move(dropped), input.num_points(), options, groups, triangle_baseline);
 }
 
 }  // namespace
 
 Model extract(const Trajectories& tracks, const ExtractOptions& options, int groups) {
   return extract_with(tracks, options, groups, false);
+}
+
+Model extract(Trajectories&& input, const ExtractOptions& options, int groups) {
+  if (const std::string error = options.validate(); !error.empty()) throw Error(error);
+  if (input.complete()) return extract_with(input, options, groups, false);
+  validate_trajectories(input, "trajectories");
+  const int num_points = input.num_points();
+  Trajectories rest;
+  std::vector<int> dropped;
+  split_complete_tracks(&input, &rest, &dropped);
+  require_three(input, num_points);
+  return extract_complete(input, rest, std::move(dropped), num_points, options, groups, false);
 }
 
 Model baseline_triangles(const Trajectories& tracks, const ExtractOptions& options) {

@@ -201,8 +201,8 @@ PyramidInput pyramid_input(DualGraph graph, TriangleSignals signals) {
           std::move(signals.dissimilarity)};
 }
 
-Pyramid build_pyramid(PyramidInput input, const PyramidOptions& options, int threads) {
-  return build_pyramid(std::move(input), *make_merge_rule(options), threads);
+Pyramid build_pyramid(PyramidInput input, const PyramidOptions& options, int threads, bool keep_level_signals) {
+  return build_pyramid(std::move(input), *make_merge_rule(options), threads, keep_level_signals);
 }
 
 namespace {
@@ -350,7 +350,7 @@ PyramidLevel contract_level(PyramidLevel& level, int num_triangles, int threads)
 
 }  // namespace
 
-Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads) {
+Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads, bool keep_level_signals) {
   const int num_triangles = static_cast<int>(input.triangle_ids.size());
   Pyramid pyramid;
   pyramid.levels.push_back(base_level(std::move(input), rule, threads));
@@ -361,6 +361,8 @@ Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads) {
     PyramidLevel up = contract_level(level, num_triangles, threads);
     // Step 4: parallel edges become one, self-loops go.
     up.edges = contract_edges(level.edges, level.parent, up, rule, threads);
+    // The level's signals have been carried up; the next level reads only its own.
+    if (!keep_level_signals) level.signals = Signals();
     pyramid.levels.push_back(std::move(up));  // invalidates `level`
   }
   return pyramid;

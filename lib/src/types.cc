@@ -84,6 +84,36 @@ Trajectories complete_tracks(const Trajectories& tracks, std::vector<int>* dropp
   return out;
 }
 
+void split_complete_tracks(Trajectories* tracks, Trajectories* rest, std::vector<int>* dropped) {
+  dropped->clear();
+  *rest = Trajectories();
+  rest->num_frames = tracks->num_frames;
+  if (tracks->complete()) return;
+  const size_t frames = static_cast<size_t>(tracks->num_frames);
+  size_t kept = 0;
+  for (int i = 0; i < tracks->num_points(); ++i) {
+    const Eigen::Vector2d* track = tracks->track(i);
+    if (tracks->seen_frames(i) < tracks->num_frames) {
+      dropped->push_back(tracks->point_ids[i]);
+      rest->point_ids.push_back(tracks->point_ids[i]);
+      rest->p_image.insert(rest->p_image.end(), track, track + frames);
+      rest->seen.insert(rest->seen.end(), tracks->seen.begin() + i * frames, tracks->seen.begin() + (i + 1) * frames);
+      continue;
+    }
+    // Down in place: the kept tracks never overtake the one being read.
+    if (kept != static_cast<size_t>(i)) {
+      std::copy(track, track + frames, tracks->p_image.begin() + kept * frames);
+      tracks->point_ids[kept] = tracks->point_ids[i];
+    }
+    ++kept;
+  }
+  tracks->point_ids.resize(kept);
+  tracks->p_image.resize(kept * frames);
+  tracks->p_image.shrink_to_fit();
+  tracks->seen.clear();
+  tracks->seen.shrink_to_fit();
+}
+
 void validate_trajectories(const Trajectories& tracks, const std::string& source) {
   validate_layout(tracks, source);
   const int n = tracks.num_points();

@@ -100,6 +100,9 @@ Trajectories extractable_tracks(const Trajectories& input, std::vector<int>* dro
 // `groups` > 0
 // tells stage 5b the number of rigid parts (motion.h, step 2c); it needs motion_groups.
 Model extract(const Trajectories& tracks, const ExtractOptions& options, int groups = 0);
+// The same model, without a second copy of the complete tracks: what `tracks` holds afterwards
+// is its complete tracks only. For dense tracks that the caller no longer needs.
+Model extract(Trajectories&& tracks, const ExtractOptions& options, int groups = 0);
 
 // The paper's second baseline (Fig. 4): the parts as extract() finds them with `options`, and as
 // joints the vertices where a triangle's two rigid edges meet (triangle_joints,

@@ -131,9 +131,12 @@ std::unique_ptr<MergeRule> make_merge_rule(const PyramidOptions& options);
 
 // Edge weights and carried signals are computed by `threads` threads; the pyramid does not
 // depend on it. A MergeRule must be safe to call from several threads at once.
-// The input's signals become G_0's (move it in to spare a copy). Throws Error when the input is
-// not a graph of its vertices or lacks a Δ for a pair.
-Pyramid build_pyramid(PyramidInput input, const PyramidOptions& options, int threads = 1);
-Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads = 1);
+// The input's signals become G_0's (move it in to spare a copy). Without keep_level_signals only
+// the top level keeps its signals (the parts' orientations; stage 5 reads no other), and each
+// level's are freed once carried up: the signals are the largest data of dense tracks. Throws
+// Error when the input is not a graph of its vertices or lacks a Δ for a pair.
+Pyramid build_pyramid(PyramidInput input, const PyramidOptions& options, int threads = 1,
+                      bool keep_level_signals = true);
+Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads = 1, bool keep_level_signals = true);
 
 }  // namespace armature

@@ -55,6 +55,9 @@ struct Trajectories {
 // The tracks seen in every frame, ids kept, in input order; `dropped` (if given) gets the ids of
 // the others.
 Trajectories complete_tracks(const Trajectories& tracks, std::vector<int>* dropped = nullptr);
+// The same without a copy of the complete tracks: they stay in `tracks`, moved down in its own
+// storage, and the others move to `rest` (with their visibility), their ids to `dropped`.
+void split_complete_tracks(Trajectories* tracks, Trajectories* rest, std::vector<int>* dropped);
 
 // Throws Error unless the trajectories can be extracted from: at least 3 points, at least 2
 // frames, finite coordinates where seen, unique ids, and no two points at the
