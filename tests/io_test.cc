@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <functional>
 
 #include <filesystem>
@@ -162,6 +163,36 @@ TEST(Csv, LargeFilesReportTheirFirstErrorWhateverTheThreads) {
       EXPECT_NE(std::string(e.what()).find("big.csv:30001: x must be a number"), std::string::npos) << e.what();
     }
   }
+  // The reader's passes check fields and ids first, coordinates second: the first error in file
+  // order is still the one reported, a parse error before any repeated row, and a repeated row
+  // names the line that gave it first, across chunks.
+  auto replace_line = [](std::string text, int line, const std::string& with) {
+    size_t pos = 0;
+    for (int l = 1; l < line; ++l) pos = text.find('\n', pos) + 1;
+    return text.replace(pos, text.find('\n', pos) - pos, with);
+  };
+  auto error_of = [](const std::string& text, int threads) {
+    try {
+      parse_trajectories_csv(text, "big.csv", threads);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string coordinate_then_fields = replace_line(replace_line(csv, 100, "33,0,1,y"), 50000, "16665,1,2");
+  const std::string repeated = replace_line(csv, 59000, "1,2,0,0");  // line 7 gave frame 1, point 2
+  const std::string repeated_then_coordinate = replace_line(repeated, 59500, "19832,2,0,zero");
+  for (int threads : {1, 2, 3}) {
+    EXPECT_EQ(error_of(coordinate_then_fields, threads), "big.csv:100: y must be a number of pixels, got 'y'");
+    EXPECT_EQ(error_of(repeated, threads), "big.csv:59000: point 2 at frame 1 was already given on line 7");
+    EXPECT_EQ(error_of(repeated_then_coordinate, threads), "big.csv:59500: y must be a number of pixels, got 'zero'");
+  }
+  // Incomplete tracks read alike whatever the threads.
+  const std::string gap = replace_line(csv, 40000, "# frame 13332, point 2 not seen");
+  const Trajectories one = parse_trajectories_csv(gap, "big.csv", 1), two = parse_trajectories_csv(gap, "big.csv", 2);
+  EXPECT_FALSE(two.visible(13332, 2));
+  EXPECT_EQ(one.seen, two.seen);
+  EXPECT_EQ(std::memcmp(one.p_image.data(), two.p_image.data(), one.p_image.size() * sizeof(one.p_image[0])), 0);
 }
 
 TEST(Csv, ReadingAMissingFileNamesIt) {

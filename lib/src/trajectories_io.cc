@@ -29,11 +29,6 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-struct Row {
-  int frame, point;
-  double x, y;
-  uint32_t line;
-};
 
 // What is wrong with a field; the caller adds the file and line.
 struct FieldError {
@@ -84,30 +79,36 @@ class RowParser {
 
 namespace {
 
-// The rows of one chunk of lines, or the chunk's first error.
+// A chunk of whole lines, read by one thread, and what reading it found.
 struct Chunk {
   std::string_view text;
   bool mapped = false;     // text is a read-only file mapping, whose pages may be given back
-  std::vector<Row> rows;
   size_t lines = 0;        // lines in the chunk
+  size_t first_line = 0;   // lines of the file before it
   size_t error_line = 0;   // chunk-relative, 1-based; 0: none
   std::string error;
+  std::vector<int> ids;    // the first pass's: each row's point id
+  int max_frame = 0;
+  bool repeated = false;   // the second pass's: a row fills a slot filled before
 };
 
-// `columns` is the header's number of fields: four named, then any the reader leaves alone.
-void parse_chunk(Chunk& chunk, size_t columns) {
-  std::string_view text = chunk.text;
-  chunk.rows.reserve(text.size() / 32);
-  const char* p = text.data();
-  const char* const end = p + text.size();
-  // A mapped file is faulted in a window at a time ahead of the parser (one call, not a fault
+// Calls row(fields, line) for each line of the chunk that is not blank or a comment, with its
+// first four fields and its chunk-relative line (1-based), and counts the chunk's lines. A
+// FieldError that `row` throws becomes the chunk's error and ends the walk. `columns` is the
+// header's number of fields: four named, then any the reader leaves alone.
+template <class Row>
+void for_each_line(Chunk& chunk, size_t columns, const Row& row) {
+  const char* p = chunk.text.data();
+  const char* const end = p + chunk.text.size();
+  // A mapped file is faulted in a window at a time ahead of the reader (one call, not a fault
   // per page: these are expensive on virtual machines) and given back behind it, so that a large
   // file does not stay resident beside the table it becomes. A page touched again (the one a
-  // chunk shares with the next) is read from the page cache again.
+  // chunk shares with the next, or in the second pass) is read from the page cache again.
   const uintptr_t page = static_cast<uintptr_t>(::sysconf(_SC_PAGESIZE));
   constexpr uintptr_t kWindow = uintptr_t{8} << 20;
   const uintptr_t stop = reinterpret_cast<uintptr_t>(end);
   uintptr_t released = reinterpret_cast<uintptr_t>(p) / page * page, ahead = released;
+  size_t line = 0;
   while (p < end) {
     if (chunk.mapped && reinterpret_cast<uintptr_t>(p) >= ahead) {
       const uintptr_t here = reinterpret_cast<uintptr_t>(p) / page * page;
@@ -134,23 +135,28 @@ void parse_chunk(Chunk& chunk, size_t columns) {
     ++count;
     const std::string_view raw(fields[0].data(), p - fields[0].data());
     if (p < end) ++p;  // the newline
-    ++chunk.lines;
+    ++line;
     const std::string_view content = trim(raw);
     if ((count == 1 && content.empty()) || (!content.empty() && content.front() == '#')) continue;  // blank, comment
     try {
-      const RowParser parser;
       if (count != columns) {
-        parser.fail("expected " + std::to_string(columns) + " fields (frame,point,x,y" +
-                    (columns > 4 ? ", then the header's other columns" : "") + "), got " + std::to_string(count));
+        RowParser().fail("expected " + std::to_string(columns) + " fields (frame,point,x,y" +
+                         (columns > 4 ? ", then the header's other columns" : "") + "), got " + std::to_string(count));
       }
-      chunk.rows.push_back({parser.parse_id(fields[0], "frame"), parser.parse_id(fields[1], "point"),
-                            parser.parse_coordinate(fields[2], "x"), parser.parse_coordinate(fields[3], "y"),
-                            static_cast<uint32_t>(chunk.lines)});
+      row(fields, line);
     } catch (const FieldError& e) {
-      chunk.error_line = chunk.lines;
+      chunk.error_line = line;
       chunk.error = e.what;
-      return;
+      break;
     }
+  }
+  chunk.lines = line;
+}
+
+// The chunks' first error in file order, as an Error naming the file and line; none: nothing.
+void throw_first_error(const std::vector<Chunk>& chunks, const std::string& source) {
+  for (const Chunk& c : chunks) {
+    if (c.error_line) throw Error(source + ":" + std::to_string(c.first_line + c.error_line) + ": " + c.error);
   }
 }
 
@@ -158,6 +164,11 @@ void parse_chunk(Chunk& chunk, size_t columns) {
 
 namespace {
 
+// The file is read twice, each time in parallel chunks, and holds no rows in between: the first
+// pass checks every line's fields and ids and collects the ids; the second parses the
+// coordinates into the points × frames table. Dense tracks (20 000 × 300) would otherwise keep
+// six million rows beside the table they fill. A file with an error is read once more, serially,
+// for the error a reading in file order meets first.
 Trajectories parse_csv(std::string_view text, const std::string& source, int threads, bool mapped) {
   // The header is the first non-blank line, "#" before it allowed (numpy's savetxt writes
   // "# frame,point,x,y"); columns after the four named ones are read past.
@@ -185,7 +196,7 @@ Trajectories parse_csv(std::string_view text, const std::string& source, int thr
   }
   if (text.size() >= UINT32_MAX) throw Error(source + ": larger than 4 GiB");
 
-  // Chunks of whole lines, parsed in parallel; the first error in file order is reported.
+  // Chunks of whole lines.
   const int workers = threads > 0 ? threads : omp_get_num_procs();
   const int count = text.size() < (1u << 20) ? 1 : workers;
   std::vector<Chunk> chunks(count);
@@ -197,42 +208,62 @@ Trajectories parse_csv(std::string_view text, const std::string& source, int thr
     chunks[k].mapped = mapped;
     start = end;
   }
-#pragma omp parallel for num_threads(count) schedule(static, 1)
-  for (int k = 0; k < count; ++k) parse_chunk(chunks[k], columns);
-  size_t first_line = header_line;  // lines before the chunk
-  size_t total = 0;
-  for (Chunk& c : chunks) {
-    if (c.error_line) throw Error(source + ":" + std::to_string(first_line + c.error_line) + ": " + c.error);
-    for (Row& r : c.rows) r.line += static_cast<uint32_t>(first_line);
-    first_line += c.lines;
-    total += c.rows.size();
-  }
-  if (total == 0) throw Error(source + ": no observations after the header");
-  auto for_each_row = [&chunks](auto&& f) {
-    for (const Chunk& c : chunks) {
-      for (const Row& r : c.rows) f(r);
-    }
+  // A parse error anywhere comes before every other: the lines are read again in order, every
+  // field parsed, up to the first that fails.
+  auto throw_first_parse_error = [&] {
+    Chunk whole;
+    whole.text = text;
+    whole.mapped = mapped;
+    whole.first_line = header_line;
+    const RowParser parser;
+    for_each_line(whole, columns, [&](const std::string_view* f, size_t) {
+      parser.parse_id(f[0], "frame");
+      parser.parse_id(f[1], "point");
+      parser.parse_coordinate(f[2], "x");
+      parser.parse_coordinate(f[3], "y");
+    });
+    throw_first_error({whole}, source);
   };
 
+  // First pass: fields and ids.
+#pragma omp parallel for num_threads(count) schedule(static, 1)
+  for (int k = 0; k < count; ++k) {
+    Chunk& c = chunks[k];
+    c.ids.reserve(c.text.size() / 32);
+    const RowParser parser;
+    for_each_line(c, columns, [&](const std::string_view* f, size_t) {
+      c.max_frame = std::max(c.max_frame, parser.parse_id(f[0], "frame"));
+      c.ids.push_back(parser.parse_id(f[1], "point"));
+    });
+  }
+  size_t total = 0;
+  int max_frame = 0, max_id = 0;
+  for (size_t k = 0; k < chunks.size(); ++k) {
+    Chunk& c = chunks[k];
+    c.first_line = k == 0 ? header_line : chunks[k - 1].first_line + chunks[k - 1].lines;
+    if (c.error_line) throw_first_parse_error();
+    total += c.ids.size();
+    max_frame = std::max(max_frame, c.max_frame);
+    for (int id : c.ids) max_id = std::max(max_id, id);
+  }
+  if (total == 0) throw Error(source + ": no observations after the header");
+
   Trajectories tracks;
-  int max_frame = 0;
-  int max_id = 0;
-  for_each_row([&](const Row& r) {
-    max_frame = std::max(max_frame, r.frame);
-    max_id = std::max(max_id, r.point);
-  });
   if (max_id <= 4 * static_cast<double>(total)) {  // ids are dense enough for a table
     std::vector<char> seen(static_cast<size_t>(max_id) + 1, 0);
-    for_each_row([&](const Row& r) { seen[r.point] = 1; });
+    for (const Chunk& c : chunks) {
+      for (int id : c.ids) seen[id] = 1;
+    }
     for (int id = 0; id <= max_id; ++id) {
       if (seen[id]) tracks.point_ids.push_back(id);
     }
   } else {
-    for_each_row([&](const Row& r) { tracks.point_ids.push_back(r.point); });
+    for (const Chunk& c : chunks) tracks.point_ids.insert(tracks.point_ids.end(), c.ids.begin(), c.ids.end());
     std::sort(tracks.point_ids.begin(), tracks.point_ids.end());
     tracks.point_ids.erase(std::unique(tracks.point_ids.begin(), tracks.point_ids.end()),
                            tracks.point_ids.end());
   }
+  for (Chunk& c : chunks) std::vector<int>().swap(c.ids);
   const size_t n = tracks.point_ids.size();
   // A point may miss frames (a tracker loses it); the table is points × frames all the same, so
   // one that the rows would mostly leave empty is refused before it is allocated: a frame id of
@@ -256,17 +287,47 @@ Trajectories parse_csv(std::string_view text, const std::string& source, int thr
                                     tracks.point_ids.begin());
   };
   tracks.p_image.assign(n * tracks.num_frames, Eigen::Vector2d::Constant(std::nan("")));
+  // Second pass: the coordinates, into the table. line_of marks each slot filled, by the line
+  // that fills it; a slot claimed twice is a repeated row, reported below in file order.
   std::vector<uint32_t> line_of(n * tracks.num_frames, 0);
-  for_each_row([&](const Row& r) {
-    const size_t slot = static_cast<size_t>(r.frame) * n + index_of(r.point);
-    if (line_of[slot] != 0) {
-      throw Error(source + ":" + std::to_string(r.line) + ": point " + std::to_string(r.point) +
-                  " at frame " + std::to_string(r.frame) + " was already given on line " +
-                  std::to_string(line_of[slot]));
-    }
-    line_of[slot] = r.line;
-    tracks.at(r.frame, index_of(r.point)) = {r.x, r.y};
-  });
+#pragma omp parallel for num_threads(count) schedule(static, 1)
+  for (int k = 0; k < count; ++k) {
+    Chunk& c = chunks[k];
+    const RowParser parser;
+    for_each_line(c, columns, [&](const std::string_view* f, size_t line) {
+      const int frame = parser.parse_id(f[0], "frame"), i = index_of(parser.parse_id(f[1], "point"));
+      const Eigen::Vector2d xy(parser.parse_coordinate(f[2], "x"), parser.parse_coordinate(f[3], "y"));
+      uint32_t none = 0;
+      if (!__atomic_compare_exchange_n(&line_of[static_cast<size_t>(frame) * n + i], &none,
+                                       static_cast<uint32_t>(c.first_line + line), false, __ATOMIC_RELAXED,
+                                       __ATOMIC_RELAXED)) {
+        c.repeated = true;
+        return;
+      }
+      tracks.at(frame, i) = xy;
+    });
+  }
+  for (const Chunk& c : chunks) {
+    if (c.error_line) throw_first_parse_error();
+  }
+  if (std::any_of(chunks.begin(), chunks.end(), [](const Chunk& c) { return c.repeated; })) {
+    std::fill(line_of.begin(), line_of.end(), 0);
+    Chunk whole;
+    whole.text = text;
+    whole.mapped = mapped;
+    whole.first_line = header_line;
+    const RowParser parser;
+    for_each_line(whole, columns, [&](const std::string_view* f, size_t line) {
+      const int frame = parser.parse_id(f[0], "frame"), point = parser.parse_id(f[1], "point");
+      uint32_t& first = line_of[static_cast<size_t>(frame) * n + index_of(point)];
+      if (first != 0) {
+        parser.fail("point " + std::to_string(point) + " at frame " + std::to_string(frame) +
+                    " was already given on line " + std::to_string(first));
+      }
+      first = static_cast<uint32_t>(header_line + line);
+    });
+    throw_first_error({whole}, source);
+  }
   chunks.clear();
   // No row filled a slot twice, so the table is full when there are as many rows as slots.
   if (static_cast<int64_t>(total) < slots) {
