@@ -100,15 +100,26 @@ def main():
             per_big = get("BM_Pyramid", T=32000, F=1000, threads=th) / big["T"]
             checks.append((f"BM_Pyramid F=1000, {th} thread(s): time per triangle·frame grows ≤ 1.3 × from T=2k to 32k",
                            f"{per_big / per_small:.2f} × ({1e6 * per_small / 1000:.1f} → {1e6 * per_big / 1000:.1f} ns)", per_big / per_small <= 1.3))
-    peak = by.get(("BM_ExtractPeakMemory", tuple(sorted({"iterations": 3}.items()))))
+    def peak_of(n, f, cut):
+        return by.get(("BM_ExtractPeakMemory", tuple(sorted({"N": n, "F": f, "incomplete_pct": cut, "iterations": 3}.items()))))
+    peak = peak_of(1000, 1000, 0)
     if peak:
         checks.append(("peak memory of `armature extract`, N=1000 F=1000 ≤ 150 MB", f"{peak['peak_rss_MB']:.0f} MB", peak["peak_rss_MB"] <= 150))
+    dense, cut = peak_of(20000, 300, 0), peak_of(20000, 300, 10)
+    if cut:
+        ratio = cut["peak_per_positions"]
+        checks.append(("peak memory of `armature extract`, N=20000 F=300 with a tenth of the tracks incomplete < 3 × the positions",
+                       f"{ratio:.2f} × ({cut['peak_rss_MB']:.0f} MB for {cut['positions_MB']:.0f} MB)", ratio < 3))
+    if dense and cut:
+        per = {k: 1e9 / b["items_per_second"] for k, b in (("complete", dense), ("incomplete", cut))}
+        checks.append(("time per point·frame of `armature extract`, N=20000 F=300: a tenth incomplete against complete (measured, no target)",
+                       f"{per['incomplete'] / per['complete']:.2f} × ({per['complete']:.0f} → {per['incomplete']:.0f} ns)", None))
     csv = by.get(("BM_ReadCsv", ()))
     if csv:
         rate = csv["items_per_second"] / 1e6
         checks.append(("CSV reading ≥ 5 million rows/s (1 000 000 rows)", f"{rate:.1f} M rows/s", rate >= 5))
     for what, measured, ok in checks:
-        md.append(f"| {what} | {measured} | {'yes' if ok else '**no**'} |")
+        md.append(f"| {what} | {measured} | {'–' if ok is None else 'yes' if ok else '**no**'} |")
     md.append("")
 
     # Where the time goes.
