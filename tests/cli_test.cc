@@ -294,6 +294,20 @@ TEST_F(Cli, SynthWritesTracksAndTruthThatExtractReads) {
                              " --truth " + path("scene/truth.json") + " --frames 0,119 -o " + path("o.png"));
   ASSERT_EQ(overlay.status, 0) << overlay.output;
   EXPECT_EQ(read_text_file(path("o.png")).substr(1, 3), "PNG");
+  // The triangulation is drawn under the parts when the model's settings reproduce its filter
+  // (the threshold it records); a model they do not reproduce is drawn without it, and the
+  // pictures differ by those edges alone.
+  auto model = nlohmann::json::parse(read_text_file(path("model.json")));
+  const auto threshold = model["filter"]["threshold"];
+  model["filter"]["threshold"] = threshold.get<double>() * 1.5;
+  const std::string other = file("other.json", model.dump());
+  ASSERT_EQ(run("overlay " + path("scene/tracks.csv") + " --model " + other + " --truth " + path("scene/truth.json") +
+                " --frames 0,119 -o " + path("without.png")).status, 0);
+  EXPECT_NE(read_text_file(path("without.png")), read_text_file(path("o.png")));
+  model["filter"]["threshold"] = threshold;
+  ASSERT_EQ(run("overlay " + path("scene/tracks.csv") + " --model " + file("same.json", model.dump()) + " --truth " +
+                path("scene/truth.json") + " --frames 0,119 -o " + path("again.png")).status, 0);
+  EXPECT_EQ(read_text_file(path("again.png")), read_text_file(path("o.png")));
 }
 
 TEST_F(Cli, VideoPathRenderTrackLabelExtractScoreOverlay) {

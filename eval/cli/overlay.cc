@@ -49,6 +49,14 @@ void draw_frame(cv::Mat& img, const OverlayInput& in, int t, double sx, double s
   // Dots shrink as points crowd: about a third of their mean spacing, 1.5 to 3 px.
   const double radius = std::clamp(0.3 * std::sqrt(static_cast<double>(img.cols) * img.rows / std::max(1, seen)), 1.5, 3.0);
   std::vector<Eigen::Vector2d> centre;
+  // The triangulation under everything, as the paper's Fig. 5: relevant edges light, separating
+  // ones dark.
+  for (const OverlayInput::Edge& e : in.edges) {
+    const int a = index_of.at(e.a), b = index_of.at(e.b);
+    if (!tracks.visible(t, a) || !tracks.visible(t, b)) continue;
+    cv::line(img, px(tracks.at(t, a)), px(tracks.at(t, b)), e.relevant ? cv::Scalar(170, 170, 170) : cv::Scalar(75, 75, 75),
+             1, cv::LINE_AA, shift);
+  }
   if (in.model) {
     for (const ModelPart& part : in.model->parts) {
       const cv::Scalar colour = part_colour(part.id) * 0.55;
@@ -118,6 +126,12 @@ void draw_frame(cv::Mat& img, const OverlayInput& in, int t, double sx, double s
   cv::line(img, cv::Point(x + 3, y - 5), cv::Point(x + 13, y + 5), cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
   cv::line(img, cv::Point(x + 3, y + 5), cv::Point(x + 13, y - 5), cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
   row("joint jK found; lines: tree");
+  if (!in.edges.empty()) {
+    cv::line(img, cv::Point(x + 1, y), cv::Point(x + 15, y), cv::Scalar(170, 170, 170), 1, cv::LINE_AA);
+    row("edge: relevant");
+    cv::line(img, cv::Point(x + 1, y), cv::Point(x + 15, y), cv::Scalar(75, 75, 75), 1, cv::LINE_AA);
+    row("edge: separating");
+  }
   if (!in.true_joint_tracks.empty()) {
     cv::circle(img, cv::Point(x + 8, y), 6, kTrueJoint, 2, cv::LINE_AA);
     row("true joint");

@@ -20,6 +20,13 @@ namespace armature::cli {
 struct OverlayInput {
   const Trajectories* tracks = nullptr;
   const Model* model = nullptr;                                // optional
+  // The model's triangulation (point ids), each edge relevant (its length varies by less than
+  // the filter's threshold) or separating; optional, drawn under the parts.
+  struct Edge {
+    int a, b;
+    bool relevant;
+  };
+  std::vector<Edge> edges;
   std::vector<std::vector<Eigen::Vector2d>> true_joint_tracks;  // optional, per joint per frame
   // The video frame t to draw over (8-bit BGR, the data's pixels), when there is a video.
   std::function<cv::Mat(int t)> frame_image;

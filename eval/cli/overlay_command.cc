@@ -1,9 +1,11 @@
 // `armature overlay TRACKS.csv [--model M] [--truth T] -o PICTURE.png`
 #include "commands.h"
 
+#include "armature/filter.h"
 #include "armature/model_json.h"
 #include "armature/track.h"
 #include "armature/trajectories_io.h"
+#include "armature/triangulate.h"
 #include "armature/eval/hopkins.h"
 #include "overlay.h"
 
@@ -69,6 +71,21 @@ void run_overlay(const OverlayArgs& args) {
   OverlayInput in;
   in.tracks = &tracks;
   in.model = model ? &*model : nullptr;
+  if (model && model->relevance_threshold > 0) {
+    // The triangulation and filter of the model's tracks and settings, as extract made them; a
+    // model that they do not reproduce (another program's, other settings) is drawn without.
+    const Trajectories complete = complete_tracks(tracks);
+    if (complete.num_points() >= 3) {
+      const Triangulation tri = triangulate(first_frame(complete));
+      const FilterResult filter = filter_triangles(complete, tri, model->options.filter);
+      if (filter.threshold == model->relevance_threshold) {
+        for (size_t e = 0; e < tri.edges.size(); ++e) {
+          in.edges.push_back({complete.point_ids[tri.edges[e][0]], complete.point_ids[tri.edges[e][1]],
+                              filter.length_variation[e] < filter.threshold});
+        }
+      }
+    }
+  }
   if (!args.truth.empty()) {
     const synth::Truth truth = eval::read_truth(args.truth);
     if (truth.frames != tracks.num_frames) {
