@@ -333,6 +333,15 @@ TEST_F(Cli, VideoPathRenderTrackLabelExtractScoreOverlay) {
   ASSERT_EQ(overlay.status, 0) << overlay.output;
   EXPECT_EQ(read_text_file(path("o.jpg")).substr(0, 2), "\xff\xd8");  // JPEG
   EXPECT_EQ(read_text_file(path("o.avi")).substr(0, 4), "RIFF");
+  // MPEG-4 by its extension; a type it cannot write fails before any picture is written.
+  const CliRun mp4 = run("overlay " + path("k.csv") + " --model " + path("m.json") + " --frames 0 --video " + path("o.mp4"));
+  ASSERT_EQ(mp4.status, 0) << mp4.output;
+  EXPECT_EQ(read_text_file(path("o.mp4")).substr(4, 4), "ftyp");  // an ISO media file
+  const CliRun gif = run("overlay " + path("k.csv") + " -o " + path("g.png") + " --video " + path("o.gif"));
+  EXPECT_EQ(gif.status, 1);
+  EXPECT_NE(gif.output.find("o.gif: unknown video type '.gif'"), std::string::npos) << gif.output;
+  EXPECT_FALSE(fs::exists(path("g.png")));
+  EXPECT_FALSE(fs::exists(path("o.gif")));
   // Bad input: a message, a non-zero exit, nothing written.
   const CliRun none = run("track " + path("no/such/video.avi") + " -o " + path("t.csv"));
   EXPECT_NE(none.status, 0);

@@ -179,14 +179,32 @@ void write_overlay_picture(const OverlayInput& in, const std::vector<int>& frame
   write_text_file_atomic(path, std::string(bytes.begin(), bytes.end()));
 }
 
+bool video_is_mp4(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  // Motion JPEG in AVI by OpenCV's own writer, which every build has; MPEG-4 through FFmpeg.
+  // Debian's OpenCV 4.6 has no GIF encoder.
+  if (ext != ".avi" && ext != ".mp4") {
+    throw Error(path + ": unknown video type '" + ext + "' (expected .avi, Motion JPEG, or .mp4, MPEG-4; " +
+                "this OpenCV writes no .gif)");
+  }
+  return ext == ".mp4";
+}
+
 void write_overlay_video(const OverlayInput& in, int width, int height, const std::string& path) {
   namespace fs = std::filesystem;
   const fs::path final(path);
-  const fs::path tmp = final.parent_path() / (".tmp." + final.filename().string());
+  const bool mp4 = video_is_mp4(path);
+  const std::string ext = final.extension().string();
+  // The temporary name keeps the extension: FFmpeg picks its container by it.
+  const fs::path tmp = final.parent_path() / (".tmp." + final.filename().string() + ext);
   const cv::Mat first = overlay_frame(in, 0, width, height);
-  cv::VideoWriter video(tmp.string(), cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 30,
-                        first.size());
-  if (!video.isOpened()) throw Error(path + ": cannot open a Motion JPEG video for writing");
+  cv::VideoWriter video(tmp.string(), mp4 ? cv::CAP_FFMPEG : cv::CAP_OPENCV_MJPEG,
+                        mp4 ? cv::VideoWriter::fourcc('m', 'p', '4', 'v') : cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
+                        30, first.size());
+  if (!video.isOpened()) {
+    throw Error(path + ": cannot open " + (mp4 ? "an MPEG-4 (FFmpeg)" : "a Motion JPEG") + " video for writing");
+  }
   try {
     video.write(first);
     for (int t = 1; t < in.tracks->num_frames; ++t) video.write(overlay_frame(in, t, width, height));

@@ -40,7 +40,11 @@ struct OverlayInput {
 // unknown, a frame is out of range or the file can't be written.
 void write_overlay_picture(const OverlayInput& input, const std::vector<int>& frames, int width, int height,
                            const std::string& path, const std::string& format = "");
-// Every frame so drawn, as a Motion JPEG AVI at 30 fps (written to a temporary beside it first).
+// Whether a video path is MPEG-4 (.mp4) rather than Motion JPEG (.avi); throws Error, naming
+// the path, for any other type.
+bool video_is_mp4(const std::string& path);
+// Every frame so drawn, as a video of the path's type (video_is_mp4) at 30 fps, written to a
+// temporary beside it first.
 void write_overlay_video(const OverlayInput& input, int width, int height, const std::string& path);
 
 }  // namespace armature::cli

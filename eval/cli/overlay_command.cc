@@ -44,6 +44,7 @@ std::function<cv::Mat(int)> folder_frames(const std::string& dir, int frames) {
 void run_overlay(const OverlayArgs& args) {
   // OpenCV's video writer needs a file to seek in.
   if (args.video == "-") throw Error("--video: a video cannot be written to standard output; name a .avi file");
+  if (!args.video.empty()) video_is_mp4(args.video);  // a type it cannot write fails before anything is drawn
   const Trajectories tracks = read_trajectories(args.tracks);
   std::optional<Model> model;
   if (!args.model.empty()) {
@@ -132,7 +133,7 @@ void add_overlay_command(CLI::App& app) {
                   "Picture to write, the frames side by side (.png, .jpg, .bmp, .tif; - for standard output)");
   cmd->add_option("--format", args->format, "Picture type (default: the output's extension; png for -)")
       ->check(CLI::IsMember({"png", "jpg", "jpeg", "bmp", "tif", "tiff"}, CLI::ignore_case));
-  cmd->add_option("--video", args->video, "Motion JPEG AVI to write, every frame drawn");
+  cmd->add_option("--video", args->video, "Video to write, every frame drawn: .avi (Motion JPEG) or .mp4 (MPEG-4)");
 }
 
 }  // namespace armature::cli
