@@ -75,10 +75,6 @@ class RowParser {
   }
 };
 
-}  // namespace
-
-namespace {
-
 // A chunk of whole lines, read by one thread, and what reading it found.
 struct Chunk {
   std::string_view text;
@@ -159,10 +155,6 @@ void throw_first_error(const std::vector<Chunk>& chunks, const std::string& sour
     if (c.error_line) throw Error(source + ":" + std::to_string(c.first_line + c.error_line) + ": " + c.error);
   }
 }
-
-}  // namespace
-
-namespace {
 
 // The file is read twice, each time in parallel chunks, and holds no rows in between: the first
 // pass checks every line's fields and ids and collects the ids; the second parses the
