@@ -150,6 +150,10 @@ TEST_P(ExtractBoth, IncompleteTracksJoinTheirLinksOrAreLeftOut) {
   EXPECT_EQ(given.point_ids, complete.point_ids);
   EXPECT_TRUE(given.complete());
   EXPECT_EQ(given.p_image, complete.p_image);
+  // Parts and joints are found from the complete tracks, so each is seen in every frame.
+  const std::vector<std::array<int, 2>> every = {{0, cut.num_frames - 1}};
+  for (const ModelPart& part : model.parts) EXPECT_EQ(part.seen, every);
+  for (const ModelJoint& joint : model.joints) EXPECT_EQ(joint.seen, every);
   EXPECT_EQ(parse_model_json(model_to_json(model, false).dump(), "m").incomplete, cut_ids);
   const Model alone = extract(complete_tracks(cut), options());
   EXPECT_EQ(model_to_json(alone, false)["joints"], model_to_json(model, false)["joints"]);

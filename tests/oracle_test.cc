@@ -3,6 +3,7 @@
 
 #include "armature/eval/score.h"
 #include "armature/eval/sweep.h"
+#include "armature/model_json.h"
 #include "armature/synth/analytic.h"
 
 #include <gtest/gtest.h>
@@ -45,6 +46,48 @@ TEST(Oracle, FindsExactJointsOnANoiselessChain) {
   EXPECT_EQ(m.joints.precision, 1.0);
   EXPECT_LT(m.joints.error_max, 1e-6);
   for (const ModelJoint& j : model.joints) EXPECT_LT(j.inaccuracy, 1e-6);
+}
+
+TEST(Oracle, SaysOverWhichFramesEachPartAndJointWasSeen) {
+  // The last link's tracks unseen over frames 30..49 but two, and all of them over 60..69: the
+  // link is seen wherever two of its points are. It has no track seen in every frame, so no
+  // frame and no joint; the first joint is seen throughout.
+  const synth::Scene scene = synth::make_chain(synth::chain_options(3));
+  Trajectories tracks = scene.tracks;
+  const int frames = tracks.num_frames;
+  tracks.seen.assign(tracks.p_image.size(), 1);
+  int kept = 0;
+  for (int i = 0; i < tracks.num_points(); ++i) {
+    if (scene.part_of_point[i] != 2) continue;
+    const bool keep_30_to_49 = kept++ < 2;
+    for (int t = 0; t < frames; ++t) {
+      if ((t >= 30 && t < 50 && !keep_30_to_49) || (t >= 60 && t < 70)) {
+        tracks.seen[static_cast<size_t>(i) * frames + t] = 0;
+        tracks.at(t, i) = Eigen::Vector2d::Constant(std::nan(""));
+      }
+    }
+  }
+  const Model model = oracle_model(tracks, truth_of(scene));
+  ASSERT_EQ(model.parts.size(), 3u);
+  ASSERT_EQ(model.joints.size(), 1u);
+  const std::vector<std::array<int, 2>> all = {{0, frames - 1}}, gap = {{0, 59}, {70, frames - 1}};
+  EXPECT_EQ(model.parts[0].seen, all);
+  EXPECT_EQ(model.parts[1].seen, all);
+  EXPECT_EQ(model.parts[2].seen, gap);
+  EXPECT_EQ(model.joints[0].seen, all);
+  // Written and read back; a model that says otherwise is refused naming the field.
+  const Model back = parse_model_json(model_to_json(model).dump(), "m");
+  EXPECT_EQ(back.parts[2].seen, gap);
+  EXPECT_EQ(back.joints[0].seen, all);
+  nlohmann::ordered_json bad = model_to_json(model);
+  bad["parts"][2]["seen"] = {{0, 59}, {50, 80}};
+  try {
+    parse_model_json(bad.dump(), "m");
+    ADD_FAILURE() << "overlapping intervals were read";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("m: parts[2].seen[1]: expected ascending, disjoint"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Oracle, NoiseMovesItsJointsByLittle) {

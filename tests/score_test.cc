@@ -29,7 +29,7 @@ Model model_with(const std::vector<std::vector<int>>& parts, int frames = 5) {
   Model m;
   m.frames = frames;
   m.num_points = 12;
-  for (size_t p = 0; p < parts.size(); ++p) m.parts.push_back({static_cast<int>(p), 0, parts[p], {}});
+  for (size_t p = 0; p < parts.size(); ++p) m.parts.push_back({static_cast<int>(p), 0, parts[p], {}, {}});
   return m;
 }
 

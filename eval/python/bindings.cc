@@ -160,6 +160,7 @@ py::dict model_dict(const Model& model, const Trajectories* tracks) {
     d["object"] = mp.object;
     d["points"] = py::array_t<int>(static_cast<py::ssize_t>(mp.points.size()), mp.points.data());
     d["pose"] = pose;
+    d["seen"] = pairs_of(mp.seen);
     parts.append(d);
   }
   py::list joints;
@@ -169,6 +170,7 @@ py::dict model_dict(const Model& model, const Trajectories* tracks) {
     d["inaccuracy"] = j.inaccuracy;
     d["local"] = rows_of({j.local_a, j.local_b});
     d["track"] = rows_of(j.track);
+    d["seen"] = pairs_of(j.seen);
     joints.append(d);
   }
   py::dict out;

@@ -76,6 +76,7 @@ Model oracle_model(const Trajectories& tracks, const synth::Truth& truth) {
     model.joints.push_back(fit_joint(frames[ids[0]], frames[ids[1]], ids));
     model.tree.push_back({a->second, b->second});
   }
+  mark_frames_seen(tracks, &model);
   model.timings.total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return model;
 }

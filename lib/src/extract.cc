@@ -15,6 +15,7 @@
 #include <exception>
 #include <limits>
 #include <map>
+#include <unordered_map>
 
 namespace armature {
 namespace {
@@ -130,7 +131,7 @@ void add_joints_and_parts(const Trajectories& tracks, const Triangulation* tri, 
   for (size_t k = 0; k < joints.size(); ++k) {
     const Joint& j = joints[k];
     if (!reported[k]) continue;
-    model->joints.push_back({{j.part_a, j.part_b}, j.inaccuracy, j.c_part_a, j.c_part_b, j.track});
+    model->joints.push_back({{j.part_a, j.part_b}, j.inaccuracy, j.c_part_a, j.c_part_b, j.track, {}});
     // find_joints' joints come without their tracks; given ones have theirs.
     if (!given) joint_track(parts.parts[j.part_a], parts.parts[j.part_b], j.c_part_a, j.c_part_b, &model->joints.back().track);
   }
@@ -219,6 +220,48 @@ void require_three(const Trajectories& complete, int num_points) {
 
 }  // namespace
 
+namespace {
+
+// The intervals [first, last] of the frames 0..frames−1 at which seen(t) holds.
+template <class Seen>
+std::vector<std::array<int, 2>> intervals_of(int frames, const Seen& seen) {
+  std::vector<std::array<int, 2>> out;
+  for (int t = 0; t < frames; ++t) {
+    if (!seen(t)) continue;
+    if (!out.empty() && out.back()[1] == t - 1) {
+      out.back()[1] = t;
+    } else {
+      out.push_back({t, t});
+    }
+  }
+  return out;
+}
+
+// mark_frames_seen() with the points found in `first` or else in `second` (the complete tracks
+// the stages used and the input's others).
+void mark_frames_seen(const Trajectories& first, const Trajectories& second, Model* model) {
+  std::unordered_map<int, std::pair<const Trajectories*, int>> where;
+  for (const Trajectories* source : {&second, &first}) {  // first's entries win
+    for (int i = 0; i < source->num_points(); ++i) where[source->point_ids[i]] = {source, i};
+  }
+  const int frames = model->frames;
+  std::vector<std::vector<int>> count(model->parts.size(), std::vector<int>(frames, 0));
+  for (size_t p = 0; p < model->parts.size(); ++p) {
+    for (int id : model->parts[p].points) {
+      const auto [source, i] = where.at(id);
+      for (int t = 0; t < frames; ++t) count[p][t] += source->visible(t, i);
+    }
+    model->parts[p].seen = intervals_of(frames, [&](int t) { return count[p][t] >= 2; });
+  }
+  for (ModelJoint& j : model->joints) {
+    j.seen = intervals_of(frames, [&](int t) { return count[j.parts[0]][t] >= 2 && count[j.parts[1]][t] >= 2; });
+  }
+}
+
+}  // namespace
+
+void mark_frames_seen(const Trajectories& tracks, Model* model) { mark_frames_seen(tracks, tracks, model); }
+
 Trajectories extractable_tracks(const Trajectories& input, std::vector<int>* dropped) {
   validate_trajectories(input, "trajectories");  // ids and seen positions of every track
   Trajectories out = complete_tracks(input, dropped);
@@ -289,6 +332,7 @@ Model extract_complete(const Trajectories& tracks, const Trajectories& incomplet
                                     : options.motion.assign_scale * model.motion_noise;
     assign_incomplete(incomplete, model.incomplete, parts.parts, limit, threads, &model);
   }
+  mark_frames_seen(tracks, incomplete, &model);
   return model;
 }
 
@@ -359,6 +403,7 @@ Model model_of_partition(const Trajectories& tracks, const std::vector<int>& lab
   }
   model.timings.parts = clock.lap();
   add_joints_and_parts(tracks, nullptr, parts, options, threads, &clock, &model);
+  mark_frames_seen(tracks, &model);
   return model;
 }
 

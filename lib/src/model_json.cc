@@ -23,6 +23,7 @@ nlohmann::ordered_json model_to_json(const Model& model, bool with_timings) {
   for (const ModelPart& p : model.parts) {
     j["parts"].push_back(
         {{"id", p.id}, {"object", p.object}, {"points", p.points}, {"triangles", p.triangles}});
+    if (!p.seen.empty()) j["parts"].back()["seen"] = p.seen;
   }
   j["joints"] = nlohmann::ordered_json::array();
   for (const ModelJoint& joint : model.joints) {
@@ -30,6 +31,7 @@ nlohmann::ordered_json model_to_json(const Model& model, bool with_timings) {
                            {"inaccuracy", joint.inaccuracy},
                            {"local", {{"a", xy(joint.local_a)}, {"b", xy(joint.local_b)}}},
                            {"track", track_to_json(joint.track)}});
+    if (!joint.seen.empty()) j["joints"].back()["seen"] = joint.seen;
   }
   j["tree"] = nlohmann::ordered_json::array();
   for (const auto& edge : model.tree) j["tree"].push_back(edge);
@@ -56,6 +58,19 @@ namespace {
 Eigen::Vector2d json_xy(const nlohmann::ordered_json& j, const char* key, const std::string& where) {
   const auto xy = json_field<std::array<double, 2>>(j, key, where);
   return {xy[0], xy[1]};
+}
+
+// `seen`: ascending, disjoint frame intervals [first, last] within 0..frames−1.
+std::vector<std::array<int, 2>> json_intervals(const nlohmann::ordered_json& j, int frames, const std::string& where) {
+  const auto seen = json_field<std::vector<std::array<int, 2>>>(j, "seen", where);
+  for (size_t k = 0; k < seen.size(); ++k) {
+    const bool after = k == 0 || seen[k][0] > seen[k - 1][1] + 1;
+    if (seen[k][0] < 0 || seen[k][1] < seen[k][0] || seen[k][1] >= frames || !after) {
+      throw Error(where + ".seen[" + std::to_string(k) + "]: expected ascending, disjoint [first, last] frames in 0.." +
+                  std::to_string(frames - 1));
+    }
+  }
+  return seen;
 }
 
 }  // namespace
@@ -88,6 +103,7 @@ Model parse_model_json(const std::string& text, const std::string& source) {
     p.object = json_field<int>(parts[i], "object", where);
     p.points = json_field<std::vector<int>>(parts[i], "points", where);
     p.triangles = json_field<std::vector<std::array<int, 3>>>(parts[i], "triangles", where);
+    if (parts[i].contains("seen")) p.seen = json_intervals(parts[i], m.frames, where);
     m.parts.push_back(std::move(p));
   }
   const int num_parts = static_cast<int>(m.parts.size());
@@ -104,6 +120,7 @@ Model parse_model_json(const std::string& text, const std::string& source) {
     joint.local_a = json_xy(joints[i]["local"], "a", where + ".local");
     joint.local_b = json_xy(joints[i]["local"], "b", where + ".local");
     joint.track = json_track(joints[i], "track", m.frames, where);
+    if (joints[i].contains("seen")) joint.seen = json_intervals(joints[i], m.frames, where);
     m.joints.push_back(std::move(joint));
   }
   m.tree = json_field<std::vector<std::array<int, 2>>>(j, "tree", source);

@@ -70,6 +70,9 @@ class Bindings(unittest.TestCase):
                 gap = np.linalg.norm(world - joint["track"], axis=1)
                 self.assertLessEqual(gap.max(), joint["inaccuracy"] / 2 + 1e-6)
         self.assertEqual(model["tree"].shape[1], 2)
+        # Found from the tracks seen in every frame, each part and joint is seen throughout.
+        for item in model["parts"] + model["joints"]:
+            np.testing.assert_array_equal(item["seen"], [[0, self.tracks.shape[0] - 1]])
 
     def test_score_is_the_tools(self):
         model = armature.extract(self.tracks, self.visible, self.ids)

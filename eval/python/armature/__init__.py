@@ -42,9 +42,10 @@ def _settings(settings):
 def extract(tracks, visible=None, ids=None, groups=0, **settings):
     """The model of tracks (frames, points, 2) with visible (frames, points) booleans or None.
 
-    Returns a dict: ids and labels (points,), parts [{id, object, points, pose (frames, 3)}],
-    joints [{parts, inaccuracy, local (2, 2), track (frames, 2)}], tree (joints, 2) of
-    [parent, child], noise (stage 5b's scale, px) and json (the model JSON text)."""
+    Returns a dict: ids and labels (points,), parts [{id, object, points, pose (frames, 3),
+    seen}], joints [{parts, inaccuracy, local (2, 2), track (frames, 2), seen}], tree (joints, 2)
+    of [parent, child], noise (stage 5b's scale, px) and json (the model JSON text); seen is
+    (intervals, 2): the [first, last] frames in which it was seen."""
     return _armature.extract(tracks, visible, ids, _settings(settings), int(groups))
 
 

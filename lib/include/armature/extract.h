@@ -57,6 +57,9 @@ struct ModelPart {
   int object = 0;
   std::vector<int> points;                    // point ids labelled with this part
   std::vector<std::array<int, 3>> triangles;  // point-id triples
+  // Frame intervals [first, last] in which at least 2 of its points are seen (what a rigid
+  // frame needs); empty when not known (another program's model).
+  std::vector<std::array<int, 2>> seen;
 };
 
 struct ModelJoint {
@@ -64,6 +67,7 @@ struct ModelJoint {
   double inaccuracy = 0;               // μ, pixels
   Eigen::Vector2d local_a, local_b;    // the joint in each part's frame, pixels
   std::vector<Eigen::Vector2d> track;  // image position per frame, pixels
+  std::vector<std::array<int, 2>> seen;  // frame intervals in which both its parts are seen
 };
 
 struct Model {
@@ -103,6 +107,10 @@ Model extract(const Trajectories& tracks, const ExtractOptions& options, int gro
 // The same model, without a second copy of the complete tracks: what `tracks` holds afterwards
 // is its complete tracks only. For dense tracks that the caller no longer needs.
 Model extract(Trajectories&& tracks, const ExtractOptions& options, int groups = 0);
+
+// Sets each part's and joint's `seen` intervals from `tracks`, which hold every point the
+// model's parts name.
+void mark_frames_seen(const Trajectories& tracks, Model* model);
 
 // The paper's second baseline (Fig. 4): the parts as extract() finds them with `options`, and as
 // joints the vertices where a triangle's two rigid edges meet (triangle_joints,

@@ -3,7 +3,8 @@
 //
 // `frames`, `points`, `objects`, `options` (settings_to_json of extract_settings(): every
 // setting used, by key), `filter {length_noise, threshold}`, `parts[{id, object, points,
-// triangles}]`, `joints[{parts:[a,b], inaccuracy, local:{a:[x,y], b:[x,y]}, track:[[x,y]...]}]`,
+// triangles, seen}]`, `joints[{parts:[a,b], inaccuracy, local:{a:[x,y], b:[x,y]}, track:[[x,y]...],
+// seen}]` (`seen`: [first, last] frame intervals; optional when read),
 // `tree[[parent, child]]`, `unassigned[...]` and, unless with_timings is false, `timings` in
 // seconds (the only field that differs between two runs on the same input).
 #pragma once
