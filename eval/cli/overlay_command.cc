@@ -43,7 +43,7 @@ std::function<cv::Mat(int)> folder_frames(const std::string& dir, int frames) {
 
 void run_overlay(const OverlayArgs& args) {
   // OpenCV's video writer needs a file to seek in.
-  if (args.video == "-") throw Error("--video: a video cannot be written to standard output; name a .avi file");
+  if (args.video == "-") throw Error("--video: a video cannot be written to standard output; name an .avi or .mp4 file");
   if (!args.video.empty()) video_is_mp4(args.video);  // a type it cannot write fails before anything is drawn
   const Trajectories tracks = read_trajectories(args.tracks);
   std::optional<Model> model;
