@@ -30,6 +30,11 @@ cv::Scalar part_colour(int part) {
   return cv::Scalar(c[0], c[1], c[2]);
 }
 
+std::string lower_case(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
 void label(cv::Mat& img, const std::string& text, cv::Point at, const cv::Scalar& colour, double scale = 0.45) {
   cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
   cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, colour, 1, cv::LINE_AA);
@@ -163,9 +168,8 @@ cv::Mat overlay_frame(const OverlayInput& in, int t, int width, int height) {
 void write_overlay_picture(const OverlayInput& in, const std::vector<int>& frames, int width, int height,
                        const std::string& path, const std::string& format) {
   // The type is checked before anything is drawn, so that a wrong one costs nothing.
-  std::string ext = format.empty() ? (path == "-" ? std::string(".png") : std::filesystem::path(path).extension().string())
-                                   : "." + format;
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  const std::string given = path == "-" ? std::string(".png") : std::filesystem::path(path).extension().string();
+  const std::string ext = lower_case(format.empty() ? given : "." + format);
   if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".bmp" && ext != ".tif" && ext != ".tiff") {
     throw Error(path + ": unknown picture type '" + ext + "' (expected .png, .jpg, .jpeg, .bmp, .tif or .tiff)");
   }
@@ -180,8 +184,7 @@ void write_overlay_picture(const OverlayInput& in, const std::vector<int>& frame
 }
 
 bool video_is_mp4(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  const std::string ext = lower_case(std::filesystem::path(path).extension().string());
   // Motion JPEG in AVI by OpenCV's own writer, which every build has; MPEG-4 through FFmpeg.
   // Debian's OpenCV 4.6 has no GIF encoder.
   if (ext != ".avi" && ext != ".mp4") {

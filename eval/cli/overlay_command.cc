@@ -49,25 +49,7 @@ void run_overlay(const OverlayArgs& args) {
   std::optional<Model> model;
   if (!args.model.empty()) {
     model = read_model_json(args.model);
-    if (model->frames != tracks.num_frames || model->num_points != tracks.num_points()) {
-      throw Error(args.model + ": a model of " + std::to_string(model->num_points) + " points × " +
-                  std::to_string(model->frames) + " frames does not fit " + args.tracks);
-    }
-    // Every point the model names must be a point of the tracks.
-    const std::vector<int>& ids = tracks.point_ids;  // ascending
-    auto check = [&](int id, const std::string& where) {
-      if (!std::binary_search(ids.begin(), ids.end(), id)) {
-        throw Error(args.model + ": " + where + " names point " + std::to_string(id) + ", which " + args.tracks +
-                    " does not have");
-      }
-    };
-    for (const ModelPart& part : model->parts) {
-      const std::string where = "parts[" + std::to_string(part.id) + "]";
-      for (int id : part.points) check(id, where + ".points");
-      for (const auto& tri : part.triangles) {
-        for (int id : tri) check(id, where + ".triangles");
-      }
-    }
+    check_model_fits(*model, tracks, args.model, args.tracks);
   }
   OverlayInput in;
   in.tracks = &tracks;

@@ -127,18 +127,13 @@ py::dict model_dict(const Model& model, const Trajectories* tracks) {
   }
   std::map<int, int> index;
   for (size_t i = 0; i < ids.size(); ++i) index[ids[i]] = static_cast<int>(i);
-  auto index_of = [&](int id) {
-    const auto it = index.find(id);
-    if (it == index.end()) throw Error("model: a part names point " + std::to_string(id) + ", which the tracks do not have");
-    return it->second;
-  };
   py::array_t<int> labels(static_cast<py::ssize_t>(ids.size()));
   for (size_t i = 0; i < ids.size(); ++i) labels.mutable_at(i) = -1;
   py::list parts;
   for (const ModelPart& mp : model.parts) {
     std::vector<int> complete;
     for (int id : mp.points) {
-      const int i = index_of(id);
+      const int i = index.at(id);  // the model's own ids, or the tracks' (check_model_fits)
       labels.mutable_at(i) = mp.id;
       if (tracks && tracks->seen_frames(i) == tracks->num_frames) complete.push_back(i);
     }
@@ -291,11 +286,7 @@ PYBIND11_MODULE(_armature, m) {
         const Model model = read_model_json(path);
         if (tracks.is_none()) return model_dict(model, nullptr);
         const Trajectories t = trajectories_of(py::cast<Array>(tracks), visible, ids);
-        if (model.frames != t.num_frames || model.num_points != t.num_points()) {
-          throw Error(path + ": a model of " + std::to_string(model.num_points) + " points × " +
-                      std::to_string(model.frames) + " frames does not fit tracks of " + std::to_string(t.num_points()) +
-                      " × " + std::to_string(t.num_frames));
-        }
+        check_model_fits(model, t, path, "tracks");
         return model_dict(model, &t);
       },
       py::arg("path"), py::arg("tracks"), py::arg("visible"), py::arg("ids"));

@@ -218,10 +218,6 @@ void require_three(const Trajectories& complete, int num_points) {
   }
 }
 
-}  // namespace
-
-namespace {
-
 // The intervals [first, last] of the frames 0..frames−1 at which seen(t) holds.
 template <class Seen>
 std::vector<std::array<int, 2>> intervals_of(int frames, const Seen& seen) {
@@ -247,10 +243,16 @@ void mark_frames_seen(const Trajectories& first, const Trajectories& second, Mod
   const int frames = model->frames;
   std::vector<std::vector<int>> count(model->parts.size(), std::vector<int>(frames, 0));
   for (size_t p = 0; p < model->parts.size(); ++p) {
+    int everywhere = 0;  // points seen in every frame, counted once rather than frame by frame
     for (int id : model->parts[p].points) {
       const auto [source, i] = where.at(id);
+      if (source->seen_frames(i) == frames) {
+        ++everywhere;
+        continue;
+      }
       for (int t = 0; t < frames; ++t) count[p][t] += source->visible(t, i);
     }
+    for (int& c : count[p]) c += everywhere;
     model->parts[p].seen = intervals_of(frames, [&](int t) { return count[p][t] >= 2; });
   }
   for (ModelJoint& j : model->joints) {
@@ -352,7 +354,7 @@ Model extract(const Trajectories& tracks, const ExtractOptions& options, int gro
 
 Model extract(Trajectories&& input, const ExtractOptions& options, int groups) {
   if (const std::string error = options.validate(); !error.empty()) throw Error(error);
-  if (input.complete()) return extract_with(input, options, groups, false);
+  if (input.complete()) return extract_complete(input, input, {}, input.num_points(), options, groups, false);
   validate_trajectories(input, "trajectories");
   const int num_points = input.num_points();
   Trajectories rest;

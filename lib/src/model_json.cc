@@ -3,6 +3,8 @@
 
 #include "armature/json.h"
 
+#include <algorithm>
+
 namespace armature {
 namespace {
 
@@ -135,5 +137,28 @@ Model parse_model_json(const std::string& text, const std::string& source) {
 }
 
 Model read_model_json(const std::string& path) { return parse_model_json(read_text_file(path), path); }
+
+void check_model_fits(const Model& model, const Trajectories& tracks, const std::string& model_source,
+                      const std::string& tracks_source) {
+  if (model.frames != tracks.num_frames || model.num_points != tracks.num_points()) {
+    throw Error(model_source + ": a model of " + std::to_string(model.num_points) + " points × " +
+                std::to_string(model.frames) + " frames does not fit " + tracks_source);
+  }
+  std::vector<int> ids = tracks.point_ids;
+  std::sort(ids.begin(), ids.end());
+  auto check = [&](int id, const std::string& where) {
+    if (!std::binary_search(ids.begin(), ids.end(), id)) {
+      throw Error(model_source + ": " + where + " names point " + std::to_string(id) + ", which " + tracks_source +
+                  " does not have");
+    }
+  };
+  for (const ModelPart& part : model.parts) {
+    const std::string where = "parts[" + std::to_string(part.id) + "]";
+    for (int id : part.points) check(id, where + ".points");
+    for (const auto& tri : part.triangles) {
+      for (int id : tri) check(id, where + ".triangles");
+    }
+  }
+}
 
 }  // namespace armature

@@ -29,7 +29,6 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-
 // What is wrong with a field; the caller adds the file and line.
 struct FieldError {
   std::string what;
@@ -200,13 +199,18 @@ Trajectories parse_csv(std::string_view text, const std::string& source, int thr
     chunks[k].mapped = mapped;
     start = end;
   }
-  // A parse error anywhere comes before every other: the lines are read again in order, every
-  // field parsed, up to the first that fails.
-  auto throw_first_parse_error = [&] {
+  // The whole file as one chunk, for the serial readings that find an error in file order.
+  auto whole_file = [&] {
     Chunk whole;
     whole.text = text;
     whole.mapped = mapped;
     whole.first_line = header_line;
+    return whole;
+  };
+  // A parse error anywhere comes before every other: the lines are read again in order, every
+  // field parsed, up to the first that fails.
+  auto throw_first_parse_error = [&] {
+    Chunk whole = whole_file();
     const RowParser parser;
     for_each_line(whole, columns, [&](const std::string_view* f, size_t) {
       parser.parse_id(f[0], "frame");
@@ -304,10 +308,7 @@ Trajectories parse_csv(std::string_view text, const std::string& source, int thr
   }
   if (std::any_of(chunks.begin(), chunks.end(), [](const Chunk& c) { return c.repeated; })) {
     std::fill(line_of.begin(), line_of.end(), 0);
-    Chunk whole;
-    whole.text = text;
-    whole.mapped = mapped;
-    whole.first_line = header_line;
+    Chunk whole = whole_file();
     const RowParser parser;
     for_each_line(whole, columns, [&](const std::string_view* f, size_t line) {
       const int frame = parser.parse_id(f[0], "frame"), point = parser.parse_id(f[1], "point");

@@ -22,5 +22,9 @@ void write_model_json(const Model& model, const std::string& path, bool with_tim
 // programs, but complete when given); throws Error naming `source` and field.
 Model parse_model_json(const std::string& text, const std::string& source);
 Model read_model_json(const std::string& path);
+// Throws Error, naming `model_source` and `tracks_source`, unless the model is one of `tracks`:
+// their frames and number of points, and every point its parts and triangles name.
+void check_model_fits(const Model& model, const Trajectories& tracks, const std::string& model_source,
+                      const std::string& tracks_source);
 
 }  // namespace armature
