@@ -109,6 +109,38 @@ TEST(Motion, NoiseScaleOfAPartAcrossAHingeIsItsMainLinksNoise) {
   EXPECT_NEAR(m.noise, 2 * 0.5, 0.15 * 2 * 0.5);
 }
 
+TEST(Motion, AFragmentThatIsAnObjectOfItsOwnDoesNotSetTheNoiseScale) {
+  // Two links, each its part, and a fragment of one triangle that the filter left as a second
+  // object, with two of its points (the third went to a link), one on each link: its fit
+  // measures the change of their distance as the hinge turns. With one vote per object the larger of the two medians was the
+  // fragment's; a part of fewer than min_triangles triangles, which the stage drops, does not
+  // speak for its object.
+  const Case c = chain_case(2, 0.5);
+  std::vector<int> label = c.scene.part_of_point;
+  const auto& link = c.scene.part_of_point;
+  std::vector<int> fragment;
+  for (int want : {0, 1}) {
+    int far = -1;  // the point of link `want`, not yet taken, farthest from the hinge
+    double distance = -1;
+    for (int i = 0; i < static_cast<int>(link.size()); ++i) {
+      const double d = (c.scene.tracks.at(0, i) - c.scene.hinge[1][0]).norm();
+      if (link[i] == want && label[i] != 2 && d > distance) distance = d, far = i;
+    }
+    label[far] = 2;
+  }
+  FilterResult filter = c.filter;
+  filter.num_objects = 2;
+  auto noise_with = [&](int min_triangles) {
+    PartsResult r = given_parts(c.scene.tracks, c.tri, label);
+    r.parts[2].object = 1;
+    r.parts[2].triangles = {0};  // one triangle, whichever: only the count matters here
+    return group_by_motion(c.scene.tracks, c.tri, filter, MotionOptions{}, min_triangles, &r).noise;
+  };
+  const double kept = noise_with(4), every = noise_with(1);
+  EXPECT_NEAR(kept, 2 * 0.5, 0.15 * 2 * 0.5);
+  EXPECT_GT(every, 3 * kept);  // what the fragment's vote did, so that the case tests it
+}
+
 TEST(Motion, PointsGoToThePartWhoseMotionFitsThemAndOutliersToNone) {
   Case c = chain_case(2, 0.5);
   std::vector<int> label = c.scene.part_of_point;

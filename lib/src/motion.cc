@@ -367,11 +367,15 @@ double noise_of(const std::vector<double>& own) {
 // which have objects of their own, are left out), then the upper median over objects, so that
 // one object tracked far more precisely than the others (a still background, thousands of KLT
 // tracks at 0.02 px) does not set the scale for the bodies in front of it; the median over
-// every point when no object has a residual.
-double object_noise(const PartsResult& parts, const std::vector<double>& own, int num_objects) {
+// every point when no object has a residual. Only parts of at least `min_triangles` triangles,
+// the parts the method keeps, speak for their object: each object has one vote, and a fragment
+// of one triangle whose two points straddle a hinge would otherwise be an object of its own
+// and, as the larger of two medians, set the scale for every body.
+double object_noise(const PartsResult& parts, const std::vector<double>& own, int num_objects, int min_triangles) {
   std::vector<std::vector<double>> by_object(num_objects);
   for (const Part& part : parts.parts) {
     if (part.object >= num_objects) continue;  // a seed
+    if (static_cast<int>(part.triangles.size()) < min_triangles) continue;  // a fragment
     for (int i : part.points) by_object[part.object].push_back(own[i]);
   }
   std::vector<double> medians;
@@ -831,7 +835,7 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   constexpr int kFinerScales = 12;
   const PartsResult given = told > 0 ? *result : PartsResult();
   auto rounds = [&](auto fits) {
-    out.noise = std::max(object_noise(*result, trimmed_own(tracks, *result, fits, origin, threads), filter.num_objects), floor);
+    out.noise = std::max(object_noise(*result, trimmed_own(tracks, *result, fits, origin, threads), filter.num_objects, min_triangles), floor);
     MotionOptions scaled = options;
     PartsResult best;
     int best_found = -1, best_merges = 0;

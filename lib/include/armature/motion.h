@@ -13,7 +13,10 @@
 // filter's objects), then the upper median over objects: tracker and elastic noise as the parts
 // see it, in pixels, whatever the density, length or amplitude; per object, so that one object
 // tracked far more precisely than the others (a still background, thousands of KLT tracks at
-// 0.02 px) does not set the scale for the bodies in front of it. Each
+// 0.02 px) does not set the scale for the bodies in front of it. Only the parts of at least
+// min_triangles triangles (the parts the method keeps) speak for their object: one fragment of
+// a triangle whose points straddle a hinge, an object of its own, was otherwise one of two votes
+// and the larger. Each
 // part's fit for it is robust: least trimmed squares (refitted three times to the half of its
 // points that fit best, Rousseeuw's C-steps), then reweighted (refitted twice to its points
 // within twice their median residual), so that a pyramid part across a hinge, which fits neither
