@@ -155,10 +155,20 @@ TEST_P(ExtractBoth, IncompleteTracksJoinTheirLinksOrAreLeftOut) {
   for (const ModelPart& part : model.parts) EXPECT_EQ(part.seen, every);
   for (const ModelJoint& joint : model.joints) EXPECT_EQ(joint.seen, every);
   EXPECT_EQ(parse_model_json(model_to_json(model, false).dump(), "m").incomplete, cut_ids);
+  // The same joints as from the complete tracks alone: with the default, the frames of the parts
+  // that took cut tracks are refitted to them too, which on exact data moves nothing but rounding.
   const Model alone = extract(complete_tracks(cut), options());
-  EXPECT_EQ(model_to_json(alone, false)["joints"], model_to_json(model, false)["joints"]);
   ASSERT_EQ(model.parts.size(), alone.parts.size());
   ASSERT_EQ(model.joints.size(), 2u);
+  ASSERT_EQ(alone.joints.size(), 2u);
+  for (size_t k = 0; k < model.joints.size(); ++k) {
+    EXPECT_EQ(model.joints[k].parts, alone.joints[k].parts);
+    EXPECT_LT(model.joints[k].inaccuracy, 1e-9);
+    ASSERT_EQ(model.joints[k].track.size(), alone.joints[k].track.size());
+    for (size_t t = 0; t < model.joints[k].track.size(); ++t) {
+      EXPECT_LT((model.joints[k].track[t] - alone.joints[k].track[t]).norm(), 1e-6) << "joint " << k << " frame " << t;
+    }
+  }
   const std::vector<int> links = true_link_of_parts(model, scene);  // fails on a part that mixes links
   int assigned = 0;
   for (size_t p = 0; p < model.parts.size(); ++p) {

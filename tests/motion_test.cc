@@ -421,6 +421,55 @@ TEST(Motion, ToldMorePartsThanFoundAFinerScaleSplitsThem) {
   EXPECT_NE(*labels.at(0).begin(), *labels.at(1).begin());
 }
 
+// The RMS over frames and over the link's corners of the distance between where `part`'s
+// frames carry each corner from frame 0 and where the link carries it.
+double frame_error(const synth::Scene& scene, const synth::ChainSceneOptions& o, const Part& part) {
+  double sum = 0;
+  int n = 0;
+  for (const Eigen::Vector2d& q : {Eigen::Vector2d(0, 0), Eigen::Vector2d(o.length, 0),
+                                  Eigen::Vector2d(0, o.width), Eigen::Vector2d(o.length, o.width)}) {
+    auto truth = [&](int t) { return Eigen::Vector2d(scene.hinge[0][t] + Eigen::Rotation2Dd(scene.angle[0][t]) * q); };
+    const Eigen::Vector2d local = part.to_part(0, truth(0));
+    for (int t = 0; t < o.frames; ++t, ++n) sum += (part.to_world(t, local) - truth(t)).squaredNorm();
+  }
+  return std::sqrt(sum / n);
+}
+
+TEST(Motion, RefittedFramesUseTheTracksThatMissFrames) {
+  // One link, two of its tracks seen throughout and every other one unseen over a third of the
+  // frames (a different third each): frames from the two alone follow their noise; refitted to
+  // every track over the frames each is seen in, they follow the link. Without noise both are
+  // exact, so the refit's positions of the incomplete tracks are consistent.
+  for (const double sigma : {0.0, 1.0}) {
+    synth::ChainSceneOptions o = synth::chain_options(1, 90, sigma);
+    synth::Scene scene = synth::make_chain(o);
+    Trajectories& tracks = scene.tracks;
+    const int frames = tracks.num_frames, n = tracks.num_points();
+    ASSERT_GE(n, 20);
+    tracks.seen.assign(static_cast<size_t>(n) * frames, 1);
+    for (int i = 2; i < n; ++i) {
+      const int first = (i * 37) % (frames - frames / 3);
+      for (int t = first; t < first + frames / 3; ++t) {
+        tracks.seen[static_cast<size_t>(i) * frames + t] = 0;
+        tracks.at(t, i) = Eigen::Vector2d::Constant(std::nan(""));
+      }
+    }
+    Part two, every;
+    fit_rigid_frames(tracks, {0, 1}, &two);
+    const double before = frame_error(scene, o, two);
+    std::vector<TrackRef> refs;
+    for (int i = 0; i < n; ++i) refs.push_back({&tracks, i});
+    fit_part_frames(refs, &every);
+    const double after = frame_error(scene, o, every);
+    if (sigma == 0) {
+      EXPECT_LT(before, 1e-9);
+      EXPECT_LT(after, 1e-9);
+    } else {
+      EXPECT_LT(after, 0.4 * before) << before << " px from two tracks, " << after << " px refitted";
+    }
+  }
+}
+
 TEST(Motion, SameResultAtAnyThreadCountAndNothingWhenOff) {
   const Case c = chain_case(4, 1.0);
   std::vector<int> label(c.scene.part_of_point.size());

@@ -113,8 +113,9 @@ py::array_t<int> pairs_of(const std::vector<std::array<int, 2>>& pairs) {
 
 // The model as a dict of numpy arrays: ids and labels per point (−1: none; the tracks' points,
 // or without tracks every point the model names, ascending), and per part its pose per frame
-// (the least-squares rigid motion of its points seen in every frame: origin and angle, the frame
-// its joints' local positions are in; None without tracks).
+// (its frames as extract() fits them, fit_part_frames: origin and angle, the frame its joints'
+// local positions are in; NaN when none of its tracks is seen in every frame, None without
+// tracks).
 py::dict model_dict(const Model& model, const Trajectories* tracks) {
   std::vector<int> ids;
   if (tracks) {
@@ -131,22 +132,25 @@ py::dict model_dict(const Model& model, const Trajectories* tracks) {
   for (size_t i = 0; i < ids.size(); ++i) labels.mutable_at(i) = -1;
   py::list parts;
   for (const ModelPart& mp : model.parts) {
-    std::vector<int> complete;
+    std::vector<TrackRef> refs;
+    bool framed = false;  // some of its tracks are seen in every frame
     for (int id : mp.points) {
       const int i = index.at(id);  // the model's own ids, or the tracks' (check_model_fits)
       labels.mutable_at(i) = mp.id;
-      if (tracks && tracks->seen_frames(i) == tracks->num_frames) complete.push_back(i);
+      if (!tracks) continue;
+      refs.push_back({tracks, i});
+      framed = framed || tracks->seen_frames(i) == tracks->num_frames;
     }
     py::object pose = py::none();
     if (tracks) {
       Array q({tracks->num_frames, 3});
       auto r = q.mutable_unchecked<2>();
       Part part;
-      if (!complete.empty()) fit_rigid_frames(*tracks, complete, &part);
+      if (framed) fit_part_frames(refs, &part);
       for (int t = 0; t < tracks->num_frames; ++t) {
-        r(t, 0) = complete.empty() ? std::nan("") : part.centroid[t].x();
-        r(t, 1) = complete.empty() ? std::nan("") : part.centroid[t].y();
-        r(t, 2) = complete.empty() ? std::nan("") : part.orientation[t];
+        r(t, 0) = framed ? part.centroid[t].x() : std::nan("");
+        r(t, 1) = framed ? part.centroid[t].y() : std::nan("");
+        r(t, 2) = framed ? part.orientation[t] : std::nan("");
       }
       pose = q;
     }

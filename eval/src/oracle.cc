@@ -65,7 +65,11 @@ Model oracle_model(const Trajectories& tracks, const synth::Truth& truth) {
     }
     frames.emplace_back();
     framed.push_back(complete.size() >= 2);
-    if (framed.back()) fit_rigid_frames(tracks, complete, &frames.back());
+    if (framed.back()) {
+      std::vector<TrackRef> refs;
+      for (int i : points) refs.push_back({&tracks, i});
+      fit_part_frames(refs, &frames.back());
+    }
   }
   model.num_objects = static_cast<int>(objects.size());
   for (const synth::TruthJoint& tj : truth.joints) {

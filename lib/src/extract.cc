@@ -155,8 +155,10 @@ namespace {
 // least e); else, as every track seen in fewer frames, it is unassigned.
 constexpr double kAmbiguity = 2;
 
+// `taken` gets, per part, the indices in `input` of the tracks it took.
 void assign_incomplete(const Trajectories& input, const std::vector<int>& incomplete, const std::vector<Part>& parts,
-                       double limit, int threads, Model* model) {
+                       double limit, int threads, Model* model, std::vector<std::vector<int>>* taken) {
+  taken->assign(parts.size(), {});
   std::vector<int> index;  // of each incomplete id in input
   for (int i = 0, k = 0; i < input.num_points() && k < static_cast<int>(incomplete.size()); ++i) {
     if (input.point_ids[i] == incomplete[k]) index.push_back(i), ++k;
@@ -198,6 +200,7 @@ void assign_incomplete(const Trajectories& input, const std::vector<int>& incomp
     const int id = input.point_ids[index[k]];
     if (best_part[k] >= 0) {
       model->parts[best_part[k]].points.push_back(id);
+      (*taken)[best_part[k]].push_back(index[k]);
     } else {
       model->unassigned.push_back(id);
     }
@@ -273,6 +276,38 @@ Trajectories extractable_tracks(const Trajectories& input, std::vector<int>* dro
 
 namespace {
 
+// The frames of each part that took incomplete tracks (taken[p], indices in `incomplete`),
+// refitted to all of its tracks over the frames each is seen in (fit_part_frames), and the
+// joints of those parts refined again in the new frames (the joints' validity was decided on
+// the complete tracks; μ and the track are the refined joint's, or with refine_joints off the
+// same local positions', in the new frames).
+void refit_with_incomplete(const Trajectories& tracks, const Trajectories& incomplete,
+                           const std::vector<std::vector<int>>& taken, const VerifyOptions& verify,
+                           int threads, PartsResult* parts, Model* model) {
+  const int num_parts = static_cast<int>(parts->parts.size());
+#pragma omp parallel for num_threads(threads) schedule(dynamic)
+  for (int p = 0; p < num_parts; ++p) {
+    if (taken[p].empty()) continue;
+    std::vector<TrackRef> refs;
+    for (int i : parts->parts[p].points) refs.push_back({&tracks, i});
+    for (int i : taken[p]) refs.push_back({&incomplete, i});
+    fit_part_frames(refs, &parts->parts[p]);
+  }
+  auto refitted = [&taken](int p) { return !taken[p].empty(); };
+  for (ModelJoint& mj : model->joints) {
+    if (!refitted(mj.parts[0]) && !refitted(mj.parts[1])) continue;
+    Joint j;
+    j.part_a = mj.parts[0];
+    j.part_b = mj.parts[1];
+    j.c_part_a = mj.local_a;
+    j.c_part_b = mj.local_b;
+    if (verify.refine) refine_selected(parts->parts, verify, j);
+    mj.local_a = j.c_part_a;
+    mj.local_b = j.c_part_b;
+    mj.inaccuracy = joint_track(parts->parts[j.part_a], parts->parts[j.part_b], j.c_part_a, j.c_part_b, &mj.track);
+  }
+}
+
 // extract() of the complete `tracks` of an input of `num_points`, whose others are `dropped`
 // (their ids) and are read from `incomplete` (which may hold the complete ones too); with the
 // triangle baseline's joints (baseline_joints.h) when `triangle_baseline`.
@@ -332,7 +367,11 @@ Model extract_complete(const Trajectories& tracks, const Trajectories& incomplet
     // Told the number of parts, stage 5b labels every point; so here.
     const double limit = groups > 0 ? std::numeric_limits<double>::infinity()
                                     : options.motion.assign_scale * model.motion_noise;
-    assign_incomplete(incomplete, model.incomplete, parts.parts, limit, threads, &model);
+    std::vector<std::vector<int>> taken;
+    assign_incomplete(incomplete, model.incomplete, parts.parts, limit, threads, &model, &taken);
+    if (options.motion.rigid_frames) {
+      refit_with_incomplete(tracks, incomplete, taken, options.verify, threads, &parts, &model);
+    }
   }
   mark_frames_seen(tracks, incomplete, &model);
   return model;

@@ -902,4 +902,92 @@ void fit_rigid_frames(const Trajectories& tracks, const std::vector<int>& points
   }
 }
 
+void refit_rigid_frames(const std::vector<TrackRef>& points, int rounds, Part* part) {
+  const int frames = static_cast<int>(part->centroid.size());
+  std::vector<Complex> local(points.size());
+  std::vector<bool> used(points.size(), true);
+  // The frames as complex numbers: p_world = origin[t] + rotation[t] · p_part (one cos and sin
+  // per frame and round, not per position).
+  std::vector<Complex> origin(frames), rotation(frames);
+  auto take_frames = [&] {
+    for (int t = 0; t < frames; ++t) {
+      origin[t] = complex_of(part->centroid[t]);
+      rotation[t] = Complex(std::cos(part->orientation[t]), std::sin(part->orientation[t]));
+    }
+  };
+  auto seen = [&](size_t k, int t) { return points[k].tracks->visible(t, points[k].index); };
+  auto image = [&](size_t k, int t) { return complex_of(points[k].tracks->at(t, points[k].index)); };
+  auto in_part = [&](size_t k, int t) { return conj(rotation[t]) * (image(k, t) - origin[t]); };
+  take_frames();
+  for (int round = 0; round < rounds; ++round) {
+    for (size_t k = 0; k < points.size(); ++k) {
+      Complex sum;
+      int n = 0;
+      for (int t = 0; t < frames; ++t) {
+        if (seen(k, t)) sum += in_part(k, t), ++n;
+      }
+      local[k] = sum / std::max(n, 1);
+    }
+    double previous = part->orientation[0];
+    for (int t = 0; t < frames; ++t) {
+      Complex mean_q, mean_x;
+      int n = 0;
+      for (size_t k = 0; k < points.size(); ++k) {
+        if (!used[k] || !seen(k, t)) continue;
+        mean_q += local[k];
+        mean_x += image(k, t);
+        ++n;
+      }
+      Complex cross;
+      for (size_t k = 0; n >= 2 && k < points.size(); ++k) {
+        if (used[k] && seen(k, t)) cross += conj(local[k] - mean_q / n) * (image(k, t) - mean_x / n);
+      }
+      if (n < 2 || norm(cross) == 0) {
+        previous = part->orientation[t];
+        continue;
+      }
+      // The angle nearest the previous frame's: frames are unwrapped, as fit_rigid_frames' are.
+      double angle = std::atan2(cross.im, cross.re);
+      angle += 2 * M_PI * std::round((previous - angle) / (2 * M_PI));
+      const Complex turn(std::cos(angle), std::sin(angle));
+      const Complex at = mean_x / n - turn * (mean_q / n);
+      part->orientation[t] = angle;
+      part->centroid[t] = Eigen::Vector2d(at.re, at.im);
+      previous = angle;
+    }
+    take_frames();
+    // Robust as stage 5b's fits are: the next round fits the points within twice the median
+    // RMS residual under these poses, so that a track that slides along the part's edge (a
+    // tracker's window half on the background) does not drag its frames.
+    if (round + 1 == rounds) break;
+    std::vector<double> e(points.size());
+    for (size_t k = 0; k < points.size(); ++k) {
+      double sum = 0;
+      int n = 0;
+      for (int t = 0; t < frames; ++t) {
+        if (seen(k, t)) sum += norm(in_part(k, t) - local[k]), ++n;
+      }
+      e[k] = std::sqrt(sum / std::max(n, 1));
+    }
+    const double limit = 2 * upper_median(e);
+    for (size_t k = 0; k < points.size(); ++k) used[k] = e[k] <= limit;
+  }
+}
+
+void fit_part_frames(const std::vector<TrackRef>& points, Part* part) {
+  constexpr int kRefitRounds = 3;
+  const Trajectories* complete_in = nullptr;
+  std::vector<int> complete;
+  for (const TrackRef& r : points) {
+    if (r.tracks->seen_frames(r.index) != r.tracks->num_frames) continue;
+    if (complete_in && complete_in != r.tracks) throw Error("fit_part_frames: complete tracks from two sources");
+    complete_in = r.tracks;
+    complete.push_back(r.index);
+  }
+  if (!complete_in) throw Error("fit_part_frames: no track is seen in every frame");
+  std::sort(complete.begin(), complete.end());
+  fit_rigid_frames(*complete_in, complete, part);
+  if (complete.size() < points.size()) refit_rigid_frames(points, kRefitRounds, part);
+}
+
 }  // namespace armature

@@ -93,9 +93,6 @@ double inaccuracy(const Part& a, const Part& b, const Hypothesis& h, double give
   return mu;
 }
 
-namespace {
-
-// The joint refined over every frame when it stays valid; its μ from the refined local positions.
 void refine_selected(const std::vector<Part>& parts, const VerifyOptions& verify, Joint& j) {
   constexpr int kReweightings = 5;
   const Part& a = parts[j.part_a];
@@ -107,8 +104,6 @@ void refine_selected(const std::vector<Part>& parts, const VerifyOptions& verify
   j.c_part_b = c_b;
   j.inaccuracy = mu;
 }
-
-}  // namespace
 
 std::vector<Joint> find_joints(const std::vector<Part>& parts, int num_frames,
                                const HypothesesOptions& hypotheses, const VerifyOptions& verify,

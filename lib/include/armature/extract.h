@@ -100,7 +100,9 @@ Trajectories extractable_tracks(const Trajectories& input, std::vector<int>* dro
 // and tree come from the complete tracks (extractable_tracks); the others are listed in
 // Model::incomplete and, with stage 5b (motion_groups, the default; not --paper), each seen in at
 // least 3 frames then goes to the part whose frames carry it over those frames within
-// assign_scale · s (RMS scatter of its positions in the part's frame), else is unassigned.
+// assign_scale · s (RMS scatter of its positions in the part's frame), else is unassigned; the
+// frames of a part that took some are refitted to all of its tracks (fit_part_frames) and its
+// joints refined again in them (with rigid_frames; their validity was decided before).
 // `groups` > 0
 // tells stage 5b the number of rigid parts (motion.h, step 2c); it needs motion_groups.
 Model extract(const Trajectories& tracks, const ExtractOptions& options, int groups = 0);

@@ -60,6 +60,11 @@ std::pair<Eigen::Vector2d, Eigen::Vector2d> refine_joint(const Part& a, const Pa
 double joint_track(const Part& a, const Part& b, const Eigen::Vector2d& c_a, const Eigen::Vector2d& c_b,
                    std::vector<Eigen::Vector2d>* track);
 
+// The selected joint j refined over every frame (refine_joint, Huber's loss) when its μ stays
+// below ε_v, its μ then from the refined local positions; else j as it was. find_joints does
+// this to each joint it selects when verify.refine.
+void refine_selected(const std::vector<Part>& parts, const VerifyOptions& verify, Joint& j);
+
 // μ of hypothesis h; stops early and returns a value ≥ give_up_at once μ reaches it.
 double inaccuracy(const Part& a, const Part& b, const Hypothesis& h,
                   double give_up_at = std::numeric_limits<double>::infinity());

@@ -8,7 +8,9 @@
 // positions p at frame 0 and q at t, the translation the centroid m(t); fit_rigid_frames in
 // armature/motion.h, which stage 5b uses too), over the part's tracks seen in every frame, as the
 // methods have them (a part with fewer than 2 of those has no frames, and its joints are left out):
-//     p_world(t) = m(t) + R(θ(t)) p_part,   p_part in frame-0 coordinates about m(0).
+//     p_world(t) = m(t) + R(θ(t)) p_part,   p_part in frame-0 coordinates about m(0);
+// then, when the part has tracks that miss frames, refitted to all of its tracks over the frames
+// each is seen in, as the default's parts are (fit_part_frames, armature/motion.h).
 // Joints: for each true joint (a, b) the local positions c_a, c_b that minimise
 //     Σ_t ‖m_a(t) + R_a(t) c_a − m_b(t) − R_b(t) c_b‖²
 // (linear least squares in four unknowns, the minimum-norm solution where two parts never turn
