@@ -166,7 +166,8 @@ TEST_P(ExtractBoth, IncompleteTracksJoinTheirLinksOrAreLeftOut) {
     EXPECT_LT(model.joints[k].inaccuracy, 1e-9);
     ASSERT_EQ(model.joints[k].track.size(), alone.joints[k].track.size());
     for (size_t t = 0; t < model.joints[k].track.size(); ++t) {
-      EXPECT_LT((model.joints[k].track[t] - alone.joints[k].track[t]).norm(), 1e-6) << "joint " << k << " frame " << t;
+      EXPECT_LT((model.joints[k].track[t] - alone.joints[k].track[t]).norm(), 1e-6)
+          << "joint " << k << " frame " << t;
     }
   }
   const std::vector<int> links = true_link_of_parts(model, scene);  // fails on a part that mixes links

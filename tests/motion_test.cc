@@ -112,13 +112,12 @@ TEST(Motion, NoiseScaleOfAPartAcrossAHingeIsItsMainLinksNoise) {
 TEST(Motion, AFragmentThatIsAnObjectOfItsOwnDoesNotSetTheNoiseScale) {
   // Two links, each its part, and a fragment of one triangle that the filter left as a second
   // object, with two of its points (the third went to a link), one on each link: its fit
-  // measures the change of their distance as the hinge turns. With one vote per object the larger of the two medians was the
-  // fragment's; a part of fewer than min_triangles triangles, which the stage drops, does not
-  // speak for its object.
+  // measures the change of their distance as the hinge turns. With one vote per object the
+  // larger of the two medians was the fragment's; a part of fewer than min_triangles triangles,
+  // which the stage drops, does not speak for its object.
   const Case c = chain_case(2, 0.5);
   std::vector<int> label = c.scene.part_of_point;
   const auto& link = c.scene.part_of_point;
-  std::vector<int> fragment;
   for (int want : {0, 1}) {
     int far = -1;  // the point of link `want`, not yet taken, farthest from the hinge
     double distance = -1;

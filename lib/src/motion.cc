@@ -902,6 +902,9 @@ void fit_rigid_frames(const Trajectories& tracks, const std::vector<int>& points
   }
 }
 
+namespace {
+
+// fit_part_frames' refit (motion.h): `rounds` alternations from the part's frames.
 void refit_rigid_frames(const std::vector<TrackRef>& points, int rounds, Part* part) {
   const int frames = static_cast<int>(part->centroid.size());
   std::vector<Complex> local(points.size());
@@ -973,6 +976,8 @@ void refit_rigid_frames(const std::vector<TrackRef>& points, int rounds, Part* p
     for (size_t k = 0; k < points.size(); ++k) used[k] = e[k] <= limit;
   }
 }
+
+}  // namespace
 
 void fit_part_frames(const std::vector<TrackRef>& points, Part* part) {
   constexpr int kRefitRounds = 3;

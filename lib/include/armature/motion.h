@@ -138,22 +138,17 @@ struct TrackRef {
   int index = 0;
 };
 
-// A part's frames refitted to every track it holds, including those that miss frames: each
-// point's position in the part's frame is the mean, over the frames it is seen in, of its
-// image under the current frames (to_part); each frame's pose is then the least-squares rigid
-// motion (2D Kabsch) that carries the positions of the points seen in that frame onto their
-// images, its angle unwrapped from the previous frame's; the rounds after the first fit only the
-// points within twice the median RMS residual of the round before (as stage 5b's robust fits
-// reweight). `rounds` alternations, starting from
-// the part's frames (fit_rigid_frames of its complete tracks), whose convention the positions
-// keep (the origin near the complete tracks' centroid, the angle near 0 at frame 0); a frame
-// with fewer than two points seen keeps its pose.
-void refit_rigid_frames(const std::vector<TrackRef>& points, int rounds, Part* part);
-
 // The frames extract() gives a part of these tracks: fit_rigid_frames of those seen in every
-// frame (which are of one Trajectories), then, when some miss frames, refit_rigid_frames of them
-// all, three rounds (every track, then twice the robust set). The oracle's parts and the Python
-// model's poses are framed so too. At least one of `points` is seen in every frame.
+// frame (which are of one Trajectories), then, when some miss frames, refitted to them all over
+// the frames each is seen in. The refit alternates three times: each track's position in the
+// part's frame is the mean, over the frames it is seen in, of its image under the current frames
+// (to_part); each frame's pose is then the least-squares rigid motion (2D Kabsch) that carries
+// the positions of the tracks seen in that frame onto their images, its angle unwrapped from the
+// previous frame's. The second and third rounds fit only the tracks within twice the median RMS
+// residual of the round before (as stage 5b's robust fits reweight). The complete tracks' frames
+// set the convention (origin near their centroid, angle near 0 at frame 0); a frame with fewer
+// than two tracks seen keeps their pose. The oracle's parts and the Python model's poses are
+// framed so too. At least one of `points` is seen in every frame.
 void fit_part_frames(const std::vector<TrackRef>& points, Part* part);
 
 }  // namespace armature
