@@ -433,6 +433,7 @@ TEST_F(SweepFilesRun, ResumesWhereItStoppedAndMergesShards) {
   size_t mid = 0;
   for (int field = 0; field < 25; ++field) mid = fourth.find(',', mid) + 1;
   file("resumed/t.csv", cut + fourth.substr(0, mid - 1));
+  std::filesystem::copy_file(columns_path(whole.csv), path("resumed/t.columns.json"));
   ran = 0;
   const ShardOutcome resumed = run_sweep_shard(c, path("resumed"), {}, 1, quiet, count);
   EXPECT_EQ(resumed.resumed, 1u);  // run 0 had both methods' rows; run 1 only one, whole
@@ -447,6 +448,38 @@ TEST_F(SweepFilesRun, ResumesWhereItStoppedAndMergesShards) {
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("rows are missing"), std::string::npos) << e.what();
+  }
+  // Rows of another build are refused, whether resumed or merged: the file, the two builds, and
+  // what to do; nothing is run and the CSV stays as it was.
+  const std::string columns = read_text_file(columns_path(parts[1]));
+  const std::string mine = "\"build\": \"" + build_id() + "\"";
+  ASSERT_NE(columns.find(mine), std::string::npos) << columns;
+  std::string theirs = columns;
+  theirs.replace(columns.find(mine), mine.size(), "\"build\": \"0123456789abcdef\"");
+  file("shards/t.shard-2-of-2.columns.json", theirs);
+  const std::string before = read_text_file(parts[1]);
+  for (const bool merging : {false, true}) {
+    try {
+      if (merging) {
+        merge_sweep_csvs(c, path("mixed"), parts);
+      } else {
+        run_sweep_shard(c, path("shards"), {2, 2}, 1, quiet, count);
+      }
+      FAIL() << merging;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(columns_path(parts[1]) + ": written by build 0123456789abcdef, not by build "),
+                std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("move " + parts[1] + " away"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(read_text_file(parts[1]), before);
+  EXPECT_FALSE(std::filesystem::exists(path("mixed/t.csv")));
+  std::filesystem::remove(columns_path(parts[1]));
+  try {
+    run_sweep_shard(c, path("shards"), {2, 2}, 1, quiet, count);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(columns_path(parts[1]) + ": records no build"), std::string::npos) << e.what();
   }
   // A row of another config is refused, naming the file and line.
   auto other = j;

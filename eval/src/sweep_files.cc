@@ -3,6 +3,8 @@
 
 #include "armature/json.h"
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
@@ -127,12 +129,53 @@ std::string columns_path(const std::string& csv) {
   return (fs::path(csv).replace_extension(".columns.json")).string();
 }
 
+std::string build_id() {
+  static const std::string id = [] {
+    Dl_info info{};
+    if (dladdr(reinterpret_cast<void*>(&build_id), &info) == 0 || info.dli_fname == nullptr) {
+      throw Error("build_id: cannot find the file this code was loaded from");
+    }
+    // dli_fname is argv[0] for the executable itself, which may be a bare name on the PATH.
+    const std::string file = fs::exists(info.dli_fname) ? info.dli_fname : "/proc/self/exe";
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw Error("build_id: cannot read " + file);
+    uint64_t h = 1469598103934665603ull;
+    char buffer[1 << 16];
+    while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+      for (std::streamsize k = 0; k < in.gcount(); ++k) h = (h ^ static_cast<unsigned char>(buffer[k])) * 1099511628211ull;
+    }
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+    return std::string(hex);
+  }();
+  return id;
+}
+
 namespace {
 
+// The build recorded beside `csv` (its columns.json), or "" when there is none.
+std::string recorded_build(const std::string& csv) {
+  const std::string columns = columns_path(csv);
+  if (!fs::exists(columns)) return "";
+  const Json j = parse_json(read_text_file(columns), columns);
+  return j.is_object() && j.contains("build") && j["build"].is_string() ? j["build"].get<std::string>() : "";
+}
+
+// Throws unless `csv` was written by the build `build`.
+void require_build(const std::string& csv, const std::string& build, const std::string& what) {
+  const std::string recorded = recorded_build(csv);
+  if (!recorded.empty() && recorded == build) return;
+  throw Error(columns_path(csv) + ": " +
+              (recorded.empty() ? "records no build" : "written by build " + recorded) + ", not by build " +
+              build + " " + what + "; its rows are another build's numbers: move " + csv +
+              " away to start afresh");
+}
+
 // The CSV, then its columns.json.
-void write_csv(const std::string& csv, const std::string& text) {
+void write_csv(const std::string& csv, const std::string& text, const std::string& build) {
   write_text_file_atomic(csv, text);
   nlohmann::ordered_json columns;
+  columns["build"] = build;
   columns["axes"] = synth_axes();
   columns["settings"] = result_keys(extract_settings());
   columns["metrics"] = metric_table_to_json();
@@ -157,7 +200,10 @@ ShardOutcome run_sweep_shard(const SweepConfig& config, const std::string& dir, 
   outcome.csv = sweep_csv_path(dir, config, shard);
   outcome.runs = mine.size();
   CsvRows rows;
-  if (fs::exists(outcome.csv)) rows = read_csv_rows(outcome.csv, config, plan);
+  if (fs::exists(outcome.csv)) {
+    require_build(outcome.csv, build_id(), "(this one)");
+    rows = read_csv_rows(outcome.csv, config, plan);
+  }
   std::vector<Run> todo;
   for (const Run& r : mine) {
     bool complete = true;
@@ -167,7 +213,7 @@ ShardOutcome run_sweep_shard(const SweepConfig& config, const std::string& dir, 
   outcome.resumed = mine.size() - todo.size();
   started(outcome);
   // Rewritten from the rows read, so that a cut last row is gone before rows are appended.
-  write_csv(outcome.csv, sorted_csv(config, plan, rows));
+  write_csv(outcome.csv, sorted_csv(config, plan, rows), build_id());
   {
     std::ofstream append(outcome.csv, std::ios::app);
     size_t done = 0;
@@ -181,7 +227,7 @@ ShardOutcome run_sweep_shard(const SweepConfig& config, const std::string& dir, 
       progress(++done, todo.size());
     });
   }
-  write_csv(outcome.csv, sorted_csv(config, plan, rows));
+  write_csv(outcome.csv, sorted_csv(config, plan, rows), build_id());
   return outcome;
 }
 
@@ -190,11 +236,14 @@ std::string merge_sweep_csvs(const SweepConfig& config, const std::string& dir,
   create_directory(dir);
   const std::vector<Run> plan = plan_runs(config);
   CsvRows rows;
+  // The shards' own build, which need not be the merging one's (a login node may have another).
+  const std::string build = parts.empty() ? build_id() : recorded_build(parts.front());
   for (const std::string& part : parts) {
+    require_build(part, build, "(that of " + parts.front() + ")");
     for (auto& [key, row] : read_csv_rows(part, config, plan)) rows.emplace(key, row);
   }
   const std::string csv = sweep_csv_path(dir, config, {});
-  write_csv(csv, sorted_csv(config, plan, rows));
+  write_csv(csv, sorted_csv(config, plan, rows), build);
   const size_t expected = plan.size() * config.methods.size();
   if (rows.size() != expected) {
     throw Error("sweep --merge: " + std::to_string(expected - rows.size()) + " of " +

@@ -31,8 +31,13 @@ std::vector<Run> shard_runs(const std::vector<Run>& plan, Shard shard);
 std::string sweep_csv_path(const std::string& dir, const SweepConfig& config, Shard shard);
 // Beside each CSV, X.columns.json describes its columns: {"settings": [keys], "metrics":
 // metric_table_to_json()}; the report script reads the metrics' labels, units and directions
-// from it. Written with every CSV.
+// from it. Written with every CSV, with "build": build_id().
 std::string columns_path(const std::string& csv);
+// The identity of the code that runs: FNV-1a (64 bits, hex) of the file that holds it (the
+// executable, or the shared library the sweep code is in). A CSV resumes, and shards merge, only
+// under the build that wrote them: rows of another build are another method's numbers, and a
+// resumed sweep would mix them in silently.
+std::string build_id();
 
 // Rows by row_key.
 using CsvRows = std::map<std::string, std::string>;
