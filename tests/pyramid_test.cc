@@ -223,6 +223,32 @@ TEST(Pyramid, GivenBaseDissimilaritiesBuildTheSamePyramid) {
   EXPECT_THROW(build_pyramid(short_of_one, PyramidOptions{}), Error);
 }
 
+// Carried up in place (keep_level_signals false, as extract builds it), the pyramid is the one
+// that keeps every level's signals, bit for bit, at any thread count: each level's parents,
+// edge weights and Int, and the top's signals, which are the only ones it keeps.
+TEST(Pyramid, SignalsCarriedUpInPlaceAreTheKeptOnes) {
+  const synth::Scene scene = synth::make_chain(synth::chain_options(4, 201, 0.7));
+  const Triangulation tri = triangulate(first_frame(scene.tracks));
+  const FilterResult filter = filter_triangles(scene.tracks, tri, {});
+  const PyramidInput in = reference::base_of(scene.tracks, tri, filter, 2);
+  const Pyramid kept = build_pyramid(in, PyramidOptions{}, 2, true);
+  ASSERT_GT(kept.levels.size(), 3u);
+  for (int threads : {1, 2}) {
+    const Pyramid carried = build_pyramid(in, PyramidOptions{}, threads, false);
+    ASSERT_EQ(carried.levels.size(), kept.levels.size());
+    for (size_t k = 0; k < kept.levels.size(); ++k) {
+      const PyramidLevel &a = kept.levels[k], &b = carried.levels[k];
+      EXPECT_EQ(a.parent, b.parent) << "level " << k;
+      ASSERT_EQ(a.edges.size(), b.edges.size()) << "level " << k;
+      for (size_t e = 0; e < a.edges.size(); ++e) EXPECT_EQ(a.edges[e].weight, b.edges[e].weight) << "level " << k;
+      ASSERT_EQ(a.vertices.size(), b.vertices.size()) << "level " << k;
+      for (size_t v = 0; v < a.vertices.size(); ++v) EXPECT_EQ(a.vertices[v].internal, b.vertices[v].internal);
+      EXPECT_EQ(b.signals.size(), k + 1 == kept.levels.size() ? a.signals.size() : 0) << "level " << k;
+    }
+    EXPECT_TRUE(carried.top().signals == kept.top().signals) << threads << " threads";
+  }
+}
+
 TEST(Pyramid, MergeRuleIsPluggable) {
   struct NeverContract : MergeRule {
     double weight(const PyramidLevel&, int, int, double w) const override { return w; }

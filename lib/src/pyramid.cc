@@ -280,7 +280,8 @@ void select_kernel_edges(PyramidLevel& level, const MergeRule& rule) {
 
 // Step 3: the contraction kernels of level's kernel edges, their survivors (the lowest vertex of
 // each), and the next level's vertices with their receptive fields, Int and carried signals.
-PyramidLevel contract_level(PyramidLevel& level, int num_triangles, int threads) {
+// In place, the next level's signals are written over the level's, which it takes.
+PyramidLevel contract_level(PyramidLevel& level, int num_triangles, int threads, bool in_place) {
   const int num_vertices = static_cast<int>(level.vertices.size());
   DisjointSets kernels(num_vertices);
   for (int e : level.kernel_edges) kernels.unite(level.edges[e].u, level.edges[e].v);
@@ -326,19 +327,37 @@ PyramidLevel contract_level(PyramidLevel& level, int num_triangles, int threads)
   // to back. Each thread makes a range of parents; as parents are numbered by their lowest
   // child, it reads mostly its own part of the signals.
   const int frames = static_cast<int>(level.signals.rows());
-  up.signals.resize(frames, num_next);
+  if (in_place) {
+    // Parent p is numbered by its lowest child, so each of its children is p or after it, and
+    // column p, unless p is its own first child, is a child of a parent before p: taken in
+    // ascending order, no parent reads a column an earlier one wrote. One thread does them, each
+    // with the same terms as below, hence the same sums. The matrix then shrinks where it lies,
+    // so that two levels' signals, on dense tracks the largest data, are never held at once.
+    for (int p = 0; p < num_next; ++p) {
+      for (int i = first[p]; i < first[p + 1]; ++i) {
+        const int v = members[i];
+        simd::mean_term(i == first[p], i + 1 == first[p + 1], level.vertices[v].size(), level.signals.col(v).data(),
+                        static_cast<double>(next[p].size()), frames, level.signals.col(p).data());
+      }
+    }
+    level.signals.conservativeResize(frames, num_next);
+    up.signals = std::move(level.signals);
+    level.signals = Signals();
+  } else {
+    up.signals.resize(frames, num_next);
 #pragma omp parallel num_threads(threads_for(int64_t{num_vertices} * frames, threads))
-  {
-    const int share = omp_get_thread_num(), shares = omp_get_num_threads();
-    const int begin = static_cast<int>(static_cast<int64_t>(num_next) * share / shares);
-    const int end = static_cast<int>(static_cast<int64_t>(num_next) * (share + 1) / shares);
-    const int lowest = begin < end ? members[first[begin]] : num_vertices;
-    for (int v = lowest; v < num_vertices; ++v) {
-      const int p = level.parent[v];
-      if (p < begin || p >= end) continue;
-      simd::mean_term(v == members[first[p]], v == members[first[p + 1] - 1],
-                      level.vertices[v].size(), level.signals.col(v).data(),
-                      static_cast<double>(next[p].size()), frames, up.signals.col(p).data());
+    {
+      const int share = omp_get_thread_num(), shares = omp_get_num_threads();
+      const int begin = static_cast<int>(static_cast<int64_t>(num_next) * share / shares);
+      const int end = static_cast<int>(static_cast<int64_t>(num_next) * (share + 1) / shares);
+      const int lowest = begin < end ? members[first[begin]] : num_vertices;
+      for (int v = lowest; v < num_vertices; ++v) {
+        const int p = level.parent[v];
+        if (p < begin || p >= end) continue;
+        simd::mean_term(v == members[first[p]], v == members[first[p + 1] - 1],
+                        level.vertices[v].size(), level.signals.col(v).data(),
+                        static_cast<double>(next[p].size()), frames, up.signals.col(p).data());
+      }
     }
   }
   for (int e : level.kernel_edges) {
@@ -358,11 +377,11 @@ Pyramid build_pyramid(PyramidInput input, const MergeRule& rule, int threads, bo
     PyramidLevel& level = pyramid.levels.back();
     select_kernel_edges(level, rule);
     if (level.kernel_edges.empty()) break;
-    PyramidLevel up = contract_level(level, num_triangles, threads);
+    // Without keep_level_signals the level's signals are carried up in place: the next level
+    // reads only its own.
+    PyramidLevel up = contract_level(level, num_triangles, threads, !keep_level_signals);
     // Step 4: parallel edges become one, self-loops go.
     up.edges = contract_edges(level.edges, level.parent, up, rule, threads);
-    // The level's signals have been carried up; the next level reads only its own.
-    if (!keep_level_signals) level.signals = Signals();
     pyramid.levels.push_back(std::move(up));  // invalidates `level`
   }
   return pyramid;
