@@ -330,14 +330,22 @@ PyramidLevel contract_level(PyramidLevel& level, int num_triangles, int threads,
   if (in_place) {
     // Parent p is numbered by its lowest child, so each of its children is p or after it, and
     // column p, unless p is its own first child, is a child of a parent before p: taken in
-    // ascending order, no parent reads a column an earlier one wrote. One thread does them, each
-    // with the same terms as below, hence the same sums. The matrix then shrinks where it lies,
-    // so that two levels' signals, on dense tracks the largest data, are never held at once.
-    for (int p = 0; p < num_next; ++p) {
-      for (int i = first[p]; i < first[p + 1]; ++i) {
-        const int v = members[i];
-        simd::mean_term(i == first[p], i + 1 == first[p + 1], level.vertices[v].size(), level.signals.col(v).data(),
-                        static_cast<double>(next[p].size()), frames, level.signals.col(p).data());
+    // ascending order, no parent reads a column an earlier one wrote. Each thread takes them all
+    // over its own frames (in eights, a cache line of doubles), with the same terms as below,
+    // hence the same sums. The matrix then shrinks where it lies, so that two levels' signals,
+    // on dense tracks the largest data, are never held at once.
+#pragma omp parallel num_threads(threads_for(int64_t{num_vertices} * frames, threads))
+    {
+      const int share = omp_get_thread_num(), shares = omp_get_num_threads(), eights = (frames + 7) / 8;
+      const int t0 = std::min(frames, 8 * (eights * share / shares));
+      const int t1 = std::min(frames, 8 * (eights * (share + 1) / shares));
+      for (int p = 0; p < num_next && t0 < t1; ++p) {
+        for (int i = first[p]; i < first[p + 1]; ++i) {
+          const int v = members[i];
+          simd::mean_term(i == first[p], i + 1 == first[p + 1], level.vertices[v].size(),
+                          level.signals.col(v).data() + t0, static_cast<double>(next[p].size()), t1 - t0,
+                          level.signals.col(p).data() + t0);
+        }
       }
     }
     level.signals.conservativeResize(frames, num_next);

@@ -133,7 +133,7 @@ std::unique_ptr<MergeRule> make_merge_rule(const PyramidOptions& options);
 // depend on it. A MergeRule must be safe to call from several threads at once.
 // The input's signals become G_0's (move it in to spare a copy). Without keep_level_signals only
 // the top level keeps its signals (the parts' orientations; stage 5 reads no other), and each
-// level's are carried up in place, over its own (one thread; the same sums): the signals are the
+// level's are carried up in place, over its own (the same sums): the signals are the
 // largest data of dense tracks, and two levels of them are never held at once. Throws
 // Error when the input is not a graph of its vertices or lacks a Δ for a pair.
 Pyramid build_pyramid(PyramidInput input, const PyramidOptions& options, int threads = 1,
