@@ -351,6 +351,14 @@ TEST(Motion, BodiesTurningInDepthAreOneAffinePartEachAndNotPlanarOnes) {
   const MotionResult p = group_by_motion(tracks, tri, filter, MotionOptions{}, 1, &planar);
   EXPECT_GT(p.noise, 0.1);
   EXPECT_EQ(planar.parts.size(), 1u);
+  // Told two, the planar default's step 2c merges under the affine model, every part having the
+  // five points its fit needs: each body whole, the two apart. (The planar model's merge puts a
+  // fragment of one body with the other.)
+  PartsResult told = given_parts(tracks, tri, label);
+  group_by_motion(tracks, tri, filter, MotionOptions{}, 1, &told, 1, 2);
+  ASSERT_EQ(told.parts.size(), 2u);
+  EXPECT_NE(told.part_of_point[0], told.part_of_point[per_body]);
+  for (int i = 0; i < 2 * per_body; ++i) EXPECT_EQ(told.part_of_point[i], told.part_of_point[i / per_body * per_body]) << i;
 }
 
 TEST(Motion, ToldFewerPartsTheClosestMotionsMergeAndEveryPointHasAPart) {

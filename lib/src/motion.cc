@@ -584,12 +584,13 @@ DisjointSets motion_sets(const Trajectories& tracks, const Triangulation& tri, c
 }
 
 // Rounds of steps 1, 2 and 2b under one model; returns the number of merges. The rounds end
-// when one leaves the parts as it found them, or after kRounds, a bound.
+// when one leaves the parts as it found them, or after kRounds, a bound. Told the number of
+// parts (`told` > 0), one round of step 2c instead.
 constexpr int kRounds = 8;
 template <class Sums>
 int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const FilterResult& filter,
                      const MotionOptions& options, int min_triangles, int told, Fits<Sums> fits, double noise,
-                     Complex origin, PartsResult* result, int threads, int* found) {
+                     Complex origin, PartsResult* result, int threads) {
   std::vector<Part>& parts = result->parts;
   const int n = tracks.num_points();
   const std::vector<int>& sample = fits.sample;
@@ -604,7 +605,7 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
   }
   const double assign_limit = options.assign_scale * noise;
   int merges = 0;
-  bool telling = false;  // the last round, told the number of parts
+  const bool telling = told > 0;
   for (int round = 0;; ++round) {
     // 1. Merging.
     const int num_parts = static_cast<int>(parts.size());
@@ -741,14 +742,7 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
     // across two bodies keeps the one its fit follows and loses the other's points, which
     // become a part of their own here. Then every part's motion is refitted to its points,
     // and the rounds go on until one leaves the parts as it found them.
-    if (telling) break;
-    if (settled || round + 1 == kRounds) {
-      *found = static_cast<int>(parts.size());
-      if (told == 0) break;
-      telling = true;
-      sum_parts(tracks, parts, sample, origin, threads, &sums, &residual);
-      continue;
-    }
+    if (telling || settled || round + 1 == kRounds) break;
     // The least component is the fewest points whose fit leaves them some freedom (two under
     // the planar model: a rigid motion is fixed by two points, and the distance between them
     // is what it tests). Sparse tracks give a thin link only a few points; whether they are a
@@ -834,25 +828,28 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   // scale finds enough, the one that found the most (the coarsest of those) stands.
   constexpr int kFinerScales = 12;
   const PartsResult given = told > 0 ? *result : PartsResult();
+  MotionOptions scaled = options;  // at the scale that found the parts, which step 2c keeps
   auto rounds = [&](auto fits) {
     out.noise = std::max(object_noise(*result, trimmed_own(tracks, *result, fits, origin, threads), filter.num_objects, min_triangles), floor);
-    MotionOptions scaled = options;
     PartsResult best;
+    MotionOptions best_scaled = scaled;
     int best_found = -1, best_merges = 0;
     for (int finer = 0;; ++finer) {
       const bool last = told == 0 || finer == kFinerScales;
-      int found = 0;
-      out.merges = merge_and_assign(tracks, tri, filter, scaled, min_triangles, told, last ? std::move(fits) : fits,
-                                    out.noise, origin, result, threads, &found);
+      out.merges = merge_and_assign(tracks, tri, filter, scaled, min_triangles, 0, last ? std::move(fits) : fits,
+                                    out.noise, origin, result, threads);
+      const int found = static_cast<int>(result->parts.size());
       if (told == 0 || found >= told) break;
       if (found > best_found) {
         best_found = found;
         best_merges = out.merges;
         best = *result;
+        best_scaled = scaled;
       }
       if (last) {
         *result = std::move(best);
         out.merges = best_merges;
+        scaled = best_scaled;
         break;
       }
       *result = given;
@@ -860,10 +857,29 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
       scaled.assign_scale /= 2;
     }
   };
+  auto affine_fits = [&] {
+    return fit_parts<SubspaceSums>(tracks, *result, decision_frames(frames, kSubspaceFrames), origin, threads);
+  };
+  auto planar_fits = [&] {
+    return fit_parts<RigidSums>(tracks, *result, decision_frames(frames, kDecisionFrames), origin, threads);
+  };
   if (options.model == MotionModel::kAffine) {
-    rounds(fit_parts<SubspaceSums>(tracks, *result, decision_frames(frames, kSubspaceFrames), origin, threads));
+    rounds(affine_fits());
   } else {
-    rounds(fit_parts<RigidSums>(tracks, *result, decision_frames(frames, kDecisionFrames), origin, threads));
+    rounds(planar_fits());
+  }
+  // 2c under the affine model whenever every part has the points its fit needs: told K, which
+  // K groups of the parts explain the points best is the question, and under an affine camera a
+  // rigid body that turns in depth is one subspace, where no planar rigid motion explains it
+  // (Hopkins: the pieces of one turning checkerboard). A planar part of fewer points (a sparse
+  // link) has no affine fit, and the planar model decides.
+  if (told > 0) {
+    bool affine = true;
+    for (const Part& part : parts) affine = affine && static_cast<int>(part.points.size()) >= least_fit<SubspaceSums>();
+    out.merges += affine ? merge_and_assign(tracks, tri, filter, scaled, min_triangles, told, affine_fits(), out.noise,
+                                            origin, result, threads)
+                         : merge_and_assign(tracks, tri, filter, scaled, min_triangles, told, planar_fits(), out.noise,
+                                            origin, result, threads);
   }
 
   // 3. Frames: each part's least-squares rigid motion of its own points (which are those within

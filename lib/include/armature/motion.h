@@ -73,6 +73,10 @@
 //    Ward's criterion) merges, adjacent or not and whatever d; then every
 //    point goes to the part, among all, whose motion explains it best, however far (no point
 //    is unassigned: a method told K labels every point). Fewer than K parts stay as they are.
+//    This step is under the affine model whenever every part has the five points its fit needs
+//    (else under the rounds' model): which K groups explain the points best is the question,
+//    and a rigid body that turns in depth is one affine subspace, where no planar rigid motion
+//    explains it.
 // 3. Frames (rigid_frames). Each part's frame at t becomes its points' least-squares rigid
 //    motion: origin at their centroid x̄(t), angle the rotation's, unwrapped from frame to frame
 //    (0 at frame 0), instead of stage 5's centroid of triangle vertices and mean triangle
