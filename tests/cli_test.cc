@@ -147,6 +147,8 @@ TEST_F(Cli, BadInputFilesAreRefused) {
   expect_failure("extract " + file("text.csv", h + "0,0,0,0\n0,1,one,0\n"), "text.csv:3: x must be a number");
   expect_failure("extract " + file("neg.csv", h + "0,-4,0,0\n"), "neg.csv:2: point id must be ≥ 0");
   expect_failure("extract " + file("gap.csv", h + "0,0,0,0\n0,1,1,0\n0,2,0,1\n1,0,0,0\n1,1,1,0\n"),
+                 "no 3 tracks are seen together in 2 consecutive frames of 0..1; the method needs at least 3");
+  expect_failure("extract --paper " + path("gap.csv"),
                  "2 of 3 tracks are seen in every frame 0..1; the method uses only those, and needs at least 3");
 }
 

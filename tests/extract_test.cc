@@ -186,6 +186,128 @@ TEST_P(ExtractBoth, IncompleteTracksJoinTheirLinksOrAreLeftOut) {
   }
 }
 
+// The chain's tracks, each seen only over `life` frames: a third from the first frame, a third
+// up to the last, the others from starts spread between. No track is seen in every frame.
+Trajectories windowed(const Trajectories& tracks, int life) {
+  Trajectories out = tracks;
+  out.seen.assign(out.p_image.size(), 0);
+  const int span = tracks.num_frames - life + 1;
+  for (int i = 0; i < out.num_points(); ++i) {
+    const int from = i % 3 == 0 ? 0 : i % 3 == 1 ? span - 1 : (13 * i) % span;
+    for (int t = 0; t < out.num_frames; ++t) {
+      const bool seen = t >= from && t < from + life;
+      out.seen[static_cast<size_t>(i) * out.num_frames + t] = seen;
+      if (!seen) out.at(t, i) = Eigen::Vector2d::Constant(std::nan(""));
+    }
+  }
+  return out;
+}
+
+TEST(Extract, TracksThatNoFrameSeesAllGiveEveryPartAndJointInEveryFrame) {
+  // A noiseless 3-link chain whose tracks each live 60 of 100 frames. The stages run on the
+  // block of frames with the most complete point·frames; the other tracks carry the parts'
+  // frames to every frame, and the joints are exact in each.
+  const Scene scene = synth::make_chain(synth::chain_options(3));
+  const Trajectories cut = windowed(scene.tracks, 60);
+  ASSERT_EQ(complete_tracks(cut).num_points(), 0);
+  // The block is the largest count × length of every interval's complete tracks, counted here
+  // one interval at a time.
+  const std::array<int, 2> block = complete_block(cut);
+  int64_t best = 0;
+  std::array<int, 2> argmax{};
+  for (int a = 0; a < cut.num_frames; ++a) {
+    for (int b = cut.num_frames - 1; b > a; --b) {
+      int64_t count = 0;
+      for (int i = 0; i < cut.num_points(); ++i) {
+        bool all = true;
+        for (int t = a; t <= b && all; ++t) all = cut.visible(t, i);
+        count += all;
+      }
+      if (count >= 3 && count * (b - a + 1) > best) best = count * (b - a + 1), argmax = {a, b};
+    }
+  }
+  EXPECT_EQ(block, argmax);
+  EXPECT_LT(block[1] - block[0] + 1, cut.num_frames);
+  const Model model = extract(cut, {});
+  EXPECT_EQ(model.block, std::vector<int>({block[0], block[1]}));
+  EXPECT_EQ(model.incomplete.size(), static_cast<size_t>(cut.num_points()));
+  ASSERT_EQ(model.parts.size(), 3u);
+  ASSERT_EQ(model.joints.size(), 2u);
+  EXPECT_TRUE(model.unassigned.empty()) << model.unassigned.size() << " unassigned";
+  const std::vector<int> links = true_link_of_parts(model, scene);  // fails on a part that mixes links
+  const std::vector<std::array<int, 2>> every = {{0, cut.num_frames - 1}};
+  for (const ModelPart& part : model.parts) EXPECT_EQ(part.seen, every) << "part " << part.id;
+  for (const ModelJoint& joint : model.joints) {
+    EXPECT_EQ(joint.seen, every);
+    const int hinge = std::min(links[joint.parts[0]], links[joint.parts[1]]);
+    ASSERT_EQ(std::abs(links[joint.parts[0]] - links[joint.parts[1]]), 1);
+    EXPECT_LT(track_error(joint, scene.joint_tracks[hinge]), 1e-6) << "hinge " << hinge;
+  }
+  // The model reads back; the moved input gives the same; threads do not change it.
+  EXPECT_EQ(model_to_json(parse_model_json(model_to_json(model, false).dump(), "m"), false), model_to_json(model, false));
+  Trajectories given = cut;
+  EXPECT_EQ(model_to_json(extract(std::move(given), {}), false), model_to_json(model, false));
+  ExtractOptions one;
+  one.num_threads = 1;
+  ExtractOptions two;
+  two.num_threads = 2;
+  EXPECT_EQ(model_to_json(extract(cut, one), false).dump(), model_to_json(extract(cut, two), false).dump());
+  // The paper uses the tracks seen in every frame only: there are none.
+  try {
+    extract(cut, ExtractOptions::paper());
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("0 of " + std::to_string(cut.num_points()) + " tracks are seen in every frame"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Extract, APartsFramesEndWhereItsTracksDo) {
+  // The same chain with the last link unseen from frame 70 on (it leaves the picture): its part
+  // and its joint are seen up to frame 69, and the joint's track is null in the model after.
+  const Scene scene = synth::make_chain(synth::chain_options(3));
+  Trajectories cut = windowed(scene.tracks, 60);
+  for (int i = 0; i < cut.num_points(); ++i) {
+    if (scene.part_of_point[i] != 2) continue;
+    for (int t = 70; t < cut.num_frames; ++t) {
+      cut.seen[static_cast<size_t>(i) * cut.num_frames + t] = 0;
+      cut.at(t, i) = Eigen::Vector2d::Constant(std::nan(""));
+    }
+  }
+  const Model model = extract(cut, {});
+  ASSERT_EQ(model.parts.size(), 3u);
+  ASSERT_EQ(model.joints.size(), 2u);
+  const std::vector<int> links = true_link_of_parts(model, scene);
+  const std::vector<std::array<int, 2>> every = {{0, cut.num_frames - 1}}, until = {{0, 69}};
+  for (const ModelPart& part : model.parts) EXPECT_EQ(part.seen, links[part.id] == 2 ? until : every);
+  for (const ModelJoint& joint : model.joints) {
+    const int hinge = std::min(links[joint.parts[0]], links[joint.parts[1]]);
+    EXPECT_EQ(joint.seen, hinge == 1 ? until : every);
+    for (int t = 0; t < cut.num_frames; ++t) {
+      if (hinge == 1 && t >= 70) {
+        EXPECT_FALSE(joint.track[t].allFinite()) << "frame " << t;
+      } else {
+        EXPECT_LT((joint.track[t] - scene.joint_tracks[hinge][t]).norm(), 1e-6) << "hinge " << hinge << " frame " << t;
+      }
+    }
+  }
+  const nlohmann::ordered_json j = model_to_json(model, false);
+  for (const auto& joint : j["joints"]) {
+    if (joint["seen"] == nlohmann::ordered_json(until)) EXPECT_TRUE(joint["track"][70].is_null());
+  }
+  EXPECT_EQ(model_to_json(parse_model_json(j.dump(), "m"), false), j);
+  // A null where the joint is seen, or a position where it is not, is refused.
+  nlohmann::ordered_json bad = j;
+  for (auto& joint : bad["joints"]) joint["track"][50] = nullptr;
+  try {
+    parse_model_json(bad.dump(), "m.json");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("track[50]: expected a position"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Extract, ThirtyPercentDropoutKeepsTheJointsAndTheGrouping) {
   // Issue 14's dropout target, over chain, finger, human and random, 3 seeds each: the joints as
   // found from complete tracks (mean recall >= 0.95, mean error within 1.2x), and the cut tracks

@@ -58,8 +58,13 @@ void run_extract(const ExtractArgs& args) {
     for (const ModelPart& p : model.parts) {
       for (int id : p.points) assigned += std::binary_search(model.incomplete.begin(), model.incomplete.end(), id);
     }
-    say << "  " << model.incomplete.size() << " of " << model.num_points
-              << " tracks miss some frame: parts and joints are found from the others";
+    say << "  " << model.incomplete.size() << " of " << model.num_points << " tracks miss some frame: ";
+    if (model.block.empty()) {
+      say << "parts and joints are found from the others";
+    } else {
+      say << "parts and joints are found from the tracks seen in every frame " << model.block[0] << ".."
+          << model.block[1] << ", and the parts' frames carried beyond by the tracks they took";
+    }
     if (options.motion.enabled) {
       say << ", then " << assigned << " of them went to the part whose motion they follow";
     } else {
@@ -68,9 +73,10 @@ void run_extract(const ExtractArgs& args) {
     say << "\n";
   }
   for (const ModelJoint& j : model.joints) {
+    const int first = j.seen.empty() ? 0 : j.seen[0][0];  // the first frame it is seen in
     say << "  joint " << j.parts[0] << "-" << j.parts[1] << ": mu = " << std::setprecision(3)
-              << j.inaccuracy << " px, at frame 0 (" << std::fixed << std::setprecision(1)
-              << j.track[0].x() << ", " << j.track[0].y() << ")\n"
+              << j.inaccuracy << " px, at frame " << first << " (" << std::fixed << std::setprecision(1)
+              << j.track[first].x() << ", " << j.track[first].y() << ")\n"
               << std::defaultfloat;
   }
   say << "  tree:";

@@ -94,7 +94,9 @@ void draw_frame(cv::Mat& img, const OverlayInput& in, int t, double sx, double s
       for (const ModelJoint& j : in.model->joints) {
         if (std::set<int>(j.parts.begin(), j.parts.end()) != std::set<int>{parent, child}) continue;
         for (int p : {parent, child}) {
-          if (centre[p].allFinite()) cv::line(img, px(centre[p]), px(j.track.at(t)), cv::Scalar(235, 235, 235), 1, cv::LINE_AA, shift);
+          if (centre[p].allFinite() && j.track.at(t).allFinite()) {
+            cv::line(img, px(centre[p]), px(j.track.at(t)), cv::Scalar(235, 235, 235), 1, cv::LINE_AA, shift);
+          }
         }
       }
     }
@@ -104,6 +106,7 @@ void draw_frame(cv::Mat& img, const OverlayInput& in, int t, double sx, double s
   }
   if (in.model) {
     for (size_t k = 0; k < in.model->joints.size(); ++k) {
+      if (!in.model->joints[k].track.at(t).allFinite()) continue;  // not seen in this frame
       const cv::Point c = px(in.model->joints[k].track.at(t));
       const int r = 9 * 4;
       cv::line(img, c - cv::Point(r, r), c + cv::Point(r, r), cv::Scalar(255, 255, 255), 2, cv::LINE_AA, shift);

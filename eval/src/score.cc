@@ -306,9 +306,13 @@ JointMetrics joint_metrics(const synth::Truth& truth, const Model& model, const 
       const ModelJoint& fj = model.joints[k];
       const std::set<int> pair = mapped(stands_for, fj.parts[0], fj.parts[1]);
       if (pair.size() != 2 || !pivot.parts.count(*pair.begin()) || !pivot.parts.count(*pair.rbegin())) continue;
+      // Over the frames the joint is seen in (a model from incomplete tracks has null elsewhere).
       double e = 0;
-      for (int t = 0; t < truth.frames; ++t) e += (fj.track[t] - at[t]).norm();
-      near.push_back({e / truth.frames, k});
+      int seen = 0;
+      for (int t = 0; t < truth.frames; ++t) {
+        if (fj.track[t].allFinite()) e += (fj.track[t] - at[t]).norm(), ++seen;
+      }
+      if (seen > 0) near.push_back({e / seen, k});
     }
     std::sort(near.begin(), near.end());
     std::vector<std::set<int>> pairs;

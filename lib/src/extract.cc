@@ -147,38 +147,34 @@ std::string ExtractOptions::validate() const { return validate_settings(extract_
 
 namespace {
 
-// Each incomplete track of `input` (the ids in `incomplete`) seen in at least 3 frames goes to
-// the part whose frames carry it best over those frames: its positions in the part's frame,
-// q_t = to_part(t, x_t), scatter about their mean by an RMS e (times sqrt(n / (n − 1)) for the
-// mean fitted from n frames), and the part of least e takes it if e ≤ limit and every other
-// part's e is at least kAmbiguity times as large (with an infinite limit, the told case, the
-// least e); else, as every track seen in fewer frames, it is unassigned.
+// Each of the tracks `index` (indices in `input`) seen in at least 3 frames where a part has a
+// pose goes to the part whose frames carry it best over those frames: its positions in the
+// part's frame, q_t = to_part(t, x_t), scatter about their mean by an RMS e (times
+// sqrt(n / (n − 1)) for the mean fitted from n frames), and the part of least e takes it if
+// e ≤ limit and every other part's e is at least kAmbiguity times as large (with an infinite
+// limit, the told case, the least e); else, as every track seen in fewer frames, it has none.
+// Returns the part of each, or −1.
 constexpr double kAmbiguity = 2;
 
-// `taken` gets, per part, the indices in `input` of the tracks it took.
-void assign_incomplete(const Trajectories& input, const std::vector<int>& incomplete, const std::vector<Part>& parts,
-                       double limit, int threads, Model* model, std::vector<std::vector<int>>* taken) {
-  taken->assign(parts.size(), {});
-  std::vector<int> index;  // of each incomplete id in input
-  for (int i = 0, k = 0; i < input.num_points() && k < static_cast<int>(incomplete.size()); ++i) {
-    if (input.point_ids[i] == incomplete[k]) index.push_back(i), ++k;
-  }
+std::vector<int> best_parts(const Trajectories& input, const std::vector<int>& index, const std::vector<Part>& parts,
+                            double limit, int threads) {
   std::vector<int> best_part(index.size(), -1);
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 16)
   for (int k = 0; k < static_cast<int>(index.size()); ++k) {
     const int i = index[k];
-    const int n = input.seen_frames(i);
-    if (n < 3) continue;
+    if (input.seen_frames(i) < 3) continue;
     double best = std::numeric_limits<double>::infinity(), second = best;
     std::vector<Eigen::Vector2d> q;
     for (size_t p = 0; p < parts.size(); ++p) {
       q.clear();
       Eigen::Vector2d mean = Eigen::Vector2d::Zero();
       for (int t = 0; t < input.num_frames; ++t) {
-        if (!input.visible(t, i)) continue;
+        if (!input.visible(t, i) || !parts[p].posed(t)) continue;
         q.push_back(parts[p].to_part(t, input.at(t, i)));
         mean += q.back();
       }
+      const int n = static_cast<int>(q.size());
+      if (n < 3) continue;
       mean /= n;
       double sum = 0;
       for (const Eigen::Vector2d& v : q) sum += (v - mean).squaredNorm();
@@ -196,11 +192,27 @@ void assign_incomplete(const Trajectories& input, const std::vector<int>& incomp
     // any other (Lowe's ratio test), unless told.
     if (best > limit || (!std::isinf(limit) && second < kAmbiguity * best)) best_part[k] = -1;
   }
+  return best_part;
+}
+
+// The indices in `input` of the tracks with the given ids (ascending, as the input's order).
+std::vector<int> indices_of(const Trajectories& input, const std::vector<int>& ids) {
+  std::vector<int> index;
+  for (int i = 0, k = 0; i < input.num_points() && k < static_cast<int>(ids.size()); ++i) {
+    if (input.point_ids[i] == ids[k]) index.push_back(i), ++k;
+  }
+  return index;
+}
+
+// The tracks `index` of `input` given to their parts (part_of, −1: none) in the model: part
+// points and unassigned, ids ascending; `taken` gets, per part, the indices it took.
+void record_assignment(const Trajectories& input, const std::vector<int>& index, const std::vector<int>& part_of,
+                       Model* model, std::vector<std::vector<int>>* taken) {
   for (size_t k = 0; k < index.size(); ++k) {
     const int id = input.point_ids[index[k]];
-    if (best_part[k] >= 0) {
-      model->parts[best_part[k]].points.push_back(id);
-      (*taken)[best_part[k]].push_back(index[k]);
+    if (part_of[k] >= 0) {
+      model->parts[part_of[k]].points.push_back(id);
+      (*taken)[part_of[k]].push_back(index[k]);
     } else {
       model->unassigned.push_back(id);
     }
@@ -267,6 +279,41 @@ void mark_frames_seen(const Trajectories& first, const Trajectories& second, Mod
 
 void mark_frames_seen(const Trajectories& tracks, Model* model) { mark_frames_seen(tracks, tracks, model); }
 
+std::array<int, 2> complete_block(const Trajectories& tracks) {
+  const int frames = tracks.num_frames;
+  if (tracks.complete()) return {0, frames - 1};
+  // The runs of frames each track is seen in, by their first frame: the ends of those that
+  // start at t. A block's tracks are the runs that contain it, and the best block starts where a
+  // run does (one frame earlier, the same runs contain it, and it is longer).
+  std::vector<std::vector<int>> ends_of_runs_from(frames);
+  for (int i = 0; i < tracks.num_points(); ++i) {
+    for (const auto& [first, last] : intervals_of(frames, [&](int t) { return tracks.visible(t, i); })) {
+      ends_of_runs_from[first].push_back(last);
+    }
+  }
+  std::vector<int64_t> ending_at(frames, 0);  // runs started so far, by their last frame
+  std::array<int, 2> best{-1, -1};
+  int64_t best_area = 0;
+  for (int a = 0; a < frames; ++a) {
+    if (ends_of_runs_from[a].empty()) continue;
+    for (int last : ends_of_runs_from[a]) ++ending_at[last];
+    int64_t containing = 0;  // runs from a or before that reach b
+    for (int b = frames - 1; b > a; --b) {
+      containing += ending_at[b];
+      const int64_t area = containing * (b - a + 1);
+      if (containing >= 3 && (area > best_area || (area == best_area && b - a > best[1] - best[0]))) {
+        best_area = area;
+        best = {a, b};
+      }
+    }
+  }
+  if (best[0] < 0) {
+    throw Error("trajectories: no 3 tracks are seen together in 2 consecutive frames of 0.." +
+                std::to_string(frames - 1) + "; the method needs at least 3 seen in every frame of some block of frames");
+  }
+  return best;
+}
+
 Trajectories extractable_tracks(const Trajectories& input, std::vector<int>* dropped) {
   validate_trajectories(input, "trajectories");  // ids and seen positions of every track
   Trajectories out = complete_tracks(input, dropped);
@@ -276,24 +323,12 @@ Trajectories extractable_tracks(const Trajectories& input, std::vector<int>* dro
 
 namespace {
 
-// The frames of each part that took incomplete tracks (taken[p], indices in `incomplete`),
-// refitted to all of its tracks over the frames each is seen in (fit_part_frames), and the
-// joints of those parts refined again in the new frames (the joints' validity was decided on
-// the complete tracks; μ and the track are the refined joint's, or with refine_joints off the
+// The joints of the parts refitted(p) refined again in the parts' new frames (their validity
+// was decided before; μ and the track are the refined joint's, or with refine_joints off the
 // same local positions', in the new frames).
-void refit_with_incomplete(const Trajectories& tracks, const Trajectories& incomplete,
-                           const std::vector<std::vector<int>>& taken, const VerifyOptions& verify,
-                           int threads, PartsResult* parts, Model* model) {
-  const int num_parts = static_cast<int>(parts->parts.size());
-#pragma omp parallel for num_threads(threads) schedule(dynamic)
-  for (int p = 0; p < num_parts; ++p) {
-    if (taken[p].empty()) continue;
-    std::vector<TrackRef> refs;
-    for (int i : parts->parts[p].points) refs.push_back({&tracks, i});
-    for (int i : taken[p]) refs.push_back({&incomplete, i});
-    fit_part_frames(refs, &parts->parts[p]);
-  }
-  auto refitted = [&taken](int p) { return !taken[p].empty(); };
+template <class Refitted>
+void refresh_joints(const std::vector<Part>& parts, const VerifyOptions& verify, const Refitted& refitted,
+                    Model* model) {
   for (ModelJoint& mj : model->joints) {
     if (!refitted(mj.parts[0]) && !refitted(mj.parts[1])) continue;
     Joint j;
@@ -301,18 +336,49 @@ void refit_with_incomplete(const Trajectories& tracks, const Trajectories& incom
     j.part_b = mj.parts[1];
     j.c_part_a = mj.local_a;
     j.c_part_b = mj.local_b;
-    if (verify.refine) refine_selected(parts->parts, verify, j);
+    if (verify.refine) refine_selected(parts, verify, j);
     mj.local_a = j.c_part_a;
     mj.local_b = j.c_part_b;
-    mj.inaccuracy = joint_track(parts->parts[j.part_a], parts->parts[j.part_b], j.c_part_a, j.c_part_b, &mj.track);
+    mj.inaccuracy = joint_track(parts[j.part_a], parts[j.part_b], j.c_part_a, j.c_part_b, &mj.track);
   }
 }
 
-// extract() of the complete `tracks` of an input of `num_points`, whose others are `dropped`
-// (their ids) and are read from `incomplete` (which may hold the complete ones too); with the
-// triangle baseline's joints (baseline_joints.h) when `triangle_baseline`.
-Model extract_complete(const Trajectories& tracks, const Trajectories& incomplete, std::vector<int> dropped,
-                       int num_points, const ExtractOptions& options, int groups, bool triangle_baseline) {
+// The tracks that frame part p: its labelled points (indices in `tracks`) and those it took
+// (taken[p], indices in `other`).
+std::vector<TrackRef> framing_tracks(const Trajectories& tracks, const Trajectories& other, const Part& part,
+                                     const std::vector<int>& taken) {
+  std::vector<TrackRef> refs;
+  for (int i : part.points) refs.push_back({&tracks, i});
+  for (int i : taken) refs.push_back({&other, i});
+  return refs;
+}
+
+// The frames of each part that took incomplete tracks (taken[p], indices in `incomplete`),
+// refitted to all of its tracks over the frames each is seen in (fit_part_frames), and the
+// joints of those parts refined again in the new frames.
+void refit_with_incomplete(const Trajectories& tracks, const Trajectories& incomplete,
+                           const std::vector<std::vector<int>>& taken, const VerifyOptions& verify,
+                           int threads, PartsResult* parts, Model* model) {
+  const int num_parts = static_cast<int>(parts->parts.size());
+#pragma omp parallel for num_threads(threads) schedule(dynamic)
+  for (int p = 0; p < num_parts; ++p) {
+    if (taken[p].empty()) continue;
+    fit_part_frames(framing_tracks(tracks, incomplete, parts->parts[p], taken[p]), &parts->parts[p]);
+  }
+  refresh_joints(parts->parts, verify, [&taken](int p) { return !taken[p].empty(); }, model);
+}
+
+// What stages 1–8 give for complete tracks: the model (parts' points, joints, tree) and the parts
+// with their frames.
+struct Found {
+  Model model;
+  PartsResult parts;
+};
+
+// Stages 1–8 on the complete `tracks` of an input of `num_points`; with the triangle baseline's
+// joints (baseline_joints.h) when `triangle_baseline`.
+Found find_model(const Trajectories& tracks, int num_points, const ExtractOptions& options, int groups,
+                 bool triangle_baseline, int threads) {
   if (groups < 0 || groups > tracks.num_points()) {
     throw Error("groups: " + std::to_string(groups) + " parts told for " + std::to_string(tracks.num_points()) +
                 " points (expected 0, not told, to the number of points)");
@@ -320,12 +386,11 @@ Model extract_complete(const Trajectories& tracks, const Trajectories& incomplet
   if (groups > 0 && !options.motion.enabled) {
     throw Error("groups: told the number of parts, the method needs motion_groups (stage 5b), which is off");
   }
-  const int threads = thread_count(options.num_threads);
   StageClock clock;
-  Model model;
+  Found found;
+  Model& model = found.model;
   model.frames = tracks.num_frames;
   model.num_points = num_points;
-  model.incomplete = std::move(dropped);
   model.options = options;
   model.groups = groups;
 
@@ -348,8 +413,8 @@ Model extract_complete(const Trajectories& tracks, const Trajectories& incomplet
   // With stage 5b, min_triangles applies to its merged parts, not to the pyramid's.
   PartsOptions pyramid_parts = options.parts;
   if (options.motion.enabled) pyramid_parts.min_triangles = 1;
-  PartsResult parts =
-      extract_parts(tracks, tri, filter, pyramid, pyramid_parts, threads, !options.motion.enabled);
+  PartsResult& parts = found.parts;
+  parts = extract_parts(tracks, tri, filter, pyramid, pyramid_parts, threads, !options.motion.enabled);
   const MotionResult motion =
       group_by_motion(tracks, tri, filter, options.motion, options.parts.min_triangles, &parts, threads, groups);
   for (const Part& p : parts.parts) model.num_objects = std::max(model.num_objects, p.object + 1);  // seeds' objects
@@ -363,23 +428,156 @@ Model extract_complete(const Trajectories& tracks, const Trajectories& incomplet
   } else {
     add_joints_and_parts(tracks, &tri, parts, options, threads, &clock, &model);
   }
+  return found;
+}
+
+// stage 5b's assignment limit for tracks the stages did not see: assign_scale · s, or none when
+// told the number of parts (then stage 5b labels every point; so here).
+double assignment_limit(const Model& model, const MotionOptions& motion) {
+  return model.groups > 0 ? std::numeric_limits<double>::infinity() : motion.assign_scale * model.motion_noise;
+}
+
+// extract() of the complete `tracks` of an input of `num_points`, whose others are `dropped`
+// (their ids) and are read from `incomplete` (which may hold the complete ones too).
+Model extract_complete(const Trajectories& tracks, const Trajectories& incomplete, std::vector<int> dropped,
+                       int num_points, const ExtractOptions& options, int groups, bool triangle_baseline) {
+  const int threads = thread_count(options.num_threads);
+  Found found = find_model(tracks, num_points, options, groups, triangle_baseline, threads);
+  Model& model = found.model;
+  model.incomplete = std::move(dropped);
   if (options.motion.enabled && !model.incomplete.empty()) {
-    // Told the number of parts, stage 5b labels every point; so here.
-    const double limit = groups > 0 ? std::numeric_limits<double>::infinity()
-                                    : options.motion.assign_scale * model.motion_noise;
-    std::vector<std::vector<int>> taken;
-    assign_incomplete(incomplete, model.incomplete, parts.parts, limit, threads, &model, &taken);
+    const std::vector<int> index = indices_of(incomplete, model.incomplete);
+    std::vector<std::vector<int>> taken(found.parts.parts.size());
+    record_assignment(incomplete, index,
+                      best_parts(incomplete, index, found.parts.parts, assignment_limit(model, options.motion), threads),
+                      &model, &taken);
     if (options.motion.rigid_frames) {
-      refit_with_incomplete(tracks, incomplete, taken, options.verify, threads, &parts, &model);
+      refit_with_incomplete(tracks, incomplete, taken, options.verify, threads, &found.parts, &model);
     }
   }
   mark_frames_seen(tracks, incomplete, &model);
   return model;
 }
 
+// The tracks of `input` seen in every frame of `block`, over those frames (ids kept, input
+// order); `members` gets their indices in `input`.
+Trajectories block_tracks(const Trajectories& input, std::array<int, 2> block, std::vector<int>* members) {
+  Trajectories out;
+  out.num_frames = block[1] - block[0] + 1;
+  members->clear();
+  for (int i = 0; i < input.num_points(); ++i) {
+    bool all = true;
+    for (int t = block[0]; t <= block[1] && all; ++t) all = input.visible(t, i);
+    if (!all) continue;
+    members->push_back(i);
+    out.point_ids.push_back(input.point_ids[i]);
+    out.p_image.insert(out.p_image.end(), input.track(i) + block[0], input.track(i) + block[1] + 1);
+  }
+  return out;
+}
+
+// extract() when no 3 tracks are complete over every frame, or a shorter block of frames has
+// more of them (complete_block): stages 1–8 on the tracks complete over that block, then the
+// parts' frames carried out from it by the other tracks (extend_part_frames): each round gives
+// the tracks not yet in a part to the part that carries them best where it has frames (as
+// extract_complete gives incomplete tracks), and refits the frames of the parts that took
+// some, which reach further with each round; until a round gives none. The joints are then
+// refined in the extended frames, and parts and joints are `seen` where they have frames.
+Model extract_from_block(const Trajectories& input, std::array<int, 2> block, const ExtractOptions& options,
+                         int groups, bool triangle_baseline) {
+  const int threads = thread_count(options.num_threads);
+  const int frames = input.num_frames;
+  std::vector<int> members;
+  Found found;
+  {
+    const Trajectories core = block_tracks(input, block, &members);
+    found = find_model(core, input.num_points(), options, groups, triangle_baseline, threads);
+  }
+  StageClock clock;
+  Model& model = found.model;
+  std::vector<Part>& parts = found.parts.parts;
+  model.frames = frames;
+  model.block = {block[0], block[1]};
+  for (int i = 0; i < input.num_points(); ++i) {
+    if (input.seen_frames(i) < frames) model.incomplete.push_back(input.point_ids[i]);
+  }
+  std::sort(model.incomplete.begin(), model.incomplete.end());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (Part& part : parts) {  // over every frame, posed in the block's
+    Eigen::VectorXd orientation = Eigen::VectorXd::Constant(frames, nan);
+    orientation.segment(block[0], part.orientation.size()) = part.orientation;
+    part.orientation = std::move(orientation);
+    part.centroid.insert(part.centroid.begin(), block[0], Eigen::Vector2d(nan, nan));
+    part.centroid.resize(frames, Eigen::Vector2d(nan, nan));
+    for (int& i : part.points) i = members[i];
+    for (int& i : part.frame_points) i = members[i];
+  }
+  std::vector<int> pending;  // indices in input of the tracks no stage has seen
+  for (int i = 0, k = 0; i < input.num_points(); ++i) {
+    if (k < static_cast<int>(members.size()) && members[k] == i) {
+      ++k;
+    } else {
+      pending.push_back(i);
+    }
+  }
+  const double limit = assignment_limit(model, options.motion);
+  std::vector<std::vector<int>> taken(parts.size());
+  std::vector<bool> refitted(parts.size(), false);
+  while (!pending.empty()) {
+    const std::vector<int> part_of = best_parts(input, pending, parts, limit, threads);
+    std::vector<int> rest;
+    std::vector<bool> took(parts.size(), false);
+    for (size_t k = 0; k < pending.size(); ++k) {
+      if (part_of[k] < 0) {
+        rest.push_back(pending[k]);
+      } else {
+        taken[part_of[k]].push_back(pending[k]);
+        took[part_of[k]] = refitted[part_of[k]] = true;
+      }
+    }
+    if (rest.size() == pending.size()) break;
+    pending = std::move(rest);
+#pragma omp parallel for num_threads(threads) schedule(dynamic)
+    for (int p = 0; p < static_cast<int>(parts.size()); ++p) {
+      if (took[p]) extend_part_frames(framing_tracks(input, input, parts[p], taken[p]), &parts[p]);
+    }
+  }
+  for (size_t p = 0; p < parts.size(); ++p) {
+    for (int i : taken[p]) model.parts[p].points.push_back(input.point_ids[i]);
+    std::sort(model.parts[p].points.begin(), model.parts[p].points.end());
+  }
+  for (int i : pending) model.unassigned.push_back(input.point_ids[i]);
+  std::sort(model.unassigned.begin(), model.unassigned.end());
+  // Every joint's track spans every frame now; those of parts that took no track are NaN
+  // outside the block.
+  refresh_joints(parts, options.verify, [](int) { return true; }, &model);
+  for (size_t p = 0; p < parts.size(); ++p) {
+    model.parts[p].seen = intervals_of(frames, [&](int t) { return parts[p].posed(t); });
+  }
+  for (ModelJoint& j : model.joints) {
+    j.seen = intervals_of(frames, [&](int t) { return parts[j.parts[0]].posed(t) && parts[j.parts[1]].posed(t); });
+  }
+  const double extending = clock.lap();
+  model.timings.parts += extending;
+  model.timings.total += extending;
+  return model;
+}
+
+// Whether extract() with `options` carries parts beyond the tracks complete over every frame
+// (extract_from_block): it needs stage 5b's assignment and rigid frames.
+bool from_blocks(const ExtractOptions& options) { return options.motion.enabled && options.motion.rigid_frames; }
+
 Model extract_with(const Trajectories& input, const ExtractOptions& options, int groups, bool triangle_baseline) {
   if (const std::string error = options.validate(); !error.empty()) throw Error(error);
   if (input.complete()) return extract_complete(input, input, {}, input.num_points(), options, groups, triangle_baseline);
+  if (from_blocks(options)) {
+    validate_layout(input, "trajectories");
+    const std::array<int, 2> block = complete_block(input);
+    if (block[0] > 0 || block[1] < input.num_frames - 1) {
+      validate_trajectories(input, "trajectories");
+      return extract_from_block(input, block, options, groups, triangle_baseline);
+    }
+  }
   std::vector<int> dropped;
   const Trajectories complete = extractable_tracks(input, &dropped);
   return extract_complete(complete, input, std::move(dropped), input.num_points(), options, groups, triangle_baseline);
@@ -395,6 +593,10 @@ Model extract(Trajectories&& input, const ExtractOptions& options, int groups) {
   if (const std::string error = options.validate(); !error.empty()) throw Error(error);
   if (input.complete()) return extract_complete(input, input, {}, input.num_points(), options, groups, false);
   validate_trajectories(input, "trajectories");
+  if (from_blocks(options)) {
+    const std::array<int, 2> block = complete_block(input);
+    if (block[0] > 0 || block[1] < input.num_frames - 1) return extract_from_block(input, block, options, groups, false);
+  }
   const int num_points = input.num_points();
   Trajectories rest;
   std::vector<int> dropped;

@@ -188,20 +188,28 @@ const nlohmann::ordered_json& json_array(const nlohmann::ordered_json& j, const 
 
 nlohmann::ordered_json track_to_json(const std::vector<Eigen::Vector2d>& track) {
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
-  for (const auto& p : track) out.push_back({p.x(), p.y()});
+  for (const auto& p : track) {
+    if (p.allFinite()) {
+      out.push_back({p.x(), p.y()});
+    } else {
+      out.push_back(nullptr);  // a frame where it is not seen
+    }
+  }
   return out;
 }
 
 std::vector<Eigen::Vector2d> json_track(const nlohmann::ordered_json& j, const char* key, int frames,
                                         const std::string& where) {
-  const auto xys = json_field<std::vector<std::array<double, 2>>>(j, key, where);
+  const auto xys = json_field<std::vector<std::optional<std::array<double, 2>>>>(j, key, where);
   if (static_cast<int>(xys.size()) != frames) {
     throw Error(where + "." + key + ": expected " + std::to_string(frames) +
                 " positions (one per frame), got " + std::to_string(xys.size()));
   }
   std::vector<Eigen::Vector2d> out;
   out.reserve(xys.size());
-  for (const auto& xy : xys) out.emplace_back(xy[0], xy[1]);
+  for (const auto& xy : xys) {
+    out.push_back(xy ? Eigen::Vector2d((*xy)[0], (*xy)[1]) : Eigen::Vector2d::Constant(std::nan("")));
+  }
   return out;
 }
 

@@ -40,6 +40,7 @@ nlohmann::ordered_json model_to_json(const Model& model, bool with_timings) {
   j["unassigned"] = nlohmann::ordered_json::array();
   for (int id : model.unassigned) j["unassigned"].push_back(id);
   j["incomplete"] = model.incomplete;
+  if (!model.block.empty()) j["block"] = model.block;
   if (with_timings) {
     const StageTimings& s = model.timings;
     j["timings"] = {{"triangulate", s.triangulate}, {"filter", s.filter},
@@ -56,6 +57,23 @@ void write_model_json(const Model& model, const std::string& path, bool with_tim
 }
 
 namespace {
+
+// A joint's track has a position (not null) in some frame, and, when `seen` is given, in
+// exactly the frames it names.
+void check_track_seen(const ModelJoint& joint, const std::string& where) {
+  std::vector<bool> in_seen(joint.track.size(), joint.seen.empty());
+  for (const auto& [first, last] : joint.seen) std::fill(in_seen.begin() + first, in_seen.begin() + last + 1, true);
+  bool any = false;
+  for (size_t t = 0; t < joint.track.size(); ++t) {
+    const bool given = joint.track[t].allFinite();
+    any = any || given;
+    if (!joint.seen.empty() && given != in_seen[t]) {
+      throw Error(where + ".track[" + std::to_string(t) + "]: expected " +
+                  (in_seen[t] ? "a position (the joint is seen in that frame)" : "null (the joint is not seen in that frame)"));
+    }
+  }
+  if (!any && !joint.track.empty()) throw Error(where + ".track: expected a position in some frame, got only null");
+}
 
 Eigen::Vector2d json_xy(const nlohmann::ordered_json& j, const char* key, const std::string& where) {
   const auto xy = json_field<std::array<double, 2>>(j, key, where);
@@ -123,6 +141,7 @@ Model parse_model_json(const std::string& text, const std::string& source) {
     joint.local_b = json_xy(joints[i]["local"], "b", where + ".local");
     joint.track = json_track(joints[i], "track", m.frames, where);
     if (joints[i].contains("seen")) joint.seen = json_intervals(joints[i], m.frames, where);
+    check_track_seen(joint, where);
     m.joints.push_back(std::move(joint));
   }
   m.tree = json_field<std::vector<std::array<int, 2>>>(j, "tree", source);
@@ -133,6 +152,13 @@ Model parse_model_json(const std::string& text, const std::string& source) {
   }
   m.unassigned = json_field<std::vector<int>>(j, "unassigned", source);
   if (j.contains("incomplete")) m.incomplete = json_field<std::vector<int>>(j, "incomplete", source);
+  if (j.contains("block")) {
+    const auto block = json_field<std::array<int, 2>>(j, "block", source);
+    if (block[0] < 0 || block[1] <= block[0] || block[1] >= m.frames) {
+      throw Error(source + ": block: expected [first, last] frames with 0 <= first < last < " + std::to_string(m.frames));
+    }
+    m.block = {block[0], block[1]};
+  }
   return m;
 }
 

@@ -920,6 +920,8 @@ void fit_rigid_frames(const Trajectories& tracks, const std::vector<int>& points
 
 namespace {
 
+constexpr int kRefitRounds = 3;  // fit_part_frames' and extend_part_frames'
+
 // fit_part_frames' refit (motion.h): `rounds` alternations from the part's frames.
 void refit_rigid_frames(const std::vector<TrackRef>& points, int rounds, Part* part) {
   const int frames = static_cast<int>(part->centroid.size());
@@ -934,6 +936,9 @@ void refit_rigid_frames(const std::vector<TrackRef>& points, int rounds, Part* p
       rotation[t] = Complex(std::cos(part->orientation[t]), std::sin(part->orientation[t]));
     }
   };
+  // A frame where the part has no pose yet (NaN) gets one once 2 tracks with a position in
+  // the part are seen there: that is how frames reach beyond the tracks a part was found from.
+  std::vector<bool> placed(points.size());  // has a position in the part this round
   auto seen = [&](size_t k, int t) { return points[k].tracks->visible(t, points[k].index); };
   auto image = [&](size_t k, int t) { return complex_of(points[k].tracks->at(t, points[k].index)); };
   auto in_part = [&](size_t k, int t) { return conj(rotation[t]) * (image(k, t) - origin[t]); };
@@ -943,26 +948,33 @@ void refit_rigid_frames(const std::vector<TrackRef>& points, int rounds, Part* p
       Complex sum;
       int n = 0;
       for (int t = 0; t < frames; ++t) {
-        if (seen(k, t)) sum += in_part(k, t), ++n;
+        if (seen(k, t) && part->posed(t)) sum += in_part(k, t), ++n;
       }
       local[k] = sum / std::max(n, 1);
+      placed[k] = n > 0;
     }
-    double previous = part->orientation[0];
+    double previous = 0;  // the angle of the last posed frame
+    for (int t = 0; t < frames; ++t) {
+      if (part->posed(t)) {
+        previous = part->orientation[t];
+        break;
+      }
+    }
     for (int t = 0; t < frames; ++t) {
       Complex mean_q, mean_x;
       int n = 0;
       for (size_t k = 0; k < points.size(); ++k) {
-        if (!used[k] || !seen(k, t)) continue;
+        if (!used[k] || !placed[k] || !seen(k, t)) continue;
         mean_q += local[k];
         mean_x += image(k, t);
         ++n;
       }
       Complex cross;
       for (size_t k = 0; n >= 2 && k < points.size(); ++k) {
-        if (used[k] && seen(k, t)) cross += conj(local[k] - mean_q / n) * (image(k, t) - mean_x / n);
+        if (used[k] && placed[k] && seen(k, t)) cross += conj(local[k] - mean_q / n) * (image(k, t) - mean_x / n);
       }
       if (n < 2 || norm(cross) == 0) {
-        previous = part->orientation[t];
+        if (part->posed(t)) previous = part->orientation[t];
         continue;
       }
       // The angle nearest the previous frame's: frames are unwrapped, as fit_rigid_frames' are.
@@ -979,24 +991,25 @@ void refit_rigid_frames(const std::vector<TrackRef>& points, int rounds, Part* p
     // RMS residual under these poses, so that a track that slides along the part's edge (a
     // tracker's window half on the background) does not drag its frames.
     if (round + 1 == rounds) break;
-    std::vector<double> e(points.size());
+    std::vector<double> e(points.size()), placed_e;
     for (size_t k = 0; k < points.size(); ++k) {
       double sum = 0;
       int n = 0;
       for (int t = 0; t < frames; ++t) {
-        if (seen(k, t)) sum += norm(in_part(k, t) - local[k]), ++n;
+        if (seen(k, t) && part->posed(t)) sum += norm(in_part(k, t) - local[k]), ++n;
       }
       e[k] = std::sqrt(sum / std::max(n, 1));
+      if (placed[k]) placed_e.push_back(e[k]);
     }
-    const double limit = 2 * upper_median(e);
-    for (size_t k = 0; k < points.size(); ++k) used[k] = e[k] <= limit;
+    // A track with no position in the part yet stays a candidate for the next round.
+    const double limit = 2 * upper_median(placed_e);
+    for (size_t k = 0; k < points.size(); ++k) used[k] = !placed[k] || e[k] <= limit;
   }
 }
 
 }  // namespace
 
 void fit_part_frames(const std::vector<TrackRef>& points, Part* part) {
-  constexpr int kRefitRounds = 3;
   const Trajectories* complete_in = nullptr;
   std::vector<int> complete;
   for (const TrackRef& r : points) {
@@ -1009,6 +1022,10 @@ void fit_part_frames(const std::vector<TrackRef>& points, Part* part) {
   std::sort(complete.begin(), complete.end());
   fit_rigid_frames(*complete_in, complete, part);
   if (complete.size() < points.size()) refit_rigid_frames(points, kRefitRounds, part);
+}
+
+void extend_part_frames(const std::vector<TrackRef>& points, Part* part) {
+  refit_rigid_frames(points, kRefitRounds, part);
 }
 
 }  // namespace armature

@@ -49,19 +49,28 @@ std::pair<Eigen::Vector2d, Eigen::Vector2d> refine_joint(const Part& a, const Pa
   Eigen::Vector4d c;
   c << c_a, c_b;
   const std::vector<Eigen::Matrix<double, 2, 4>> jacobian = joint_jacobians(a, b);
-  std::vector<double> weight(frames, 1.0), r(frames);
+  // Only the frames where both parts have a pose count (every frame, but for parts found from
+  // tracks complete over only some).
+  std::vector<int> both;
+  for (int t = 0; t < frames; ++t) {
+    if (a.posed(t) && b.posed(t)) both.push_back(t);
+  }
+  std::vector<double> weight(frames, 1.0), r(both.size());
   for (int pass = 0; pass <= iterations; ++pass) {
     if (pass > 0) {
       // Huber weights from the current estimate's distances.
-      for (int t = 0; t < frames; ++t) r[t] = (jacobian[t] * c + a.centroid[t] - b.centroid[t]).norm();
+      for (size_t k = 0; k < both.size(); ++k) {
+        const int t = both[k];
+        r[k] = (jacobian[t] * c + a.centroid[t] - b.centroid[t]).norm();
+      }
       const double k = 1.345 * 1.4826 * upper_median(r);
       if (!(k > 0)) break;  // an exact fit: nothing to reweight
-      for (int t = 0; t < frames; ++t) weight[t] = r[t] <= k ? 1.0 : k / r[t];
+      for (size_t q = 0; q < both.size(); ++q) weight[both[q]] = r[q] <= k ? 1.0 : k / r[q];
     }
     // Normal equations of [R_A(t), −R_B(t)] c = m_B(t) − m_A(t), weighted.
     Eigen::Matrix4d n = Eigen::Matrix4d::Zero();
     Eigen::Vector4d rhs = Eigen::Vector4d::Zero();
-    for (int t = 0; t < frames; ++t) {
+    for (int t : both) {
       const Eigen::Matrix<double, 2, 4>& j = jacobian[t];
       n += weight[t] * j.transpose() * j;
       rhs += weight[t] * j.transpose() * (b.centroid[t] - a.centroid[t]);
@@ -78,8 +87,8 @@ double joint_track(const Part& a, const Part& b, const Eigen::Vector2d& c_a, con
   if (track) track->resize(frames);
   for (size_t t = 0; t < frames; ++t) {
     const Eigen::Vector2d pa = a.to_world(t, c_a), pb = b.to_world(t, c_b);
-    if (track) (*track)[t] = (pa + pb) / 2;
-    mu = std::max(mu, (pa - pb).norm());
+    if (track) (*track)[t] = (pa + pb) / 2;  // NaN where a part has no pose
+    if (a.posed(t) && b.posed(t)) mu = std::max(mu, (pa - pb).norm());
   }
   return mu;
 }

@@ -88,6 +88,9 @@ struct Model {
   // Ids of the input's tracks that miss some frame: left out of the grouping and the joints
   // (extractable_tracks), then assigned to parts by motion with stage 5b (see extract()).
   std::vector<int> incomplete;
+  // The frames [first, last] whose complete tracks the stages ran on (complete_block); empty
+  // when every frame.
+  std::vector<int> block;
   StageTimings timings;
 };
 
@@ -96,6 +99,12 @@ struct Model {
 // than 3 remain.
 Trajectories extractable_tracks(const Trajectories& input, std::vector<int>* dropped);
 
+// The block of frames [first, last] whose complete tracks (those seen in each of its frames)
+// cover the most point·frames: count × length largest, among blocks of at least 3 tracks and 2
+// frames; ties go to the longer block, then the earlier. Every frame when the tracks are
+// complete. Throws Error when there is no such block.
+std::array<int, 2> complete_block(const Trajectories& tracks);
+
 // Throws Error on invalid options or trajectories that cannot be extracted from. Parts, joints
 // and tree come from the complete tracks (extractable_tracks); the others are listed in
 // Model::incomplete and, with stage 5b (motion_groups, the default; not --paper), each seen in at
@@ -103,6 +112,12 @@ Trajectories extractable_tracks(const Trajectories& input, std::vector<int>* dro
 // assign_scale · s (RMS scatter of its positions in the part's frame), else is unassigned; the
 // frames of a part that took some are refitted to all of its tracks (fit_part_frames) and its
 // joints refined again in them (with rigid_frames; their validity was decided before).
+// With stage 5b and rigid_frames, when complete_block() is not every frame (no 3 tracks are
+// seen in every frame, or a shorter block has more point·frames), the stages run on that
+// block's complete tracks instead, and the parts' frames are then carried beyond it, round by
+// round, by the tracks they take (extend_part_frames); a part has no frame (Part::posed) where
+// fewer than 2 of its tracks are seen, and its joints' tracks are NaN there (`seen` says where
+// they are not).
 // `groups` > 0
 // tells stage 5b the number of rigid parts (motion.h, step 2c); it needs motion_groups.
 Model extract(const Trajectories& tracks, const ExtractOptions& options, int groups = 0);

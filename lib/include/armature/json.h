@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -57,11 +58,15 @@ template <typename T>
 struct is_array : std::false_type {};
 template <typename U, size_t N>
 struct is_array<std::array<U, N>> : std::true_type {};
+template <typename T>
+struct is_optional : std::false_type {};
+template <typename U>
+struct is_optional<std::optional<U>> : std::true_type {};
 }  // namespace detail
 
 // A JSON value as T, checked: an integer must be a number with no fraction within T's range, a
 // real a number, a string a string, arrays element by element (a std::array of exactly its
-// size). Throws Error naming `where` and printing the value as given; nothing is truncated or
+// size), a std::optional null or its value. Throws Error naming `where` and printing the value as given; nothing is truncated or
 // wrapped.
 template <typename T>
 T json_value(const Json& v, const std::string& where) {
@@ -70,7 +75,10 @@ T json_value(const Json& v, const std::string& where) {
     if (given.size() > 60) given = given.substr(0, 57) + "...";
     return Error(where + ": expected " + expected + ", got " + given);
   };
-  if constexpr (std::is_same_v<T, bool>) {
+  if constexpr (detail::is_optional<T>::value) {
+    if (v.is_null()) return std::nullopt;
+    return json_value<typename T::value_type>(v, where);
+  } else if constexpr (std::is_same_v<T, bool>) {
     if (!v.is_boolean()) throw wrong("true or false");
     return v.get<bool>();
   } else if constexpr (std::is_integral_v<T>) {
@@ -136,8 +144,9 @@ T json_field(const Json& j, const char* key, const std::string& where) {
   return json_value<T>(j.at(key), where + "." + key);
 }
 
-// A per-frame track as JSON ([[x, y] per frame]), and back; reading checks that there are
-// `frames` positions, naming `where`.key.
+// A per-frame track as JSON ([[x, y] per frame], null where a position is not finite: a frame
+// in which it is not seen), and back (null as NaN); reading checks that there are `frames`
+// positions, naming `where`.key.
 Json track_to_json(const std::vector<Eigen::Vector2d>& track);
 std::vector<Eigen::Vector2d> json_track(const Json& j, const char* key, int frames, const std::string& where);
 

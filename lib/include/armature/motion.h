@@ -155,4 +155,12 @@ struct TrackRef {
 // framed so too. At least one of `points` is seen in every frame.
 void fit_part_frames(const std::vector<TrackRef>& points, Part* part);
 
+// fit_part_frames' refit from the part's current frames, for a part found from tracks complete
+// over only some frames (posed() false elsewhere): a track's position in the part is its mean
+// over the frames where it is seen and the part has a pose, and a frame without a pose gets one
+// where 2 tracks with such a position are seen, so the frames reach as far as the tracks carry
+// them. Each of `points` is seen where the part has a pose in at least one frame, or is left out
+// until a round gives it one.
+void extend_part_frames(const std::vector<TrackRef>& points, Part* part);
+
 }  // namespace armature

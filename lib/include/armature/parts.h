@@ -25,6 +25,8 @@
 
 #include <Eigen/Geometry>
 
+#include <cmath>
+
 #include <string>
 #include <vector>
 
@@ -49,6 +51,10 @@ struct Part {
   Eigen::VectorXd orientation;     // O_P(t), radians
   std::vector<Eigen::Vector2d> centroid;  // m(t), pixels
 
+  // Whether the part has a frame at t. Parts found from tracks that are complete over only some
+  // frames (extract.h) have none where fewer than 2 of their tracks are seen: O_P(t) and m(t)
+  // are NaN there.
+  bool posed(int t) const { return std::isfinite(orientation[t]); }
   // world_T_part at frame t.
   Eigen::Vector2d to_world(int t, const Eigen::Vector2d& p_part) const;
   Eigen::Vector2d to_part(int t, const Eigen::Vector2d& p_world) const;
