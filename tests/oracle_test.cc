@@ -50,8 +50,9 @@ TEST(Oracle, FindsExactJointsOnANoiselessChain) {
 
 TEST(Oracle, SaysOverWhichFramesEachPartAndJointWasSeen) {
   // The last link's tracks unseen over frames 30..49 but two, and all of them over 60..69: the
-  // link is seen wherever two of its points are. It has no track seen in every frame, so no
-  // frame and no joint; the first joint is seen throughout.
+  // link is seen wherever two of its points are. It has no track seen in every frame: its frames
+  // come from its tracks complete over 0..29 and reach the others (frame_part), so it has a pose
+  // wherever it is seen, and its joint is exact there and null in 60..69.
   const synth::Scene scene = synth::make_chain(synth::chain_options(3));
   Trajectories tracks = scene.tracks;
   const int frames = tracks.num_frames;
@@ -69,16 +70,25 @@ TEST(Oracle, SaysOverWhichFramesEachPartAndJointWasSeen) {
   }
   const Model model = oracle_model(tracks, truth_of(scene));
   ASSERT_EQ(model.parts.size(), 3u);
-  ASSERT_EQ(model.joints.size(), 1u);
+  ASSERT_EQ(model.joints.size(), 2u);
   const std::vector<std::array<int, 2>> all = {{0, frames - 1}}, gap = {{0, 59}, {70, frames - 1}};
   EXPECT_EQ(model.parts[0].seen, all);
   EXPECT_EQ(model.parts[1].seen, all);
   EXPECT_EQ(model.parts[2].seen, gap);
   EXPECT_EQ(model.joints[0].seen, all);
+  EXPECT_EQ(model.joints[1].seen, gap);
+  for (int t = 0; t < frames; ++t) {
+    if (t >= 60 && t < 70) {
+      EXPECT_FALSE(model.joints[1].track[t].allFinite()) << "frame " << t;
+    } else {
+      EXPECT_LT((model.joints[1].track[t] - scene.joint_tracks[1][t]).norm(), 1e-6) << "frame " << t;
+    }
+  }
   // Written and read back; a model that says otherwise is refused naming the field.
   const Model back = parse_model_json(model_to_json(model).dump(), "m");
   EXPECT_EQ(back.parts[2].seen, gap);
   EXPECT_EQ(back.joints[0].seen, all);
+  EXPECT_EQ(back.joints[1].seen, gap);
   nlohmann::ordered_json bad = model_to_json(model);
   bad["parts"][2]["seen"] = {{0, 59}, {50, 80}};
   try {

@@ -76,7 +76,7 @@ TEST(SweepConfig, AxesAreSynthAndMethodSettingsWithTheirDefaults) {
   EXPECT_EQ(method_options(c.methods[0], runs[0]).filter.max_length_variation, 15);
   // The row says what the run was.
   const std::string prefix = csv_run_prefix(c, runs[2], "paper");
-  EXPECT_EQ(prefix, "2,paper,chain(links=2),1,30,0,0,0,0,30,1.5,1,0,synth");  // ..., amplitude, dropout, tracker
+  EXPECT_EQ(prefix, "2,paper,chain(links=2),1,30,0,0,0,0,30,1.5,1,0,0,synth");  // ..., amplitude, dropout, life, tracker
 }
 
 TEST(SweepConfig, RejectsUnknownKeysAndBadValues) {

@@ -202,6 +202,47 @@ TEST(Synth, DropoutHidesOneIntervalOfEachCutTrackAndNothingElse) {
   EXPECT_EQ(parse_trajectories_csv(trajectories_to_csv(cut.tracks), "c").seen, cut.tracks.seen);
 }
 
+TEST(Synth, LifeCutsEachPointsTrackIntoConsecutiveTracksOfItsTruth) {
+  SynthOptions o = options("human", 3, 300);
+  o.features.sigma = 0.5;
+  o.features.dropout = 0.2;
+  const SynthOutput whole = generate(o);
+  o.features.life = 40;
+  const SynthOutput cut = generate(o);
+  ASSERT_EQ(cut.truth.points.size(), static_cast<size_t>(cut.tracks.num_points()));
+  // Each new track is one run of one point's frames, in order of point and time; together they
+  // are that point's seen frames, each once, with its positions and truth.
+  int point = 0, next = 0, lengths = 0;
+  for (int i = 0; i < cut.tracks.num_points(); ++i) {
+    ASSERT_EQ(cut.tracks.point_ids[i], i);
+    int first = -1, last = -1;
+    for (int t = 0; t < cut.tracks.num_frames; ++t) {
+      if (!cut.tracks.visible(t, i)) continue;
+      if (first < 0) first = t;
+      last = t;
+    }
+    ASSERT_GE(first, 0) << "a track seen in no frame";
+    if (first < next) ++point, next = 0;  // the next point's first track
+    ASSERT_LT(point, whole.tracks.num_points());
+    for (int t = next; t < first; ++t) EXPECT_FALSE(whole.tracks.visible(t, point)) << "a frame left out";
+    for (int t = first; t <= last; ++t) {
+      EXPECT_EQ(cut.tracks.visible(t, i), whole.tracks.visible(t, point));
+      if (whole.tracks.visible(t, point)) EXPECT_EQ(cut.tracks.at(t, i), whole.tracks.at(t, point));
+    }
+    EXPECT_EQ(cut.truth.points[i].part, whole.truth.points[point].part);
+    EXPECT_EQ(cut.truth.points[i].kind, whole.truth.points[point].kind);
+    lengths += last - first + 1;
+    next = last + 1;
+  }
+  EXPECT_EQ(point, whole.tracks.num_points() - 1);
+  // The lengths are exponential of mean 40 frames, cut at the sequence's end.
+  const double mean = static_cast<double>(lengths) / cut.tracks.num_points();
+  EXPECT_GT(mean, 25);
+  EXPECT_LT(mean, 45);
+  EXPECT_GT(cut.tracks.num_points(), 4 * whole.tracks.num_points());
+  EXPECT_EQ(cut.truth.settings["noise"]["life"], 40);
+}
+
 TEST(Synth, TruthJsonRoundTrips) {
   const Truth t = generate(options("two-objects", 3, 40)).truth;
   const std::string text = truth_to_json(t).dump();

@@ -81,7 +81,7 @@ def summary_metrics(columns):
 STYLES = ["-", "--", ":", "-."]
 MARKERS = ["o", "s", "^", "D", "v", "x", "P", "*"]
 LOG_AXES = ("density", "frames")
-SYMLOG_AXES = ("sigma", "elastic", "outliers", "dropout")
+SYMLOG_AXES = ("sigma", "elastic", "outliers", "dropout", "life")
 
 
 def set_y_range(ax, key, unit, highest):

@@ -1,11 +1,13 @@
 // The oracle's part frames and joints.
 #include "armature/eval/oracle.h"
 
+#include "armature/extract.h"
 #include "armature/motion.h"
 #include "armature/verify.h"
 
 
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <set>
 #include <tuple>
@@ -48,7 +50,7 @@ Model oracle_model(const Trajectories& tracks, const synth::Truth& truth) {
   }
   std::map<int, int> model_part;  // true part -> model part id
   std::vector<Part> frames;
-  std::vector<bool> framed;  // whether the part has the 2 complete tracks a frame needs
+  std::vector<bool> framed;  // whether frame_part could frame it
   std::set<int> objects;
   for (const auto& [part, points] : members) {
     model_part[part] = static_cast<int>(model.parts.size());
@@ -58,17 +60,12 @@ Model oracle_model(const Trajectories& tracks, const synth::Truth& truth) {
     objects.insert(mp.object);
     for (int i : points) mp.points.push_back(tracks.point_ids[i]);
     model.parts.push_back(std::move(mp));
-    // Frames from the part's tracks seen in every frame, as the methods have them.
-    std::vector<int> complete;
-    for (int i : points) {
-      if (tracks.seen_frames(i) == tracks.num_frames) complete.push_back(i);
-    }
+    // Frames as the methods have them; a part too sparsely seen for any has no pose anywhere.
     frames.emplace_back();
-    framed.push_back(complete.size() >= 2);
-    if (framed.back()) {
-      std::vector<TrackRef> refs;
-      for (int i : points) refs.push_back({&tracks, i});
-      fit_part_frames(refs, &frames.back());
+    framed.push_back(frame_part(tracks, points, &frames.back()));
+    if (!framed.back()) {
+      frames.back().orientation = Eigen::VectorXd::Constant(tracks.num_frames, std::nan(""));
+      frames.back().centroid.assign(tracks.num_frames, Eigen::Vector2d::Constant(std::nan("")));
     }
   }
   model.num_objects = static_cast<int>(objects.size());
@@ -77,10 +74,13 @@ Model oracle_model(const Trajectories& tracks, const synth::Truth& truth) {
     if (a == model_part.end() || b == model_part.end()) continue;  // a part without points
     if (!framed[a->second] || !framed[b->second]) continue;
     std::array<int, 2> ids{std::min(a->second, b->second), std::max(a->second, b->second)};
+    bool together = false;  // in some frame
+    for (int t = 0; t < tracks.num_frames && !together; ++t) together = frames[ids[0]].posed(t) && frames[ids[1]].posed(t);
+    if (!together) continue;
     model.joints.push_back(fit_joint(frames[ids[0]], frames[ids[1]], ids));
     model.tree.push_back({a->second, b->second});
   }
-  mark_frames_seen(tracks, &model);
+  mark_frames_posed(frames, &model);
   model.timings.total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return model;
 }

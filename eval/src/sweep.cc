@@ -82,7 +82,7 @@ NoisePoint grid_point(const std::vector<std::pair<std::string, Json>>& values, i
   so.frames = frames;
   so.features.sigma = so.features.elastic = so.features.outliers = 0;
   so.features.sliding = 0;
-  so.features.dropout = 0;
+  so.features.dropout = so.features.life = 0;
   NoisePoint n;
   for (const auto& [key, value] : values) {
     if (key == "tracker") {
@@ -102,13 +102,15 @@ NoisePoint grid_point(const std::vector<std::pair<std::string, Json>>& values, i
   n.spacing = so.features.spacing;
   n.amplitude = so.simulation.amplitude;
   n.dropout = so.features.dropout;
+  n.life = so.features.life;
   return n;
 }
 
 std::string point_text(const NoisePoint& n) {
   return std::to_string(n.frames) + "," + shortest_text(n.sigma) + "," + shortest_text(n.elastic) + "," +
          shortest_text(n.outliers) + "," + std::to_string(n.sliding) + "," + shortest_text(n.density) + "," +
-         shortest_text(n.spacing) + "," + shortest_text(n.amplitude) + "," + shortest_text(n.dropout) + "," + n.tracker;
+         shortest_text(n.spacing) + "," + shortest_text(n.amplitude) + "," + shortest_text(n.dropout) + "," +
+         shortest_text(n.life) + "," + n.tracker;
 }
 
 }  // namespace
@@ -116,7 +118,7 @@ std::string point_text(const NoisePoint& n) {
 const std::vector<std::string>& synth_axes() {
   static const std::vector<std::string> axes = {"frames",  "sigma",   "elastic", "outliers",
                                                 "sliding", "density", "spacing", "amplitude", "dropout",
-                                                "tracker"};
+                                                "life",    "tracker"};
   return axes;
 }
 
@@ -413,6 +415,7 @@ std::vector<RunResult> execute_run(const SweepConfig& c, const Run& run) {
   so.features.density = run.noise.density;
   so.features.spacing = run.noise.spacing;
   so.features.dropout = run.noise.dropout;
+  so.features.life = run.noise.life;
   so.simulation.amplitude = run.noise.amplitude;
   const auto start = std::chrono::steady_clock::now();
   synth::SynthOutput data = synth::generate(so);

@@ -7,6 +7,8 @@
 #include "armature/tree.h"
 #include "armature/triangulate.h"
 
+#include "median.h"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -15,6 +17,8 @@
 #include <exception>
 #include <limits>
 #include <map>
+#include <numeric>
+#include <tuple>
 #include <unordered_map>
 
 namespace armature {
@@ -147,23 +151,70 @@ std::string ExtractOptions::validate() const { return validate_settings(extract_
 
 namespace {
 
+// Where a part's tracks are in its frame: each framing track's mean position there (over the
+// frames where it is seen and the part has a pose), sorted by x, and the radius within which a
+// position counts as among them: twice the median distance from one to its nearest other, so
+// that it follows the tracks' density. With fewer than 2, everywhere is among them.
+struct Cloud {
+  std::vector<Eigen::Vector2d> at;
+  double radius = std::numeric_limits<double>::infinity();
+
+  bool near(const Eigen::Vector2d& q) const {
+    if (std::isinf(radius)) return true;
+    auto it = std::lower_bound(at.begin(), at.end(), q.x() - radius,
+                               [](const Eigen::Vector2d& p, double x) { return p.x() < x; });
+    for (; it != at.end() && it->x() <= q.x() + radius; ++it) {
+      if ((*it - q).squaredNorm() <= radius * radius) return true;
+    }
+    return false;
+  }
+};
+
+Cloud cloud_of(const std::vector<TrackRef>& tracks, const Part& part) {
+  Cloud c;
+  for (const TrackRef& r : tracks) {
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    int n = 0;
+    for (int t = 0; t < r.tracks->num_frames; ++t) {
+      if (r.tracks->visible(t, r.index) && part.posed(t)) sum += part.to_part(t, r.tracks->at(t, r.index)), ++n;
+    }
+    if (n > 0) c.at.push_back(sum / n);
+  }
+  std::sort(c.at.begin(), c.at.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  if (c.at.size() < 2) return c;
+  std::vector<double> nearest(c.at.size(), std::numeric_limits<double>::infinity());
+  for (size_t i = 0; i < c.at.size(); ++i) {  // outwards along x until no nearer one can follow
+    for (size_t j = i + 1; j < c.at.size() && c.at[j].x() - c.at[i].x() < nearest[i]; ++j) {
+      const double d = (c.at[j] - c.at[i]).norm();
+      nearest[i] = std::min(nearest[i], d);
+      nearest[j] = std::min(nearest[j], d);
+    }
+  }
+  c.radius = 2 * upper_median(nearest);
+  return c;
+}
+
 // Each of the tracks `index` (indices in `input`) seen in at least 3 frames where a part has a
 // pose goes to the part whose frames carry it best over those frames: its positions in the
-// part's frame, q_t = to_part(t, x_t), scatter about their mean by an RMS e (times
-// sqrt(n / (n − 1)) for the mean fitted from n frames), and the part of least e takes it if
-// e ≤ limit and every other part's e is at least kAmbiguity times as large (with an infinite
-// limit, the told case, the least e); else, as every track seen in fewer frames, it has none.
-// Returns the part of each, or −1.
+// part's frame, q_t = to_part(t, x_t), scatter about their mean q̄ by an RMS e (times
+// sqrt(n / (n − 1)) for the mean fitted from n frames). The parts compared are those whose
+// tracks lie about q̄ (Cloud::near), or every part when none does: over a few frames two
+// neighbouring links move alike, and where the track is tells them apart. Of those, the part
+// of least e takes it if e ≤ limit and every other one's e is at least kAmbiguity times as large
+// (with an infinite limit, the told case, the least e); else, as every track seen in fewer
+// frames, it has none. Returns the part of each, or −1.
 constexpr double kAmbiguity = 2;
 
 std::vector<int> best_parts(const Trajectories& input, const std::vector<int>& index, const std::vector<Part>& parts,
-                            double limit, int threads) {
+                            const std::vector<Cloud>& clouds, double limit, int threads) {
   std::vector<int> best_part(index.size(), -1);
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 16)
   for (int k = 0; k < static_cast<int>(index.size()); ++k) {
     const int i = index[k];
     if (input.seen_frames(i) < 3) continue;
-    double best = std::numeric_limits<double>::infinity(), second = best;
+    std::vector<std::tuple<bool, double, int>> fits;  // (near its tracks, e, part)
     std::vector<Eigen::Vector2d> q;
     for (size_t p = 0; p < parts.size(); ++p) {
       q.clear();
@@ -178,11 +229,16 @@ std::vector<int> best_parts(const Trajectories& input, const std::vector<int>& i
       mean /= n;
       double sum = 0;
       for (const Eigen::Vector2d& v : q) sum += (v - mean).squaredNorm();
-      const double e = std::sqrt(sum / (n - 1));
+      fits.emplace_back(clouds[p].near(mean), std::sqrt(sum / (n - 1)), static_cast<int>(p));
+    }
+    const bool any_near = std::any_of(fits.begin(), fits.end(), [](const auto& f) { return std::get<0>(f); });
+    double best = std::numeric_limits<double>::infinity(), second = best;
+    for (const auto& [is_near, e, p] : fits) {
+      if (any_near && !is_near) continue;
       if (e < best) {
         second = best;
         best = e;
-        best_part[k] = static_cast<int>(p);
+        best_part[k] = p;
       } else {
         second = std::min(second, e);
       }
@@ -279,7 +335,16 @@ void mark_frames_seen(const Trajectories& first, const Trajectories& second, Mod
 
 void mark_frames_seen(const Trajectories& tracks, Model* model) { mark_frames_seen(tracks, tracks, model); }
 
-std::array<int, 2> complete_block(const Trajectories& tracks) {
+void mark_frames_posed(const std::vector<Part>& parts, Model* model) {
+  for (size_t p = 0; p < parts.size(); ++p) {
+    model->parts[p].seen = intervals_of(model->frames, [&](int t) { return parts[p].posed(t); });
+  }
+  for (ModelJoint& j : model->joints) {
+    j.seen = intervals_of(model->frames, [&](int t) { return parts[j.parts[0]].posed(t) && parts[j.parts[1]].posed(t); });
+  }
+}
+
+std::array<int, 2> complete_block(const Trajectories& tracks, int least) {
   const int frames = tracks.num_frames;
   if (tracks.complete()) return {0, frames - 1};
   // The runs of frames each track is seen in, by their first frame: the ends of those that
@@ -301,18 +366,20 @@ std::array<int, 2> complete_block(const Trajectories& tracks) {
     for (int b = frames - 1; b > a; --b) {
       containing += ending_at[b];
       const int64_t area = containing * (b - a + 1);
-      if (containing >= 3 && (area > best_area || (area == best_area && b - a > best[1] - best[0]))) {
+      if (containing >= least && (area > best_area || (area == best_area && b - a > best[1] - best[0]))) {
         best_area = area;
         best = {a, b};
       }
     }
   }
   if (best[0] < 0) {
-    throw Error("trajectories: no 3 tracks are seen together in 2 consecutive frames of 0.." +
-                std::to_string(frames - 1) + "; the method needs at least 3 seen in every frame of some block of frames");
+    throw Error("trajectories: no " + std::to_string(least) + " tracks are seen together in 2 consecutive frames of 0.." +
+                std::to_string(frames - 1) + "; the method needs at least " + std::to_string(least) +
+                " seen in every frame of some block of frames");
   }
   return best;
 }
+
 
 Trajectories extractable_tracks(const Trajectories& input, std::vector<int>* dropped) {
   validate_trajectories(input, "trajectories");  // ids and seen positions of every track
@@ -447,9 +514,12 @@ Model extract_complete(const Trajectories& tracks, const Trajectories& incomplet
   model.incomplete = std::move(dropped);
   if (options.motion.enabled && !model.incomplete.empty()) {
     const std::vector<int> index = indices_of(incomplete, model.incomplete);
-    std::vector<std::vector<int>> taken(found.parts.parts.size());
+    const std::vector<Part>& parts = found.parts.parts;
+    std::vector<Cloud> clouds(parts.size());
+    for (size_t p = 0; p < parts.size(); ++p) clouds[p] = cloud_of(framing_tracks(tracks, tracks, parts[p], {}), parts[p]);
+    std::vector<std::vector<int>> taken(parts.size());
     record_assignment(incomplete, index,
-                      best_parts(incomplete, index, found.parts.parts, assignment_limit(model, options.motion), threads),
+                      best_parts(incomplete, index, parts, clouds, assignment_limit(model, options.motion), threads),
                       &model, &taken);
     if (options.motion.rigid_frames) {
       refit_with_incomplete(tracks, incomplete, taken, options.verify, threads, &found.parts, &model);
@@ -474,6 +544,17 @@ Trajectories block_tracks(const Trajectories& input, std::array<int, 2> block, s
     out.p_image.insert(out.p_image.end(), input.track(i) + block[0], input.track(i) + block[1] + 1);
   }
   return out;
+}
+
+// The frames of a part framed over `block` alone, over frames 0..frames−1: no pose (NaN) outside
+// the block.
+void widen_frames(std::array<int, 2> block, int frames, Part* part) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  Eigen::VectorXd orientation = Eigen::VectorXd::Constant(frames, nan);
+  orientation.segment(block[0], part->orientation.size()) = part->orientation;
+  part->orientation = std::move(orientation);
+  part->centroid.insert(part->centroid.begin(), block[0], Eigen::Vector2d(nan, nan));
+  part->centroid.resize(frames, Eigen::Vector2d(nan, nan));
 }
 
 // extract() when no 3 tracks are complete over every frame, or a shorter block of frames has
@@ -502,13 +583,8 @@ Model extract_from_block(const Trajectories& input, std::array<int, 2> block, co
     if (input.seen_frames(i) < frames) model.incomplete.push_back(input.point_ids[i]);
   }
   std::sort(model.incomplete.begin(), model.incomplete.end());
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (Part& part : parts) {  // over every frame, posed in the block's
-    Eigen::VectorXd orientation = Eigen::VectorXd::Constant(frames, nan);
-    orientation.segment(block[0], part.orientation.size()) = part.orientation;
-    part.orientation = std::move(orientation);
-    part.centroid.insert(part.centroid.begin(), block[0], Eigen::Vector2d(nan, nan));
-    part.centroid.resize(frames, Eigen::Vector2d(nan, nan));
+  for (Part& part : parts) {
+    widen_frames(block, frames, &part);
     for (int& i : part.points) i = members[i];
     for (int& i : part.frame_points) i = members[i];
   }
@@ -524,7 +600,12 @@ Model extract_from_block(const Trajectories& input, std::array<int, 2> block, co
   std::vector<std::vector<int>> taken(parts.size());
   std::vector<bool> refitted(parts.size(), false);
   while (!pending.empty()) {
-    const std::vector<int> part_of = best_parts(input, pending, parts, limit, threads);
+    std::vector<Cloud> clouds(parts.size());
+#pragma omp parallel for num_threads(threads) schedule(dynamic)
+    for (int p = 0; p < static_cast<int>(parts.size()); ++p) {
+      clouds[p] = cloud_of(framing_tracks(input, input, parts[p], taken[p]), parts[p]);
+    }
+    const std::vector<int> part_of = best_parts(input, pending, parts, clouds, limit, threads);
     std::vector<int> rest;
     std::vector<bool> took(parts.size(), false);
     for (size_t k = 0; k < pending.size(); ++k) {
@@ -551,12 +632,7 @@ Model extract_from_block(const Trajectories& input, std::array<int, 2> block, co
   // Every joint's track spans every frame now; those of parts that took no track are NaN
   // outside the block.
   refresh_joints(parts, options.verify, [](int) { return true; }, &model);
-  for (size_t p = 0; p < parts.size(); ++p) {
-    model.parts[p].seen = intervals_of(frames, [&](int t) { return parts[p].posed(t); });
-  }
-  for (ModelJoint& j : model.joints) {
-    j.seen = intervals_of(frames, [&](int t) { return parts[j.parts[0]].posed(t) && parts[j.parts[1]].posed(t); });
-  }
+  mark_frames_posed(parts, &model);
   const double extending = clock.lap();
   model.timings.parts += extending;
   model.timings.total += extending;
@@ -648,6 +724,52 @@ Model model_of_partition(const Trajectories& tracks, const std::vector<int>& lab
   add_joints_and_parts(tracks, nullptr, parts, options, threads, &clock, &model);
   mark_frames_seen(tracks, &model);
   return model;
+}
+
+bool frame_part(const Trajectories& tracks, const std::vector<int>& points, Part* part) {
+  std::vector<TrackRef> refs;
+  int complete = 0;
+  for (int i : points) {
+    refs.push_back({&tracks, i});
+    complete += tracks.seen_frames(i) == tracks.num_frames;
+  }
+  if (complete >= 2) {
+    fit_part_frames(refs, part);
+    return true;
+  }
+  if (tracks.complete()) return false;  // fewer than 2 tracks
+  Trajectories mine;  // the part's tracks alone, for their block
+  mine.num_frames = tracks.num_frames;
+  for (int i : points) {
+    mine.point_ids.push_back(tracks.point_ids[i]);
+    mine.p_image.insert(mine.p_image.end(), tracks.track(i), tracks.track(i) + tracks.num_frames);
+    const uint8_t* seen = tracks.seen.data() + static_cast<size_t>(i) * tracks.num_frames;
+    mine.seen.insert(mine.seen.end(), seen, seen + tracks.num_frames);
+  }
+  std::array<int, 2> block;
+  try {
+    block = complete_block(mine, 2);
+  } catch (const Error&) {
+    return false;
+  }
+  std::vector<int> members;
+  const Trajectories core = block_tracks(mine, block, &members);
+  std::vector<int> all(core.num_points());
+  std::iota(all.begin(), all.end(), 0);
+  Part framed;
+  fit_rigid_frames(core, all, &framed);
+  widen_frames(block, tracks.num_frames, &framed);
+  // Each round reaches as far as the tracks placed in the round before carry the frames.
+  for (int posed = -1;;) {
+    extend_part_frames(refs, &framed);
+    int now = 0;
+    for (int t = 0; t < tracks.num_frames; ++t) now += framed.posed(t);
+    if (now == posed) break;
+    posed = now;
+  }
+  part->orientation = std::move(framed.orientation);
+  part->centroid = std::move(framed.centroid);
+  return true;
 }
 
 }  // namespace armature

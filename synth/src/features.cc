@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <sstream>
@@ -13,7 +14,7 @@ namespace armature::synth {
 namespace {
 
 constexpr uint32_t kSamplingStream = 303, kElasticStream = 304, kNoiseStream = 305,
-                   kExtraStream = 306, kDropoutStream = 307;
+                   kExtraStream = 306, kDropoutStream = 307, kLifeStream = 308;
 constexpr int kWaves = 4;
 
 struct Attachment {
@@ -21,6 +22,42 @@ struct Attachment {
   Eigen::Vector2d q;  // px, in the link's frame
 };
 
+
+// Each point's track cut into consecutive tracks of lengths max(1, round(L)), L exponential of
+// mean options.life, each a new point of the same truth; those seen in no frame (dropout) are
+// left out. Ids are renumbered 0..M−1 in order of point, then of time.
+void cut_into_lives(const FeatureOptions& options, Features* features) {
+  const Trajectories& in = features->tracks;
+  const int frames = in.num_frames;
+  Random life(options.seed, kLifeStream);
+  Trajectories out;
+  out.num_frames = frames;
+  std::vector<PointTruth> truth;
+  for (int i = 0; i < in.num_points(); ++i) {
+    for (int first = 0; first < frames;) {
+      const double length = -options.life * std::log(1 - life.uniform());
+      const int last = std::min(frames - 1, first + std::max(0, static_cast<int>(std::lround(length)) - 1));
+      bool seen = false;
+      for (int t = first; t <= last && !seen; ++t) seen = in.visible(t, i);
+      if (seen) {
+        out.point_ids.push_back(out.num_points());
+        truth.push_back(features->truth[i]);
+        out.seen.resize(out.p_image.size() + frames, 0);
+        out.p_image.resize(out.p_image.size() + frames, Eigen::Vector2d::Constant(std::nan("")));
+        const size_t row = out.p_image.size() - frames;
+        for (int t = first; t <= last; ++t) {
+          if (!in.visible(t, i)) continue;
+          out.p_image[row + t] = in.at(t, i);
+          out.seen[row + t] = 1;
+        }
+      }
+      first = last + 1;
+    }
+  }
+  if (std::all_of(out.seen.begin(), out.seen.end(), [](uint8_t s) { return s == 1; })) out.seen.clear();
+  features->tracks = std::move(out);
+  features->truth = std::move(truth);
+}
 
 }  // namespace
 
@@ -42,6 +79,9 @@ const SettingsTable<FeatureOptions>& feature_settings() {
                      "Points fixed in the image near joints (the paper's chin case)"),
       member_setting("dropout", &FeatureOptions::dropout, "fraction", {0, 1},
                      "Tracks not seen over one interval of frames (occluded, then found again)"),
+      member_setting("life", &FeatureOptions::life, "frames", {0, 100000},
+                     "Mean length of a track: each point's is cut into tracks of exponential lengths, each "
+                     "a new track, as a tracker loses points and finds them again (0: one track per point)"),
   };
   return table;
 }
@@ -199,6 +239,7 @@ Features render_features(const SceneSpec& scene, const Simulation& sim,
       }
     }
   }
+  if (options.life > 0) cut_into_lives(options, &out);
   return out;
 }
 

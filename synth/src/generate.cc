@@ -66,6 +66,7 @@ SynthOutput generate(const SynthOptions& options) {
   t.settings["noise"] = {{"sigma", f.sigma}, {"elastic", f.elastic}, {"outliers", f.outliers},
                          {"sliding", f.sliding}};
   if (f.dropout > 0) t.settings["noise"]["dropout"] = f.dropout;
+  if (f.life > 0) t.settings["noise"]["life"] = f.life;
   t.settings["simulation"] = {{"substeps", sim_options.substeps}, {"amplitude", sim_options.amplitude},
                               {"velocity_iterations", sim_options.velocity_iterations},
                               {"position_iterations", sim_options.position_iterations}};

@@ -100,10 +100,17 @@ struct Model {
 Trajectories extractable_tracks(const Trajectories& input, std::vector<int>* dropped);
 
 // The block of frames [first, last] whose complete tracks (those seen in each of its frames)
-// cover the most point·frames: count × length largest, among blocks of at least 3 tracks and 2
-// frames; ties go to the longer block, then the earlier. Every frame when the tracks are
+// cover the most point·frames: count × length largest, among blocks of at least `least` tracks
+// and 2 frames; ties go to the longer block, then the earlier. Every frame when the tracks are
 // complete. Throws Error when there is no such block.
-std::array<int, 2> complete_block(const Trajectories& tracks);
+std::array<int, 2> complete_block(const Trajectories& tracks, int least = 3);
+
+// Frames for a part of the given tracks (indices in `tracks`, ascending), as extract() frames
+// its parts: fit_part_frames when 2 of them are seen in every frame; else fit_rigid_frames of
+// those complete over their own complete_block (of 2), then extend_part_frames until no frame
+// gains a pose. Sets part's orientation and centroid; false (part untouched) when no 2 of the
+// tracks are seen together in 2 consecutive frames.
+bool frame_part(const Trajectories& tracks, const std::vector<int>& points, Part* part);
 
 // Throws Error on invalid options or trajectories that cannot be extracted from. Parts, joints
 // and tree come from the complete tracks (extractable_tracks); the others are listed in
@@ -128,6 +135,9 @@ Model extract(Trajectories&& tracks, const ExtractOptions& options, int groups =
 // Sets each part's and joint's `seen` intervals from `tracks`, which hold every point the
 // model's parts name.
 void mark_frames_seen(const Trajectories& tracks, Model* model);
+// The same from the parts' frames (Part::posed, parts in the model's order): a part is seen
+// where it has a pose, a joint where both its parts have.
+void mark_frames_posed(const std::vector<Part>& parts, Model* model);
 
 // The paper's second baseline (Fig. 4): the parts as extract() finds them with `options`, and as
 // joints the vertices where a triangle's two rigid edges meet (triangle_joints,

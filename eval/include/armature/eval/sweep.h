@@ -7,9 +7,9 @@
 //    "methods": {"paper": {"paper": true}, "robust": {"criterion": "part-signal", "alpha": 2}}}
 // Each grid is the product of its axes; the points are the union of the grids' points, in order,
 // without repeats. Axes are synth's settings frames, sigma, elastic, outliers, sliding, density,
-// spacing, amplitude and dropout, and tracker: "synth" (the simulator's tracks, the default) or
+// spacing, amplitude, dropout and life, and tracker: "synth" (the simulator's tracks, the default) or
 // "klt" (the scene rendered as a video, render.h, tracked with KLT, track.h, each track's truth
-// from the label maps) (an axis left out is the config's frames, 0 for the five noise axes,
+// from the label maps) (an axis left out is the config's frames, 0 for the six noise axes,
 // synth's default for the others), and any method setting below, which then applies to every
 // extracting method on top of its own settings. Method settings: paper (true: start from
 // ExtractOptions::paper(), whatever its place), then any key of extract_settings() that changes
@@ -68,6 +68,7 @@ struct NoisePoint {
   double spacing = synth::FeatureOptions{}.spacing;
   double amplitude = synth::SimulationOptions{}.amplitude;
   double dropout = 0;
+  double life = 0;
   std::string tracker = "synth";  // synth: the simulator's tracks; klt: KLT tracks of the rendered video
   nlohmann::ordered_json settings = nlohmann::ordered_json::object();  // method settings, by key
 };

@@ -21,6 +21,11 @@
 // Dropout: round(dropout · N) tracks, drawn at random, are not seen over one interval of frames,
 // its length uniform in [F/10, F/2] (at least one frame), its start uniform where it fits: a
 // point that something covers for a while, and that the tracker then finds again.
+//
+// Life: with life > 0, each point's track is then cut into consecutive tracks whose lengths are
+// exponential with mean `life` frames (at least one frame), each a new point id: a tracker that
+// loses points at a constant rate and starts new tracks where they were. No track is then seen
+// in every frame unless a length drawn exceeds the sequence.
 #pragma once
 
 #include "armature/synth/scene.h"
@@ -43,12 +48,13 @@ struct FeatureOptions {
   double outliers = 0;    // random-walk tracks as a fraction of the other points, [0, 1]
   int sliding = 0;        // points fixed in the image near joints, [0, 1000]
   double dropout = 0;     // fraction of tracks with a gap (occluded for a while), [0, 1]
+  double life = 0;        // mean track length, frames; 0: one track per point, [0, 100000]
   uint64_t seed = 0;
 
   std::string validate() const;
 };
 
-// density, spacing, clearance, elastic, sigma, outliers, sliding, dropout (the seed is
+// density, spacing, clearance, elastic, sigma, outliers, sliding, dropout, life (the seed is
 // SynthOptions').
 const SettingsTable<FeatureOptions>& feature_settings();
 
@@ -63,7 +69,7 @@ struct PointTruth {
 
 struct Features {
   Trajectories tracks;             // point ids 0..N−1
-  std::vector<PointTruth> truth;   // per point
+  std::vector<PointTruth> truth;   // per point (per track, with life)
   int background_part = -1;        // part id of the background, −1 without one
 };
 
