@@ -80,8 +80,11 @@ def summary_metrics(columns):
 # still shows; noise axes, which start at 0 and span decades, on a symmetric-log scale.
 STYLES = ["-", "--", ":", "-."]
 MARKERS = ["o", "s", "^", "D", "v", "x", "P", "*"]
-LOG_AXES = ("density", "frames")
-SYMLOG_AXES = ("sigma", "elastic", "outliers", "dropout", "life")
+LOG_AXES = ("density", "frames", "life")
+SYMLOG_AXES = ("sigma", "elastic", "outliers", "dropout")
+# Axes whose 0 is the limit at the far end (life 0: one track per point, as long as the
+# sequence): drawn to the right of the largest value, labelled so.
+ZERO_IS_WHOLE = {"life": "0 (whole)"}
 
 
 def set_y_range(ax, key, unit, highest):
@@ -181,6 +184,12 @@ def main():
         if any(isinstance(number(v), str) for v in values):
             continue  # a choice setting: the tables show it
         fixed = ", ".join(f"{AXES[k]} = {others[k]}" for k in range(len(AXES)) if k != ai)
+        positive = sorted(float(v) for v in values if float(v) > 0)
+        whole_at = 2 * positive[-1] if axis in ZERO_IS_WHOLE and positive else None
+
+        def at(v):
+            return whole_at if whole_at is not None and float(v) == 0 else float(v)
+
         fig, axes_ = plt.subplots(len(scenes), len(metrics), figsize=(3.2 * len(metrics), 2.6 * len(scenes)),
                                   squeeze=False)
         runs = set()  # runs per point
@@ -198,11 +207,12 @@ def main():
                         vals = [v for v in vals if not math.isnan(v)]
                         if not vals:
                             continue
-                        xs.append(float(p[ai]))
+                        xs.append(at(p[ai]))
                         ms.append(statistics.fmean(vals))
                         lo.append(min(vals))
                         hi.append(max(vals))
                     if xs:
+                        xs, ms, lo, hi = map(list, zip(*sorted(zip(xs, ms, lo, hi))))
                         line, = ax.plot(xs, ms, linestyle=STYLES[mk % len(STYLES)],
                                         marker=MARKERS[mk % len(MARKERS)], ms=4, mfc="none", lw=1.2, label=meth)
                         ax.fill_between(xs, lo, hi, color=line.get_color(), alpha=0.12)
@@ -213,8 +223,10 @@ def main():
                 ax.grid(alpha=0.3)
                 if axis in LOG_AXES:
                     ax.set_xscale("log")
+                    if whole_at is not None:
+                        ax.set_xticks(positive + [whole_at], [f"{v:g}" for v in positive] + [ZERO_IS_WHOLE[axis]])
+                        ax.minorticks_off()
                 elif axis in SYMLOG_AXES:
-                    positive = sorted(float(v) for v in values if float(v) > 0)
                     if positive:
                         ax.set_xscale("symlog", linthresh=positive[0])
                         ax.set_xlim(min(0.0, positive[0]), positive[-1] * 1.15)

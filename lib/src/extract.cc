@@ -199,12 +199,12 @@ Cloud cloud_of(const std::vector<TrackRef>& tracks, const Part& part) {
 // Each of the tracks `index` (indices in `input`) seen in at least 3 frames where a part has a
 // pose goes to the part whose frames carry it best over those frames: its positions in the
 // part's frame, q_t = to_part(t, x_t), scatter about their mean q̄ by an RMS e (times
-// sqrt(n / (n − 1)) for the mean fitted from n frames). The parts compared are those whose
-// tracks lie about q̄ (Cloud::near), or every part when none does: over a few frames two
-// neighbouring links move alike, and where the track is tells them apart. Of those, the part
-// of least e takes it if e ≤ limit and every other one's e is at least kAmbiguity times as large
-// (with an infinite limit, the told case, the least e); else, as every track seen in fewer
-// frames, it has none. Returns the part of each, or −1.
+// sqrt(n / (n − 1)) for the mean fitted from n frames). The part of least e takes it if
+// e ≤ limit and every other part's e is at least kAmbiguity times as large (with an infinite
+// limit, the told case, the least e); failing that, the same among the parts whose tracks lie
+// about q̄ (Cloud::near) only: over a few frames two neighbouring links move alike, and where
+// the track is tells them apart. Else, as every track seen in fewer frames, it has none.
+// Returns the part of each, or −1.
 constexpr double kAmbiguity = 2;
 
 std::vector<int> best_parts(const Trajectories& input, const std::vector<int>& index, const std::vector<Part>& parts,
@@ -231,22 +231,27 @@ std::vector<int> best_parts(const Trajectories& input, const std::vector<int>& i
       for (const Eigen::Vector2d& v : q) sum += (v - mean).squaredNorm();
       fits.emplace_back(clouds[p].near(mean), std::sqrt(sum / (n - 1)), static_cast<int>(p));
     }
-    const bool any_near = std::any_of(fits.begin(), fits.end(), [](const auto& f) { return std::get<0>(f); });
-    double best = std::numeric_limits<double>::infinity(), second = best;
-    for (const auto& [is_near, e, p] : fits) {
-      if (any_near && !is_near) continue;
-      if (e < best) {
-        second = best;
-        best = e;
-        best_part[k] = p;
-      } else {
-        second = std::min(second, e);
+    // The part of least e among all (near_only false) or the near ones; -1 unless it passes.
+    auto choose = [&](bool near_only) {
+      double best = std::numeric_limits<double>::infinity(), second = best;
+      int part = -1;
+      for (const auto& [is_near, e, p] : fits) {
+        if (near_only && !is_near) continue;
+        if (e < best) {
+          second = best;
+          best = e;
+          part = p;
+        } else {
+          second = std::min(second, e);
+        }
       }
-    }
-    // Over a few frames two parts may carry a track about as well (a still background and a body
-    // that hardly moves then): it goes to the best only if that fits at least twice as well as
-    // any other (Lowe's ratio test), unless told.
-    if (best > limit || (!std::isinf(limit) && second < kAmbiguity * best)) best_part[k] = -1;
+      // Over a few frames two parts may carry a track about as well (a still background and a
+      // body that hardly moves then): it goes to the best only if that fits at least twice as
+      // well as any other (Lowe's ratio test), unless told.
+      return best > limit || (!std::isinf(limit) && second < kAmbiguity * best) ? -1 : part;
+    };
+    best_part[k] = choose(false);
+    if (best_part[k] < 0) best_part[k] = choose(true);
   }
   return best_part;
 }
