@@ -113,9 +113,10 @@ py::array_t<int> pairs_of(const std::vector<std::array<int, 2>>& pairs) {
 
 // The model as a dict of numpy arrays: ids and labels per point (−1: none; the tracks' points,
 // or without tracks every point the model names, ascending), and per part its pose per frame
-// (its frames as extract() fits them, fit_part_frames: origin and angle, the frame its joints'
-// local positions are in; NaN when none of its tracks is seen in every frame, None without
-// tracks).
+// (its frames as extract() fits them, frame_part: origin and angle, the frame its joints'
+// local positions are in; for a model from a block of frames, frame_part's from the part's own
+// tracks, which agree with extract()'s to the refit's convergence; NaN where the part has no
+// frame, None without tracks).
 py::dict model_dict(const Model& model, const Trajectories* tracks) {
   std::vector<int> ids;
   if (tracks) {
@@ -132,21 +133,19 @@ py::dict model_dict(const Model& model, const Trajectories* tracks) {
   for (size_t i = 0; i < ids.size(); ++i) labels.mutable_at(i) = -1;
   py::list parts;
   for (const ModelPart& mp : model.parts) {
-    std::vector<TrackRef> refs;
-    bool framed = false;  // some of its tracks are seen in every frame
+    std::vector<int> members;
     for (int id : mp.points) {
       const int i = index.at(id);  // the model's own ids, or the tracks' (check_model_fits)
       labels.mutable_at(i) = mp.id;
-      if (!tracks) continue;
-      refs.push_back({tracks, i});
-      framed = framed || tracks->seen_frames(i) == tracks->num_frames;
+      members.push_back(i);
     }
     py::object pose = py::none();
     if (tracks) {
       Array q({tracks->num_frames, 3});
       auto r = q.mutable_unchecked<2>();
       Part part;
-      if (framed) fit_part_frames(refs, &part);
+      std::sort(members.begin(), members.end());
+      const bool framed = frame_part(*tracks, members, &part, !model.block.empty());
       for (int t = 0; t < tracks->num_frames; ++t) {
         r(t, 0) = framed ? part.centroid[t].x() : std::nan("");
         r(t, 1) = framed ? part.centroid[t].y() : std::nan("");
@@ -179,6 +178,7 @@ py::dict model_dict(const Model& model, const Trajectories* tracks) {
   out["joints"] = joints;
   out["tree"] = pairs_of(model.tree);
   out["noise"] = model.motion_noise;
+  out["block"] = model.block.empty() ? py::object(py::none()) : py::object(py::make_tuple(model.block[0], model.block[1]));
   out["json"] = model_to_json(model, false).dump(1);
   return out;
 }

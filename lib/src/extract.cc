@@ -562,6 +562,33 @@ void widen_frames(std::array<int, 2> block, int frames, Part* part) {
   part->centroid.resize(frames, Eigen::Vector2d(nan, nan));
 }
 
+// The frames of a part framed from a block, re-expressed in the convention that does not
+// depend on the block or the order of the rounds: the mean of its tracks' positions in the part
+// (over the frames where each is seen and the part has a pose) at the origin, the angle 0 at the
+// first frame with a pose. Returns the map of old local positions to new ones, q' = R(θ0)(q − c).
+std::pair<double, Eigen::Vector2d> canonical_frames(const std::vector<TrackRef>& tracks, Part* part) {
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  int placed = 0;
+  for (const TrackRef& r : tracks) {
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    int n = 0;
+    for (int t = 0; t < r.tracks->num_frames; ++t) {
+      if (r.tracks->visible(t, r.index) && part->posed(t)) sum += part->to_part(t, r.tracks->at(t, r.index)), ++n;
+    }
+    if (n > 0) c += sum / n, ++placed;
+  }
+  if (placed > 0) c /= placed;
+  int first = 0;
+  while (first < part->orientation.size() && !part->posed(first)) ++first;
+  const double theta0 = first < part->orientation.size() ? part->orientation[first] : 0.0;
+  for (int t = 0; t < part->orientation.size(); ++t) {
+    if (!part->posed(t)) continue;
+    part->centroid[t] = part->to_world(t, c);
+    part->orientation[t] -= theta0;
+  }
+  return {theta0, c};
+}
+
 // extract() when no 3 tracks are complete over every frame, or a shorter block of frames has
 // more of them (complete_block): stages 1–8 on the tracks complete over that block, then the
 // parts' frames carried out from it by the other tracks (extend_part_frames): each round gives
@@ -634,6 +661,15 @@ Model extract_from_block(const Trajectories& input, std::array<int, 2> block, co
   }
   for (int i : pending) model.unassigned.push_back(input.point_ids[i]);
   std::sort(model.unassigned.begin(), model.unassigned.end());
+  for (size_t p = 0; p < parts.size(); ++p) {
+    const auto [theta0, c] = canonical_frames(framing_tracks(input, input, parts[p], taken[p]), &parts[p]);
+    for (ModelJoint& j : model.joints) {
+      for (int side : {0, 1}) {
+        Eigen::Vector2d& local = side == 0 ? j.local_a : j.local_b;
+        if (j.parts[side] == static_cast<int>(p)) local = Eigen::Rotation2Dd(theta0) * (local - c);
+      }
+    }
+  }
   // Every joint's track spans every frame now; those of parts that took no track are NaN
   // outside the block.
   refresh_joints(parts, options.verify, [](int) { return true; }, &model);
@@ -731,23 +767,24 @@ Model model_of_partition(const Trajectories& tracks, const std::vector<int>& lab
   return model;
 }
 
-bool frame_part(const Trajectories& tracks, const std::vector<int>& points, Part* part) {
+bool frame_part(const Trajectories& tracks, const std::vector<int>& points, Part* part, bool from_block) {
   std::vector<TrackRef> refs;
   int complete = 0;
   for (int i : points) {
     refs.push_back({&tracks, i});
     complete += tracks.seen_frames(i) == tracks.num_frames;
   }
-  if (complete >= 2) {
+  if (complete >= 2 && !from_block) {
     fit_part_frames(refs, part);
     return true;
   }
-  if (tracks.complete()) return false;  // fewer than 2 tracks
+  if (tracks.complete() && points.size() < 2) return false;
   Trajectories mine;  // the part's tracks alone, for their block
   mine.num_frames = tracks.num_frames;
   for (int i : points) {
     mine.point_ids.push_back(tracks.point_ids[i]);
     mine.p_image.insert(mine.p_image.end(), tracks.track(i), tracks.track(i) + tracks.num_frames);
+    if (tracks.complete()) continue;
     const uint8_t* seen = tracks.seen.data() + static_cast<size_t>(i) * tracks.num_frames;
     mine.seen.insert(mine.seen.end(), seen, seen + tracks.num_frames);
   }
@@ -772,6 +809,7 @@ bool frame_part(const Trajectories& tracks, const std::vector<int>& points, Part
     if (now == posed) break;
     posed = now;
   }
+  canonical_frames(refs, &framed);
   part->orientation = std::move(framed.orientation);
   part->centroid = std::move(framed.centroid);
   return true;

@@ -74,6 +74,33 @@ class Bindings(unittest.TestCase):
         for item in model["parts"] + model["joints"]:
             np.testing.assert_array_equal(item["seen"], [[0, self.tracks.shape[0] - 1]])
 
+    def test_tracks_that_end_give_the_tools_model_and_poses_where_seen(self):
+        d = os.path.join(self.d, "life")
+        cli("synth", "--scene", "chain", "--frames", "120", "--sigma", "0.5", "--seed", "2", "--life", "60", "-o", d)
+        tracks, visible, ids = armature.read_trajectories(os.path.join(d, "tracks.csv"))
+        self.assertLess(visible.all(axis=0).mean(), 0.2)  # few tracks last every frame
+        model = armature.extract(tracks, visible, ids)
+        path = os.path.join(d, "model.json")
+        cli("extract", os.path.join(d, "tracks.csv"), "--no-timings", "-o", path)
+        with open(path) as f:
+            self.assertEqual(json.loads(model["json"]), json.load(f))
+        self.assertIsNotNone(model["block"])
+        self.assertGreater(len(model["joints"]), 0)
+        poses = {p["id"]: p["pose"] for p in model["parts"]}
+        for joint in model["joints"]:
+            seen = np.zeros(tracks.shape[0], bool)
+            for first, last in joint["seen"]:
+                seen[first:last + 1] = True
+            self.assertEqual(np.isfinite(joint["track"]).all(axis=1).tolist(), seen.tolist())
+            for side in (0, 1):
+                pose = poses[joint["parts"][side]][seen]
+                c, s = np.cos(pose[:, 2]), np.sin(pose[:, 2])
+                local = joint["local"][side]
+                world = pose[:, :2] + np.stack([c * local[0] - s * local[1], s * local[0] + c * local[1]], axis=1)
+                # Within mu and the gap between extract()'s frames and frame_part's.
+                gap = np.linalg.norm(world - joint["track"][seen], axis=1)
+                self.assertLessEqual(gap.max(), joint["inaccuracy"] / 2 + 0.5)
+
     def test_score_is_the_tools(self):
         model = armature.extract(self.tracks, self.visible, self.ids)
         path = os.path.join(self.d, "model.json")

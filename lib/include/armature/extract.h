@@ -106,11 +106,14 @@ Trajectories extractable_tracks(const Trajectories& input, std::vector<int>* dro
 std::array<int, 2> complete_block(const Trajectories& tracks, int least = 3);
 
 // Frames for a part of the given tracks (indices in `tracks`, ascending), as extract() frames
-// its parts: fit_part_frames when 2 of them are seen in every frame; else fit_rigid_frames of
-// those complete over their own complete_block (of 2), then extend_part_frames until no frame
-// gains a pose. Sets part's orientation and centroid; false (part untouched) when no 2 of the
-// tracks are seen together in 2 consecutive frames.
-bool frame_part(const Trajectories& tracks, const std::vector<int>& points, Part* part);
+// its parts: fit_part_frames when 2 of them are seen in every frame and not `from_block`; else
+// (a model with a `block`) fit_rigid_frames of those complete over their own complete_block (of
+// 2), then extend_part_frames until no frame gains a pose, in the convention extract() gives
+// such parts (the mean of the tracks' positions in the part at the origin, angle 0 at the first
+// frame with a pose; the frames agree with extract()'s to the refit's convergence). Sets part's
+// orientation and centroid; false (part untouched) when no 2 of the tracks are seen together in
+// 2 consecutive frames.
+bool frame_part(const Trajectories& tracks, const std::vector<int>& points, Part* part, bool from_block = false);
 
 // Throws Error on invalid options or trajectories that cannot be extracted from. Parts, joints
 // and tree come from the complete tracks (extractable_tracks); the others are listed in
