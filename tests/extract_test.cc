@@ -308,6 +308,27 @@ TEST(Extract, APartsFramesEndWhereItsTracksDo) {
   }
 }
 
+TEST(Extract, TracksOfAFewFramesGoToTheLinkTheyAreOn) {
+  // A dense human whose tracks live 150 frames on average (3374 tracks over 300 frames, a few
+  // frames to the whole sequence). Over a short track neighbouring links move alike; where it
+  // is in their frames decides. Without that, 27 % of the tracks were misclassified (left
+  // unassigned); with it 4.5 %, every joint found.
+  synth::SynthOptions o;
+  o.scene = "human";
+  o.frames = 300;
+  o.seed = 1;
+  o.features.density = 60;
+  o.features.spacing = 2;
+  o.features.sigma = 0.5;
+  o.features.elastic = 1;
+  o.features.life = 150;
+  const synth::SynthOutput data = synth::generate(o);
+  const eval::Metrics m = eval::score(data.truth, extract(data.tracks, {}));
+  EXPECT_LE(m.grouping.misclassification, 0.08);
+  EXPECT_EQ(m.joints.recall, 1.0);
+  EXPECT_EQ(m.joints.precision, 1.0);
+}
+
 TEST(Extract, ThirtyPercentDropoutKeepsTheJointsAndTheGrouping) {
   // Issue 14's dropout target, over chain, finger, human and random, 3 seeds each: the joints as
   // found from complete tracks (mean recall >= 0.95, mean error within 1.2x), and the cut tracks

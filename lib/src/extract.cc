@@ -200,15 +200,23 @@ Cloud cloud_of(const std::vector<TrackRef>& tracks, const Part& part) {
 // pose goes to the part whose frames carry it best over those frames: its positions in the
 // part's frame, q_t = to_part(t, x_t), scatter about their mean q̄ by an RMS e (times
 // sqrt(n / (n − 1)) for the mean fitted from n frames). The part of least e takes it if
-// e ≤ limit and every other part's e is at least kAmbiguity times as large (with an infinite
-// limit, the told case, the least e); failing that, the same among the parts whose tracks lie
-// about q̄ (Cloud::near) only: over a few frames two neighbouring links move alike, and where
-// the track is tells them apart. Else, as every track seen in fewer frames, it has none.
-// Returns the part of each, or −1.
+// e ≤ limits.motion and every other part's e is at least kAmbiguity times as large (with an
+// infinite limit, the told case, the least e); failing that, the same among the parts whose
+// tracks lie about q̄ (Cloud::near) only, within limits.near: over a few frames two
+// neighbouring links move alike, and where the track is tells them apart, but only for a track
+// that fits as well as the part's own do (on KLT tracks most of those that fit worse slide along
+// a body's edge). Else, as every track seen in fewer frames, it has none. Returns the part of
+// each, or −1.
 constexpr double kAmbiguity = 2;
 
+struct Limits {
+  double motion;  // assign_scale · s
+  double near;    // s
+};
+
 std::vector<int> best_parts(const Trajectories& input, const std::vector<int>& index, const std::vector<Part>& parts,
-                            const std::vector<Cloud>& clouds, double limit, int threads) {
+                            const std::vector<Cloud>& clouds, Limits limits, int threads) {
+  const double limit = limits.motion, near_limit = limits.near;
   std::vector<int> best_part(index.size(), -1);
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 16)
   for (int k = 0; k < static_cast<int>(index.size()); ++k) {
@@ -231,8 +239,9 @@ std::vector<int> best_parts(const Trajectories& input, const std::vector<int>& i
       for (const Eigen::Vector2d& v : q) sum += (v - mean).squaredNorm();
       fits.emplace_back(clouds[p].near(mean), std::sqrt(sum / (n - 1)), static_cast<int>(p));
     }
-    // The part of least e among all (near_only false) or the near ones; -1 unless it passes.
-    auto choose = [&](bool near_only) {
+    // The part of least e among all (near_only false) or the near ones, within `most`; -1
+    // unless it passes.
+    auto choose = [&](bool near_only, double most) {
       double best = std::numeric_limits<double>::infinity(), second = best;
       int part = -1;
       for (const auto& [is_near, e, p] : fits) {
@@ -248,10 +257,10 @@ std::vector<int> best_parts(const Trajectories& input, const std::vector<int>& i
       // Over a few frames two parts may carry a track about as well (a still background and a
       // body that hardly moves then): it goes to the best only if that fits at least twice as
       // well as any other (Lowe's ratio test), unless told.
-      return best > limit || (!std::isinf(limit) && second < kAmbiguity * best) ? -1 : part;
+      return best > most || (!std::isinf(most) && second < kAmbiguity * best) ? -1 : part;
     };
-    best_part[k] = choose(false);
-    if (best_part[k] < 0) best_part[k] = choose(true);
+    best_part[k] = choose(false, limit);
+    if (best_part[k] < 0) best_part[k] = choose(true, near_limit);
   }
   return best_part;
 }
@@ -503,10 +512,12 @@ Found find_model(const Trajectories& tracks, int num_points, const ExtractOption
   return found;
 }
 
-// stage 5b's assignment limit for tracks the stages did not see: assign_scale · s, or none when
-// told the number of parts (then stage 5b labels every point; so here).
-double assignment_limit(const Model& model, const MotionOptions& motion) {
-  return model.groups > 0 ? std::numeric_limits<double>::infinity() : motion.assign_scale * model.motion_noise;
+// stage 5b's assignment limit for tracks the stages did not see, assign_scale · s, and s for
+// those that only their position decides; none when told the number of parts (then stage 5b
+// labels every point; so here).
+Limits assignment_limits(const Model& model, const MotionOptions& motion) {
+  if (model.groups > 0) return {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  return {motion.assign_scale * model.motion_noise, model.motion_noise};
 }
 
 // extract() of the complete `tracks` of an input of `num_points`, whose others are `dropped`
@@ -524,7 +535,7 @@ Model extract_complete(const Trajectories& tracks, const Trajectories& incomplet
     for (size_t p = 0; p < parts.size(); ++p) clouds[p] = cloud_of(framing_tracks(tracks, tracks, parts[p], {}), parts[p]);
     std::vector<std::vector<int>> taken(parts.size());
     record_assignment(incomplete, index,
-                      best_parts(incomplete, index, parts, clouds, assignment_limit(model, options.motion), threads),
+                      best_parts(incomplete, index, parts, clouds, assignment_limits(model, options.motion), threads),
                       &model, &taken);
     if (options.motion.rigid_frames) {
       refit_with_incomplete(tracks, incomplete, taken, options.verify, threads, &found.parts, &model);
@@ -628,7 +639,7 @@ Model extract_from_block(const Trajectories& input, std::array<int, 2> block, co
       pending.push_back(i);
     }
   }
-  const double limit = assignment_limit(model, options.motion);
+  const Limits limits = assignment_limits(model, options.motion);
   std::vector<std::vector<int>> taken(parts.size());
   std::vector<bool> refitted(parts.size(), false);
   while (!pending.empty()) {
@@ -637,7 +648,7 @@ Model extract_from_block(const Trajectories& input, std::array<int, 2> block, co
     for (int p = 0; p < static_cast<int>(parts.size()); ++p) {
       clouds[p] = cloud_of(framing_tracks(input, input, parts[p], taken[p]), parts[p]);
     }
-    const std::vector<int> part_of = best_parts(input, pending, parts, clouds, limit, threads);
+    const std::vector<int> part_of = best_parts(input, pending, parts, clouds, limits, threads);
     std::vector<int> rest;
     std::vector<bool> took(parts.size(), false);
     for (size_t k = 0; k < pending.size(); ++k) {
