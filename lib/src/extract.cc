@@ -641,7 +641,6 @@ Model extract_from_block(const Trajectories& input, std::array<int, 2> block, co
   }
   const Limits limits = assignment_limits(model, options.motion);
   std::vector<std::vector<int>> taken(parts.size());
-  std::vector<bool> refitted(parts.size(), false);
   while (!pending.empty()) {
     std::vector<Cloud> clouds(parts.size());
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
@@ -656,7 +655,7 @@ Model extract_from_block(const Trajectories& input, std::array<int, 2> block, co
         rest.push_back(pending[k]);
       } else {
         taken[part_of[k]].push_back(pending[k]);
-        took[part_of[k]] = refitted[part_of[k]] = true;
+        took[part_of[k]] = true;
       }
     }
     if (rest.size() == pending.size()) break;
@@ -666,12 +665,13 @@ Model extract_from_block(const Trajectories& input, std::array<int, 2> block, co
       if (took[p]) extend_part_frames(framing_tracks(input, input, parts[p], taken[p]), &parts[p]);
     }
   }
+  std::vector<int> index = pending, part_of(pending.size(), -1);
   for (size_t p = 0; p < parts.size(); ++p) {
-    for (int i : taken[p]) model.parts[p].points.push_back(input.point_ids[i]);
-    std::sort(model.parts[p].points.begin(), model.parts[p].points.end());
+    index.insert(index.end(), taken[p].begin(), taken[p].end());
+    part_of.resize(index.size(), static_cast<int>(p));
   }
-  for (int i : pending) model.unassigned.push_back(input.point_ids[i]);
-  std::sort(model.unassigned.begin(), model.unassigned.end());
+  std::vector<std::vector<int>> recorded(parts.size());
+  record_assignment(input, index, part_of, &model, &recorded);
   for (size_t p = 0; p < parts.size(); ++p) {
     const auto [theta0, c] = canonical_frames(framing_tracks(input, input, parts[p], taken[p]), &parts[p]);
     for (ModelJoint& j : model.joints) {
