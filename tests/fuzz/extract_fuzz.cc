@@ -1,8 +1,11 @@
 // extract() on small fuzzed trajectories. The bytes are: points (3 + b % 30), frames (2 + b % 15),
-// the method (b % 4: default, paper, default told 1 + b / 4 % 4 parts, baseline-triangles),
-// then positions as little-endian 16-bit integers in eighths of a pixel (missing bytes are 0).
+// the method (b % 4: default, paper, default told 1 + b / 4 % 4 parts, baseline-triangles;
+// with bit 0x40, tracks that miss frames), then positions as little-endian 16-bit integers in
+// eighths of a pixel, then with 0x40 each point's first frame (b % frames) and number of frames
+// (1 + b % frames) seen (missing bytes are 0).
 // The model must be the same on 1 and 2 threads, name only the points given, each in at most
-// one part, and join only parts it has, at finite positions.
+// one part or unassigned or else left out as incomplete, and join only parts it has, at finite
+// positions exactly where the joint is seen.
 #include "armature/extract.h"
 #include "armature/model_json.h"
 #include "fuzz.h"
@@ -26,14 +29,23 @@ void check(const Model& m, const Trajectories& tracks) {
   for (int id : m.unassigned) {
     if (!ids.count(id) || !seen.insert(id).second) fuzz::fail("an unassigned point not given or in a part");
   }
-  if (seen.size() != ids.size()) fuzz::fail("a point neither in a part nor unassigned");
+  // A point the method left out (the paper leaves out tracks that miss frames) is listed as
+  // incomplete.
+  const std::set<int> incomplete(m.incomplete.begin(), m.incomplete.end());
+  for (int id : ids) {
+    if (!seen.count(id) && !incomplete.count(id)) fuzz::fail("a point neither in a part, nor unassigned, nor left out");
+  }
   for (const ModelJoint& j : m.joints) {
     if (!parts.count(j.parts[0]) || !parts.count(j.parts[1]) || j.parts[0] >= j.parts[1]) {
       fuzz::fail("a joint of parts the model lacks");
     }
     if (j.track.size() != static_cast<size_t>(tracks.num_frames)) fuzz::fail("a joint track of the wrong length");
-    for (const Eigen::Vector2d& p : j.track) {
-      if (!p.allFinite()) fuzz::fail("a joint at a non-finite position");
+    std::vector<bool> in_seen(j.track.size(), j.seen.empty());
+    for (const auto& [first, last] : j.seen) {
+      for (int t = first; t <= last; ++t) in_seen.at(t) = true;
+    }
+    for (size_t t = 0; t < j.track.size(); ++t) {
+      if (j.track[t].allFinite() != in_seen[t]) fuzz::fail("a joint at a non-finite position where it is seen, or a position where not");
     }
   }
   for (const auto& e : m.tree) {
@@ -57,7 +69,18 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       }
     }
   }
-  const Trajectories tracks = Trajectories::from_frames(p);
+  Trajectories tracks = Trajectories::from_frames(p);
+  if (method & 0x40) {
+    tracks.seen.assign(tracks.p_image.size(), 0);
+    for (int i = 0; i < points; ++i) {
+      const int first = byte() % frames, length = 1 + byte() % frames;
+      for (int t = 0; t < frames; ++t) {
+        const bool seen = t >= first && t < first + length;
+        tracks.seen[static_cast<size_t>(i) * frames + t] = seen;
+        if (!seen) tracks.at(t, i) = Eigen::Vector2d::Constant(std::nan(""));
+      }
+    }
+  }
   ExtractOptions options = method % 4 == 1 ? ExtractOptions::paper() : ExtractOptions{};
   const int groups = method % 4 == 2 ? 1 + method / 4 % 4 : 0;
   std::string first;
