@@ -18,6 +18,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <tuple>
 #include <unordered_map>
 
@@ -170,16 +171,24 @@ struct Cloud {
   }
 };
 
-Cloud cloud_of(const std::vector<TrackRef>& tracks, const Part& part) {
-  Cloud c;
+// Each track's mean position in the part's frame, over the frames where it is seen and the part
+// has a pose, in the tracks' order; tracks with no such frame are left out.
+std::vector<Eigen::Vector2d> positions_in_part(const std::vector<TrackRef>& tracks, const Part& part) {
+  std::vector<Eigen::Vector2d> out;
   for (const TrackRef& r : tracks) {
     Eigen::Vector2d sum = Eigen::Vector2d::Zero();
     int n = 0;
     for (int t = 0; t < r.tracks->num_frames; ++t) {
       if (r.tracks->visible(t, r.index) && part.posed(t)) sum += part.to_part(t, r.tracks->at(t, r.index)), ++n;
     }
-    if (n > 0) c.at.push_back(sum / n);
+    if (n > 0) out.push_back(sum / n);
   }
+  return out;
+}
+
+Cloud cloud_of(const std::vector<TrackRef>& tracks, const Part& part) {
+  Cloud c;
+  c.at = positions_in_part(tracks, part);
   std::sort(c.at.begin(), c.at.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });
@@ -579,16 +588,9 @@ void widen_frames(std::array<int, 2> block, int frames, Part* part) {
 // first frame with a pose. Returns the map of old local positions to new ones, q' = R(θ0)(q − c).
 std::pair<double, Eigen::Vector2d> canonical_frames(const std::vector<TrackRef>& tracks, Part* part) {
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
-  int placed = 0;
-  for (const TrackRef& r : tracks) {
-    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-    int n = 0;
-    for (int t = 0; t < r.tracks->num_frames; ++t) {
-      if (r.tracks->visible(t, r.index) && part->posed(t)) sum += part->to_part(t, r.tracks->at(t, r.index)), ++n;
-    }
-    if (n > 0) c += sum / n, ++placed;
-  }
-  if (placed > 0) c /= placed;
+  const std::vector<Eigen::Vector2d> placed = positions_in_part(tracks, *part);
+  for (const Eigen::Vector2d& q : placed) c += q;
+  if (!placed.empty()) c /= static_cast<double>(placed.size());
   int first = 0;
   while (first < part->orientation.size() && !part->posed(first)) ++first;
   const double theta0 = first < part->orientation.size() ? part->orientation[first] : 0.0;
@@ -641,15 +643,16 @@ Model extract_from_block(const Trajectories& input, std::array<int, 2> block, co
   }
   const Limits limits = assignment_limits(model, options.motion);
   std::vector<std::vector<int>> taken(parts.size());
+  std::vector<Cloud> clouds(parts.size());
+  std::vector<bool> took(parts.size(), true);  // in the round before: whose frames and cloud changed
   while (!pending.empty()) {
-    std::vector<Cloud> clouds(parts.size());
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
     for (int p = 0; p < static_cast<int>(parts.size()); ++p) {
-      clouds[p] = cloud_of(framing_tracks(input, input, parts[p], taken[p]), parts[p]);
+      if (took[p]) clouds[p] = cloud_of(framing_tracks(input, input, parts[p], taken[p]), parts[p]);
     }
     const std::vector<int> part_of = best_parts(input, pending, parts, clouds, limits, threads);
     std::vector<int> rest;
-    std::vector<bool> took(parts.size(), false);
+    took.assign(parts.size(), false);
     for (size_t k = 0; k < pending.size(); ++k) {
       if (part_of[k] < 0) {
         rest.push_back(pending[k]);
@@ -691,20 +694,23 @@ Model extract_from_block(const Trajectories& input, std::array<int, 2> block, co
   return model;
 }
 
-// Whether extract() with `options` carries parts beyond the tracks complete over every frame
-// (extract_from_block): it needs stage 5b's assignment and rigid frames.
-bool from_blocks(const ExtractOptions& options) { return options.motion.enabled && options.motion.rigid_frames; }
+// The block extract() with `options` runs the stages on (extract_from_block), when it is not
+// every frame; carrying parts beyond a block needs stage 5b's assignment and rigid frames.
+// `input` has passed validate_layout.
+std::optional<std::array<int, 2>> partial_block(const Trajectories& input, const ExtractOptions& options) {
+  if (!options.motion.enabled || !options.motion.rigid_frames) return std::nullopt;
+  const std::array<int, 2> block = complete_block(input);
+  if (block[0] == 0 && block[1] == input.num_frames - 1) return std::nullopt;
+  return block;
+}
 
 Model extract_with(const Trajectories& input, const ExtractOptions& options, int groups, bool triangle_baseline) {
   if (const std::string error = options.validate(); !error.empty()) throw Error(error);
   if (input.complete()) return extract_complete(input, input, {}, input.num_points(), options, groups, triangle_baseline);
-  if (from_blocks(options)) {
-    validate_layout(input, "trajectories");
-    const std::array<int, 2> block = complete_block(input);
-    if (block[0] > 0 || block[1] < input.num_frames - 1) {
-      validate_trajectories(input, "trajectories");
-      return extract_from_block(input, block, options, groups, triangle_baseline);
-    }
+  validate_layout(input, "trajectories");
+  if (const auto block = partial_block(input, options)) {
+    validate_trajectories(input, "trajectories");
+    return extract_from_block(input, *block, options, groups, triangle_baseline);
   }
   std::vector<int> dropped;
   const Trajectories complete = extractable_tracks(input, &dropped);
@@ -721,10 +727,7 @@ Model extract(Trajectories&& input, const ExtractOptions& options, int groups) {
   if (const std::string error = options.validate(); !error.empty()) throw Error(error);
   if (input.complete()) return extract_complete(input, input, {}, input.num_points(), options, groups, false);
   validate_trajectories(input, "trajectories");
-  if (from_blocks(options)) {
-    const std::array<int, 2> block = complete_block(input);
-    if (block[0] > 0 || block[1] < input.num_frames - 1) return extract_from_block(input, block, options, groups, false);
-  }
+  if (const auto block = partial_block(input, options)) return extract_from_block(input, *block, options, groups, false);
   const int num_points = input.num_points();
   Trajectories rest;
   std::vector<int> dropped;
