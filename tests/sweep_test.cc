@@ -58,19 +58,19 @@ TEST(SweepConfig, AxesAreSynthAndMethodSettingsWithTheirDefaults) {
       R"([{"density": [2, 30], "spacing": [1.5], "frames": [30]}, {"amplitude": [0.5, 2], "eps_r": [10]}])");
   const SweepConfig c = parse_sweep_config(j, "c.json");
   ASSERT_EQ(c.noise.size(), 4u);
-  EXPECT_EQ(c.noise[0].density, 2);
-  EXPECT_EQ(c.noise[1].density, 30);
-  EXPECT_EQ(c.noise[1].spacing, 1.5);
-  EXPECT_EQ(c.noise[1].frames, 30);
-  EXPECT_EQ(c.noise[1].amplitude, 1);  // synth's default
-  EXPECT_EQ(c.noise[1].sigma, 0);      // a noise axis left out is 0
-  EXPECT_EQ(c.noise[2].frames, 60);    // the config's
-  EXPECT_EQ(c.noise[2].density, synth::FeatureOptions{}.density);
-  EXPECT_EQ(c.noise[3].amplitude, 2);
+  EXPECT_EQ(c.noise[0].data.features.density, 2);
+  EXPECT_EQ(c.noise[1].data.features.density, 30);
+  EXPECT_EQ(c.noise[1].data.features.spacing, 1.5);
+  EXPECT_EQ(c.noise[1].data.frames, 30);
+  EXPECT_EQ(c.noise[1].data.simulation.amplitude, 1);  // synth's default
+  EXPECT_EQ(c.noise[1].data.features.sigma, 0);  // a noise axis left out is 0
+  EXPECT_EQ(c.noise[2].data.frames, 60);  // the config's
+  EXPECT_EQ(c.noise[2].data.features.density, synth::FeatureOptions{}.density);
+  EXPECT_EQ(c.noise[3].data.simulation.amplitude, 2);
   // A method axis applies to every extracting method on top of its own settings.
   const std::vector<eval::Run> runs = plan_runs(c);
   const eval::Run& run = runs[3 * 2];  // scene 0, point 3, seed 1
-  EXPECT_EQ(run.noise.amplitude, 2);
+  EXPECT_EQ(run.noise.data.simulation.amplitude, 2);
   for (const MethodSpec& m : c.methods) EXPECT_EQ(method_options(m, run).filter.max_length_variation, 10);
   EXPECT_EQ(method_options(c.methods[0], run).pyramid.criterion, MergeCriterion::kMstContrast);
   EXPECT_EQ(method_options(c.methods[0], runs[0]).filter.max_length_variation, 15);

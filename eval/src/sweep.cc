@@ -76,14 +76,15 @@ std::vector<Json> axis_values(const std::string& key, const Json& values, const 
   return std::vector<Json>(values.begin(), values.end());
 }
 
-// The point of a grid at one value per axis, on top of the axes' defaults.
+// The point of a grid at one value per axis, on top of the axes' defaults: synth's, but no
+// noise of any kind unless an axis gives it.
 NoisePoint grid_point(const std::vector<std::pair<std::string, Json>>& values, int frames, const std::string& where) {
-  synth::SynthOptions so;
+  NoisePoint n;
+  synth::SynthOptions& so = n.data;
   so.frames = frames;
   so.features.sigma = so.features.elastic = so.features.outliers = 0;
   so.features.sliding = 0;
   so.features.dropout = so.features.life = 0;
-  NoisePoint n;
   for (const auto& [key, value] : values) {
     if (key == "tracker") {
       n.tracker = value.get<std::string>();
@@ -93,24 +94,18 @@ NoisePoint grid_point(const std::vector<std::pair<std::string, Json>>& values, i
       n.settings[key] = value;
     }
   }
-  n.frames = so.frames;
-  n.sigma = so.features.sigma;
-  n.elastic = so.features.elastic;
-  n.outliers = so.features.outliers;
-  n.sliding = so.features.sliding;
-  n.density = so.features.density;
-  n.spacing = so.features.spacing;
-  n.amplitude = so.simulation.amplitude;
-  n.dropout = so.features.dropout;
-  n.life = so.features.life;
   return n;
 }
 
+// The data axes' values, comma-separated in synth_axes() order: the CSV's cells.
 std::string point_text(const NoisePoint& n) {
-  return std::to_string(n.frames) + "," + shortest_text(n.sigma) + "," + shortest_text(n.elastic) + "," +
-         shortest_text(n.outliers) + "," + std::to_string(n.sliding) + "," + shortest_text(n.density) + "," +
-         shortest_text(n.spacing) + "," + shortest_text(n.amplitude) + "," + shortest_text(n.dropout) + "," +
-         shortest_text(n.life) + "," + n.tracker;
+  std::string text;
+  for (const std::string& key : synth_axes()) {
+    text += key == "tracker" ? n.tracker
+                             : setting_text(known_setting(synth::synth_settings(), key, "sweep axes"), n.data);
+    if (key != synth_axes().back()) text += ",";
+  }
+  return text;
 }
 
 }  // namespace
@@ -403,20 +398,10 @@ void klt_data(synth::SynthOutput* data) {
 }  // namespace
 
 std::vector<RunResult> execute_run(const SweepConfig& c, const Run& run) {
-  synth::SynthOptions so;
+  synth::SynthOptions so = run.noise.data;
   so.scene = c.scenes[run.scene].scene;
   so.params = c.scenes[run.scene].params;
-  so.frames = run.noise.frames;
   so.seed = run.seed;
-  so.features.sigma = run.noise.sigma;
-  so.features.elastic = run.noise.elastic;
-  so.features.outliers = run.noise.outliers;
-  so.features.sliding = run.noise.sliding;
-  so.features.density = run.noise.density;
-  so.features.spacing = run.noise.spacing;
-  so.features.dropout = run.noise.dropout;
-  so.features.life = run.noise.life;
-  so.simulation.amplitude = run.noise.amplitude;
   const auto start = std::chrono::steady_clock::now();
   synth::SynthOutput data = synth::generate(so);
   if (run.noise.tracker == "klt") klt_data(&data);

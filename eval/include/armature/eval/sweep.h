@@ -58,22 +58,16 @@ struct SceneEntry {
   std::string label() const;  // "chain" or "chain(links=5)"
 };
 
-// A point of the grids: the data's settings that the sweep varies (synth's settings of these
-// names), and the method settings it varies.
+// A point of the grids: the data's settings that the sweep varies (synth's settings of the
+// names synth_axes() lists, in `data`; scene, parameters and seed are the run's), and the method
+// settings it varies.
 struct NoisePoint {
-  int frames = 200;
-  double sigma = 0, elastic = 0, outliers = 0;
-  int sliding = 0;
-  double density = synth::FeatureOptions{}.density;
-  double spacing = synth::FeatureOptions{}.spacing;
-  double amplitude = synth::SimulationOptions{}.amplitude;
-  double dropout = 0;
-  double life = 0;
+  synth::SynthOptions data;
   std::string tracker = "synth";  // synth: the simulator's tracks; klt: KLT tracks of the rendered video
   nlohmann::ordered_json settings = nlohmann::ordered_json::object();  // method settings, by key
 };
 
-// The data axes, in the CSV's order: synth's settings, then tracker.
+// The data axes, in the CSV's order: synth's settings (by their keys), then tracker.
 const std::vector<std::string>& synth_axes();
 
 // What a method is: the extraction with its settings, the oracle (oracle.h), which reads the
