@@ -294,7 +294,9 @@ TEST(Extract, APartsFramesEndWhereItsTracksDo) {
   }
   const nlohmann::ordered_json j = model_to_json(model, false);
   for (const auto& joint : j["joints"]) {
-    if (joint["seen"] == nlohmann::ordered_json(until)) EXPECT_TRUE(joint["track"][70].is_null());
+    if (joint["seen"] == nlohmann::ordered_json(until)) {
+      EXPECT_TRUE(joint["track"][70].is_null());
+    }
   }
   EXPECT_EQ(model_to_json(parse_model_json(j.dump(), "m"), false), j);
   // A null where the joint is seen, or a position where it is not, is refused.

@@ -227,7 +227,9 @@ TEST(Synth, LifeCutsEachPointsTrackIntoConsecutiveTracksOfItsTruth) {
     for (int t = next; t < first; ++t) EXPECT_FALSE(whole.tracks.visible(t, point)) << "a frame left out";
     for (int t = first; t <= last; ++t) {
       EXPECT_EQ(cut.tracks.visible(t, i), whole.tracks.visible(t, point));
-      if (whole.tracks.visible(t, point)) EXPECT_EQ(cut.tracks.at(t, i), whole.tracks.at(t, point));
+      if (whole.tracks.visible(t, point)) {
+        EXPECT_EQ(cut.tracks.at(t, i), whole.tracks.at(t, point));
+      }
     }
     EXPECT_EQ(cut.truth.points[i].part, whole.truth.points[point].part);
     EXPECT_EQ(cut.truth.points[i].kind, whole.truth.points[point].kind);
