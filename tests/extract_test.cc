@@ -2,6 +2,7 @@
 #include "armature/extract.h"
 
 #include "armature/model_json.h"
+#include "armature/trajectories_io.h"
 #include "armature/eval/score.h"
 #include "armature/synth/analytic.h"
 #include "armature/synth/generate.h"
@@ -308,6 +309,29 @@ TEST(Extract, APartsFramesEndWhereItsTracksDo) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("track[50]: expected a position"), std::string::npos) << e.what();
   }
+}
+
+TEST(Extract, APartIsSeenWhereItHasAFrameNotWhereItsLabelledPointsAre) {
+  // The paper's parts are framed by their triangles' vertices; on Hopkins' `head` some keep one
+  // labelled point or none (their vertices are labelled with other parts). Each is still framed
+  // in every frame, so it and its joints are seen in every frame, and the JSON says so.
+  const HopkinsMat head = read_hopkins_mat(ARMATURE_SOURCE_DIR "/tests/data/hopkins155/head/head_truth.mat");
+  const Model model = extract(head.tracks, ExtractOptions::paper());
+  const std::vector<std::array<int, 2>> every = {{0, model.frames - 1}};
+  int few = 0;
+  for (const ModelPart& part : model.parts) {
+    few += part.points.size() < 2;
+    EXPECT_EQ(part.seen, every) << "part " << part.id << " of " << part.points.size() << " points";
+  }
+  EXPECT_GT(few, 0);
+  ASSERT_FALSE(model.joints.empty());
+  for (const ModelJoint& joint : model.joints) {
+    EXPECT_EQ(joint.seen, every);
+    for (const Eigen::Vector2d& at : joint.track) EXPECT_TRUE(at.allFinite());
+  }
+  const nlohmann::ordered_json j = model_to_json(model, false);
+  for (const auto& part : j["parts"]) EXPECT_EQ(part["seen"], nlohmann::ordered_json(every));
+  EXPECT_EQ(model_to_json(parse_model_json(j.dump(), "m"), false), j);
 }
 
 TEST(Extract, TracksOfAFewFramesGoToTheLinkTheyAreOn) {

@@ -78,6 +78,15 @@ TEST(Partition, TheTrueLinksOfAChainGiveItsJoints) {
     EXPECT_LT(sum / model.frames, 1.0) << hinge;
   }
   EXPECT_EQ(model.tree.size(), 2u);
+  const std::vector<std::array<int, 2>> every = {{0, model.frames - 1}};
+  for (const ModelPart& part : model.parts) EXPECT_EQ(part.seen, every);
+  // A label of one point has no rigid frame: the point is unassigned, the other parts stay.
+  std::vector<int> lone = scene.part_of_point;
+  lone[5] = 7;
+  const Model without = model_of_partition(scene.tracks, lone, ExtractOptions{});
+  ASSERT_EQ(without.parts.size(), 3u);
+  EXPECT_EQ(without.unassigned, std::vector<int>{scene.tracks.point_ids[5]});
+  for (const ModelPart& part : without.parts) EXPECT_EQ(part.seen, every);
   std::vector<int> short_labels(scene.part_of_point.begin(), scene.part_of_point.end() - 1);
   EXPECT_THROW(model_of_partition(scene.tracks, short_labels, ExtractOptions{}), Error);
 }

@@ -20,7 +20,6 @@
 #include <numeric>
 #include <optional>
 #include <tuple>
-#include <unordered_map>
 
 namespace armature {
 namespace {
@@ -327,36 +326,7 @@ std::vector<std::array<int, 2>> intervals_of(int frames, const Seen& seen) {
   return out;
 }
 
-// mark_frames_seen() with the points found in `first` or else in `second` (the complete tracks
-// the stages used and the input's others).
-void mark_frames_seen(const Trajectories& first, const Trajectories& second, Model* model) {
-  std::unordered_map<int, std::pair<const Trajectories*, int>> where;
-  for (const Trajectories* source : {&second, &first}) {  // first's entries win
-    for (int i = 0; i < source->num_points(); ++i) where[source->point_ids[i]] = {source, i};
-  }
-  const int frames = model->frames;
-  std::vector<std::vector<int>> count(model->parts.size(), std::vector<int>(frames, 0));
-  for (size_t p = 0; p < model->parts.size(); ++p) {
-    int everywhere = 0;  // points seen in every frame, counted once rather than frame by frame
-    for (int id : model->parts[p].points) {
-      const auto [source, i] = where.at(id);
-      if (source->seen_frames(i) == frames) {
-        ++everywhere;
-        continue;
-      }
-      for (int t = 0; t < frames; ++t) count[p][t] += source->visible(t, i);
-    }
-    for (int& c : count[p]) c += everywhere;
-    model->parts[p].seen = intervals_of(frames, [&](int t) { return count[p][t] >= 2; });
-  }
-  for (ModelJoint& j : model->joints) {
-    j.seen = intervals_of(frames, [&](int t) { return count[j.parts[0]][t] >= 2 && count[j.parts[1]][t] >= 2; });
-  }
-}
-
 }  // namespace
-
-void mark_frames_seen(const Trajectories& tracks, Model* model) { mark_frames_seen(tracks, tracks, model); }
 
 void mark_frames_posed(const std::vector<Part>& parts, Model* model) {
   for (size_t p = 0; p < parts.size(); ++p) {
@@ -550,7 +520,7 @@ Model extract_complete(const Trajectories& tracks, const Trajectories& incomplet
       refit_with_incomplete(tracks, incomplete, taken, options.verify, threads, &found.parts, &model);
     }
   }
-  mark_frames_seen(tracks, incomplete, &model);
+  mark_frames_posed(found.parts.parts, &model);
   return model;
 }
 
@@ -767,6 +737,10 @@ Model model_of_partition(const Trajectories& tracks, const std::vector<int>& lab
   }
   parts.part_of_point.assign(n, -1);
   for (auto& [label, points] : members) {
+    if (points.size() < 2) {  // no rigid frame: its point is in no part
+      parts.unassigned.push_back(points[0]);
+      continue;
+    }
     Part part;
     part.object = 0;
     for (int i : points) parts.part_of_point[i] = static_cast<int>(parts.parts.size());
@@ -775,9 +749,10 @@ Model model_of_partition(const Trajectories& tracks, const std::vector<int>& lab
     fit_rigid_frames(tracks, part.points, &part);
     parts.parts.push_back(std::move(part));
   }
+  std::sort(parts.unassigned.begin(), parts.unassigned.end());
   model.timings.parts = clock.lap();
   add_joints_and_parts(tracks, nullptr, parts, options, threads, &clock, &model);
-  mark_frames_seen(tracks, &model);
+  mark_frames_posed(parts.parts, &model);
   return model;
 }
 

@@ -583,6 +583,26 @@ DisjointSets motion_sets(const Trajectories& tracks, const Triangulation& tri, c
   return sets;
 }
 
+// The parts of `from` that `label` gives at least `least` points, with those points, into
+// `parts`, in order; the others' points are unassigned. Returns each part's new id (−1: gone)
+// and relabels `label`.
+std::vector<int> keep_parts(size_t least, std::vector<Part> from, std::vector<Part>* parts, std::vector<int>* label) {
+  std::vector<std::vector<int>> points(from.size());
+  for (size_t i = 0; i < label->size(); ++i) {
+    if ((*label)[i] >= 0) points[(*label)[i]].push_back(static_cast<int>(i));
+  }
+  parts->clear();
+  std::vector<int> new_id(from.size(), -1);
+  for (size_t p = 0; p < from.size(); ++p) {
+    if (points[p].size() < least) continue;
+    new_id[p] = static_cast<int>(parts->size());
+    from[p].points = std::move(points[p]);
+    parts->push_back(std::move(from[p]));
+  }
+  for (int& l : *label) l = l >= 0 ? new_id[l] : -1;
+  return new_id;
+}
+
 // Rounds of steps 1, 2 and 2b under one model; returns the number of merges. The rounds end
 // when one leaves the parts as it found them, or after kRounds, a bound. Told the number of
 // parts (`told` > 0), one round of step 2c instead.
@@ -721,19 +741,7 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
     }
 
     // Parts left without points go; ids follow the merged order.
-    std::vector<std::vector<int>> points(num_merged);
-    for (int i = 0; i < n; ++i) {
-      if (label[i] >= 0) points[label[i]].push_back(i);
-    }
-    parts.clear();
-    std::vector<int> final_id(num_merged, -1);
-    for (int p = 0; p < num_merged; ++p) {
-      if (points[p].empty()) continue;
-      final_id[p] = static_cast<int>(parts.size());
-      merged[p].points = std::move(points[p]);
-      parts.push_back(std::move(merged[p]));
-    }
-    for (int& l : label) l = l >= 0 ? final_id[l] : -1;
+    const std::vector<int> final_id = keep_parts(1, std::move(merged), &parts, &label);
     bool settled = num_merged == num_parts && static_cast<int>(parts.size()) == num_parts;
     for (int i = 0; settled && i < n; ++i) settled = label[i] == (before[i] >= 0 ? final_id[new_id[before[i]]] : -1);
 
@@ -755,6 +763,9 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
     }
     sum_parts(tracks, parts, sample, origin, threads, &sums, &residual);  // the refit
   }
+  // A part left with one point has no rigid frame: it goes, its point unassigned. (Within the
+  // rounds it stays, for the next round to merge into a neighbour or drop.)
+  keep_parts(2, std::move(parts), &parts, &label);
   if (!options.rigid_frames) {
     for (Part& part : parts) part.centroid = mean_track(tracks, part.frame_points);
   }

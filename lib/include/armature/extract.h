@@ -57,8 +57,9 @@ struct ModelPart {
   int object = 0;
   std::vector<int> points;                    // point ids labelled with this part
   std::vector<std::array<int, 3>> triangles;  // point-id triples
-  // Frame intervals [first, last] in which at least 2 of its points are seen (what a rigid
-  // frame needs); empty when not known (another program's model).
+  // Frame intervals [first, last] in which it has a frame (Part::posed: where at least 2 of the
+  // tracks it is framed by are seen); empty when not known (another program's model). Every part
+  // extract() and model_of_partition() give has a frame in some frame, so theirs is never empty.
   std::vector<std::array<int, 2>> seen;
 };
 
@@ -135,11 +136,9 @@ Model extract(const Trajectories& tracks, const ExtractOptions& options, int gro
 // is its complete tracks only. For dense tracks that the caller no longer needs.
 Model extract(Trajectories&& tracks, const ExtractOptions& options, int groups = 0);
 
-// Sets each part's and joint's `seen` intervals from `tracks`, which hold every point the
-// model's parts name.
-void mark_frames_seen(const Trajectories& tracks, Model* model);
-// The same from the parts' frames (Part::posed, parts in the model's order): a part is seen
-// where it has a pose, a joint where both its parts have.
+// Sets each part's and joint's `seen` intervals from the parts' frames (Part::posed, parts in
+// the model's order): a part is seen where it has a pose, a joint where both its parts have,
+// which is where the joint's track is a position.
 void mark_frames_posed(const std::vector<Part>& parts, Model* model);
 
 // The paper's second baseline (Fig. 4): the parts as extract() finds them with `options`, and as
@@ -149,7 +148,8 @@ Model baseline_triangles(const Trajectories& tracks, const ExtractOptions& optio
 
 // The model of a given partition of complete tracks, such as a peer method's labels (ssc.h): each label's points
 // (per point index; −1: none) a part framed by their least-squares rigid motion
-// (fit_rigid_frames), then the joint stages (hypotheses, verification, tree) with `options`.
+// (fit_rigid_frames), then the joint stages (hypotheses, verification, tree) with `options`. A
+// label of one point, which no rigid frame fits, leaves it unassigned.
 // The parts have no triangles and all one object. Throws Error on bad tracks or labels.
 Model model_of_partition(const Trajectories& tracks, const std::vector<int>& labels, const ExtractOptions& options);
 
