@@ -10,7 +10,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
+#include <sstream>
 
 namespace armature {
 namespace {
@@ -273,6 +276,48 @@ TEST_F(Cli, ConvertsAHopkinsSequenceToTracksAndLabels) {
   const CliRun no_labels = run("convert " + path("arm.csv") + " " + path("out.csv") + " --labels " + path("l.json"));
   EXPECT_EQ(no_labels.status, 1);
   EXPECT_FALSE(fs::exists(path("out.mat")) || fs::exists(path("out.csv")) || fs::exists(path("l.json")));
+}
+
+// The Hopkins table's columns are the methods as `extract --method` runs them: the paper's
+// baselines' parts and misclassification are those of their models, scored against the labels.
+TEST_F(Cli, TheHopkinsTableRunsEveryMethodOnEachSequence) {
+  const std::string mat = ARMATURE_SOURCE_DIR "/tests/data/hopkins155/arm/arm_truth.mat";
+  fs::create_directories(path("seqs/arm"));
+  fs::copy_file(mat, path("seqs/arm/arm_truth.mat"));
+  const CliRun table = run("hopkins " + path("seqs") + " -j 1 -o " + path("h.md"));
+  ASSERT_EQ(table.status, 0) << table.output;
+  const std::string md = read_text_file(path("h.md"));
+  auto cells_of = [&](const std::string& start) {
+    const size_t at = md.find(start);
+    EXPECT_NE(at, std::string::npos) << start;
+    std::vector<std::string> cells;
+    std::istringstream line(md.substr(at, md.find('\n', at) - at));
+    for (std::string cell; std::getline(line, cell, '|');) {
+      cell.erase(0, cell.find_first_not_of(' '));
+      cell.erase(cell.find_last_not_of(' ') + 1);
+      cells.push_back(cell);
+    }
+    return cells;
+  };
+  const std::vector<std::string> heading = cells_of("| sequence |"), row = cells_of("| arm |");
+  ASSERT_EQ(heading.size(), row.size());
+  for (const std::string method : {"baseline-threshold", "baseline-triangles"}) {
+    const auto column = std::find(heading.begin(), heading.end(), method + ": parts");
+    ASSERT_NE(column, heading.end()) << method;
+    const size_t k = column - heading.begin();
+    ASSERT_EQ(run("extract " + mat + " --paper --method " + method + " -o " + path(method + ".json")).status, 0);
+    const CliRun scored = run("score " + mat + " " + path(method + ".json"));
+    ASSERT_EQ(scored.status, 0) << scored.output;
+    const auto model = nlohmann::json::parse(read_text_file(path(method + ".json")));
+    const auto score = nlohmann::json::parse(scored.output);
+    EXPECT_EQ(row[k], std::to_string(model["parts"].size())) << method;
+    char percent[16];
+    std::snprintf(percent, sizeof percent, "%.1f", 100 * score["grouping"]["misclassification"].get<double>());
+    EXPECT_EQ(row[k + 1], percent) << method;
+  }
+  for (const std::string method : {"paper", "default", "default told", "ssc told", "ransac", "ransac told"}) {
+    EXPECT_NE(std::find(heading.begin(), heading.end(), method + ": parts"), heading.end()) << method;
+  }
 }
 
 TEST_F(Cli, UnwritableOutputIsAnError) {

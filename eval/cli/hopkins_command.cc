@@ -3,7 +3,7 @@
 #include "settings_flags.h"
 
 #include "armature/eval/hopkins.h"
-#include "armature/eval/peers.h"
+#include "armature/eval/sweep.h"
 #include "armature/eval/score.h"
 #include "armature/extract.h"
 #include "armature/json.h"
@@ -45,27 +45,18 @@ struct Outcome {
   int num_parts = 0, num_trees = 0;
 };
 
-// A column of the table: armature with settings, or a peer (its parts given joints by the same
-// joint stages, model_of_partition); told the number of groups or not.
+// A column of the table: a method (sweep.h; the peers' parts given joints by the same joint
+// stages, model_of_partition), told the number of groups or not.
 struct Method {
   std::string name;
-  enum Kind { kArmature, kSsc, kRansac } kind = kArmature;
-  bool told = false;
-  ExtractOptions options;
-  std::string label() const { return name + (told ? " told" : ""); }
+  eval::MethodSpec spec;
+  std::string label() const { return name + (spec.told ? " told" : ""); }
 };
 
 // Labels per point: the model's parts, and the trees of its kinematic forest.
 Outcome evaluate(const eval::HopkinsSequence& seq, const Method& method) {
   const auto start = std::chrono::steady_clock::now();
-  const int groups = method.told ? seq.groups : 0;
-  Model model;
-  if (method.kind == Method::kArmature) {
-    model = extract(seq.tracks, method.options, groups);
-  } else {
-    model = eval::peer_model(method.kind == Method::kSsc ? eval::Peer::kSsc : eval::Peer::kRansac, seq.tracks,
-                             groups, 1, method.options);
-  }
+  const Model model = eval::method_model(method.spec, seq.tracks, method.spec.told ? seq.groups : 0, 1, method.spec.options);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::vector<int> tree_of(model.parts.size());
   std::iota(tree_of.begin(), tree_of.end(), 0);
@@ -111,13 +102,19 @@ struct Column {
 
 void run_hopkins(const HopkinsArgs& args) {
   const std::vector<Method> methods = [&] {
-    std::vector<Method> m = {{"paper", Method::kArmature, false, ExtractOptions::paper()},
-                             {"default", Method::kArmature, false, args.options},
-                             {"default", Method::kArmature, true, args.options},
-                             {"ssc", Method::kSsc, true, ExtractOptions{}},
-                             {"ransac", Method::kRansac, false, ExtractOptions{}},
-                             {"ransac", Method::kRansac, true, ExtractOptions{}}};
-    for (Method& method : m) method.options.num_threads = args.threads;
+    auto of = [](const std::string& name, const std::string& kind, bool told) {
+      Method m{name, eval::method_of_kind(kind, name)};
+      m.spec.told = told;
+      return m;
+    };
+    std::vector<Method> m = {of("paper", "extract", false), of("default", "extract", false),
+                             of("default", "extract", true), of("ssc", "ssc", true),
+                             of("ransac", "ransac", false),  of("ransac", "ransac", true),
+                             of("baseline-threshold", "baseline-threshold", false),
+                             of("baseline-triangles", "baseline-triangles", false)};
+    m[0].spec.options = ExtractOptions::paper();
+    m[1].spec.options = m[2].spec.options = args.options;
+    for (Method& method : m) method.spec.options.num_threads = args.threads;
     return m;
   }();
   const std::vector<std::string> category_order = {"checkerboard", "traffic", "articulated"};
@@ -148,9 +145,12 @@ void run_hopkins(const HopkinsArgs& args) {
      << "loses all but one); *trees*: every tree of the kinematic forest is a label. Categories "
      << "follow the sequence names. `paper` is `--paper`, `default` the defaults (one setting for "
      << "every sequence), `ssc` Sparse Subspace Clustering (lib/include/armature/ssc.h, the authors' "
-     << "settings) and `ransac` sequential RANSAC of planar rigid motions (lib/include/armature/ransac.h), "
+     << "settings), `ransac` sequential RANSAC of planar rigid motions (lib/include/armature/ransac.h) "
+     << "and the paper's two baselines of its Fig. 4 (`baseline-threshold`: the paper's parts with a global "
+     << "threshold on the triangles' dissimilarity; `baseline-triangles`: the paper's parts, joints where a "
+     << "triangle has two rigid edges and one that is not, hence other trees), "
      << "all run here in the same process; *told* methods are given each sequence's number of groups "
-     << "(`extract --groups K`), the others find it. `ssc` needs it, `paper` cannot use it. The peers' "
+     << "(`extract --groups K`), the others find it. `ssc` needs it, `paper` and the baselines cannot use it. The peers' "
      << "groups get joints from armature's joint stages, hence their trees. Hopkins labels motion "
      << "groups, not joints, so joints are not scored here.\n\n";
   // (column heading, method label, "parts" | "trees" | "seconds") -> one value per sequence.

@@ -238,19 +238,9 @@ SweepConfig parse_sweep_config(const Json& j, const std::string& source) {
     m.name = name;
     const std::string where = source + ": methods." + name;
     if (settings.is_object() && settings.contains("method")) {
-      const std::string kind = json_field<std::string>(settings, "method", where);
-      if (kind != "oracle" && kind != "extract" && kind != "ssc" && kind != "ransac" && kind != "command" &&
-          kind != "baseline-threshold" && kind != "baseline-triangles") {
-        throw Error(where + ".method: expected \"extract\", \"oracle\", \"ssc\", \"ransac\", \"command\", "
-                    "\"baseline-threshold\" or \"baseline-triangles\", got \"" + kind + "\"");
-      }
-      // The paper's method with one of its Fig. 4 baselines.
-      if (kind == "baseline-threshold" || kind == "baseline-triangles") m.options = ExtractOptions::paper();
-      if (kind == "baseline-threshold") m.options.pyramid.criterion = MergeCriterion::kThreshold;
-      if (kind == "baseline-triangles") m.kind = MethodKind::kBaselineTriangles;
-      if (kind == "ransac") m.kind = MethodKind::kRansac;
-      if (kind == "command") {
-        m.kind = MethodKind::kCommand;
+      m = method_of_kind(json_field<std::string>(settings, "method", where), where + ".method");
+      m.name = name;
+      if (m.kind == MethodKind::kCommand) {
         if (settings.size() != 2 || !settings.contains("command")) {
           throw Error(where + ": a command method takes the key \"command\" and no other");
         }
@@ -271,10 +261,7 @@ SweepConfig parse_sweep_config(const Json& j, const std::string& source) {
         c.methods.push_back(std::move(m));
         continue;
       }
-      if (kind == "oracle" && settings.size() != 1) throw Error(where + ": the oracle takes no settings");
-      if (kind == "oracle") m.kind = MethodKind::kOracle;
-      if (kind == "ssc") m.kind = MethodKind::kSsc;
-      m.told = m.kind == MethodKind::kSsc || m.kind == MethodKind::kRansac;
+      if (m.kind == MethodKind::kOracle && settings.size() != 1) throw Error(where + ": the oracle takes no settings");
     }
     Json rest = settings;
     if (settings.is_object() && settings.contains("told")) {
@@ -292,6 +279,47 @@ SweepConfig parse_sweep_config(const Json& j, const std::string& source) {
     c.methods.push_back(std::move(m));
   }
   return c;
+}
+
+MethodSpec method_of_kind(const std::string& kind, const std::string& where) {
+  MethodSpec m;
+  m.name = kind;
+  if (kind == "extract") return m;
+  if (kind == "baseline-threshold" || kind == "baseline-triangles") {  // the paper's, with a Fig. 4 baseline
+    m.options = ExtractOptions::paper();
+    if (kind == "baseline-threshold") m.options.pyramid.criterion = MergeCriterion::kThreshold;
+    if (kind == "baseline-triangles") m.kind = MethodKind::kBaselineTriangles;
+    return m;
+  }
+  const std::map<std::string, MethodKind> others = {{"oracle", MethodKind::kOracle},
+                                                     {"ssc", MethodKind::kSsc},
+                                                     {"ransac", MethodKind::kRansac},
+                                                     {"command", MethodKind::kCommand}};
+  const auto it = others.find(kind);
+  if (it == others.end()) {
+    throw Error(where + ": expected \"extract\", \"oracle\", \"ssc\", \"ransac\", \"command\", "
+                "\"baseline-threshold\" or \"baseline-triangles\", got \"" + kind + "\"");
+  }
+  m.kind = it->second;
+  m.told = m.kind == MethodKind::kSsc || m.kind == MethodKind::kRansac;
+  return m;
+}
+
+Model method_model(const MethodSpec& m, const Trajectories& tracks, int groups, uint64_t seed,
+                   const ExtractOptions& options) {
+  switch (m.kind) {
+    case MethodKind::kSsc:
+    case MethodKind::kRansac:
+      return peer_model(m.kind == MethodKind::kSsc ? Peer::kSsc : Peer::kRansac, tracks, groups, seed, options);
+    case MethodKind::kBaselineTriangles:
+      return baseline_triangles(tracks, options);
+    case MethodKind::kExtract:
+      return extract(tracks, options, groups);
+    case MethodKind::kOracle:
+    case MethodKind::kCommand:
+      break;
+  }
+  throw Error("method " + m.name + ": the oracle and command methods need a run's truth and files");
 }
 
 SweepConfig read_sweep_config(const std::string& path) {
@@ -414,14 +442,10 @@ std::vector<RunResult> execute_run(const SweepConfig& c, const Run& run) {
     r.synth_seconds = synth_seconds;
     try {
       const ExtractOptions options = method_options(m, run);  // runs, not stages, share the cores
-      const Model model = m.kind == MethodKind::kOracle ? oracle_model(data.tracks, data.truth)
-                          : m.kind == MethodKind::kSsc || m.kind == MethodKind::kRansac
-                              ? peer_model(m.kind == MethodKind::kSsc ? Peer::kSsc : Peer::kRansac, data.tracks,
-                                           m.told ? true_parts(data.truth) : 0, run.seed, options)
+      const Model model = m.kind == MethodKind::kOracle    ? oracle_model(data.tracks, data.truth)
                           : m.kind == MethodKind::kCommand ? command_model(m, data, run.index)
-                          : m.kind == MethodKind::kBaselineTriangles
-                              ? baseline_triangles(data.tracks, options)
-                              : extract(data.tracks, options, m.told ? true_parts(data.truth) : 0);
+                                                           : method_model(m, data.tracks, m.told ? true_parts(data.truth) : 0,
+                                                                          run.seed, options);
       r.metrics = score(data.truth, model);
       r.timings = model.timings;
     } catch (const Error& e) {

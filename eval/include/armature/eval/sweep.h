@@ -82,6 +82,17 @@ struct MethodSpec {
   bool told = false;  // given the truth's number of parts (kExtract, kRansac; kSsc always)
 };
 
+// The method of a sweep config's "method" (`kind`: extract, oracle, ssc, ransac, command,
+// baseline-threshold or baseline-triangles) before its settings: the baselines start from the
+// paper's settings (baseline-threshold with the threshold criterion), ssc and ransac are told.
+// Throws Error naming `where` for another kind.
+MethodSpec method_of_kind(const std::string& kind, const std::string& where);
+// The model of `tracks` by `m` with `options` (m's own, or as a run varies them), told `groups`
+// (> 0) or not; `seed` seeds the peers. Every kind but the oracle and command methods, which
+// need a run's truth and files (throws Error).
+Model method_model(const MethodSpec& m, const Trajectories& tracks, int groups, uint64_t seed,
+                   const ExtractOptions& options);
+
 struct SweepConfig {
   std::string name = "sweep";
   int frames = 200;
