@@ -763,10 +763,12 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
     }
     sum_parts(tracks, parts, sample, origin, threads, &sums, &residual);  // the refit
   }
-  // A part left with one point has no rigid frame: it goes, its point unassigned. (Within the
-  // rounds it stays, for the next round to merge into a neighbour or drop.)
-  keep_parts(2, std::move(parts), &parts, &label);
-  if (!options.rigid_frames) {
+  // A part left with one point has no rigid frame (step 3 frames a part by its points): it goes,
+  // its point unassigned. (Within the rounds it stays, for the next round to merge into a
+  // neighbour or drop; without rigid_frames its triangles' corners frame it.)
+  if (options.rigid_frames) {
+    keep_parts(2, std::move(parts), &parts, &label);
+  } else {
     for (Part& part : parts) part.centroid = mean_track(tracks, part.frame_points);
   }
   result->part_of_point = label;
