@@ -289,8 +289,9 @@ TEST_F(Cli, TheHopkinsTableRunsEveryMethodOnEachSequence) {
   const std::string md = read_text_file(path("h.md"));
   auto cells_of = [&](const std::string& start) {
     const size_t at = md.find(start);
-    EXPECT_NE(at, std::string::npos) << start;
     std::vector<std::string> cells;
+    EXPECT_NE(at, std::string::npos) << start;
+    if (at == std::string::npos) return cells;
     std::istringstream line(md.substr(at, md.find('\n', at) - at));
     for (std::string cell; std::getline(line, cell, '|');) {
       cell.erase(0, cell.find_first_not_of(' '));

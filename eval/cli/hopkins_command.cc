@@ -107,13 +107,19 @@ void run_hopkins(const HopkinsArgs& args) {
       m.spec.told = told;
       return m;
     };
-    std::vector<Method> m = {of("paper", "extract", false), of("default", "extract", false),
-                             of("default", "extract", true), of("ssc", "ssc", true),
-                             of("ransac", "ransac", false),  of("ransac", "ransac", true),
+    auto extracting = [&](const std::string& name, const ExtractOptions& options, bool told) {
+      Method m = of(name, "extract", told);
+      m.spec.options = options;
+      return m;
+    };
+    std::vector<Method> m = {extracting("paper", ExtractOptions::paper(), false),
+                             extracting("default", args.options, false),
+                             extracting("default", args.options, true),
+                             of("ssc", "ssc", true),
+                             of("ransac", "ransac", false),
+                             of("ransac", "ransac", true),
                              of("baseline-threshold", "baseline-threshold", false),
                              of("baseline-triangles", "baseline-triangles", false)};
-    m[0].spec.options = ExtractOptions::paper();
-    m[1].spec.options = m[2].spec.options = args.options;
     for (Method& method : m) method.spec.options.num_threads = args.threads;
     return m;
   }();
