@@ -2,7 +2,7 @@
 #include "commands.h"
 #include "settings_flags.h"
 
-#include "armature/eval/peers.h"
+#include "armature/eval/sweep.h"
 #include "armature/extract.h"
 #include "armature/model_json.h"
 #include "armature/trajectories_io.h"
@@ -33,19 +33,14 @@ void run_extract(const ExtractArgs& args) {
     throw Error("--groups: --method " + args.method + " is the paper's baseline and cannot be told the number of parts");
   }
   Trajectories tracks = read_trajectories(args.tracks, options.num_threads);
-  Model model;
-  if (args.method == "ssc" || args.method == "ransac") {
-    model = eval::peer_model(args.method == "ssc" ? eval::Peer::kSsc : eval::Peer::kRansac, tracks, args.groups,
-                             args.seed, options);
-  } else if (args.method == "baseline-threshold") {
-    ExtractOptions baseline = options;
-    baseline.pyramid.criterion = MergeCriterion::kThreshold;
-    model = extract(tracks, baseline);
-  } else if (args.method == "baseline-triangles") {
-    model = baseline_triangles(tracks, options);
-  } else {
-    model = extract(std::move(tracks), options, args.groups);  // spares a copy of dense tracks
-  }
+  // The method's kind as sweep configs name it; its settings are the flags' (from the default,
+  // or the paper's with --paper), the threshold baseline's with the threshold criterion.
+  const eval::MethodSpec method = eval::method_of_kind(args.method == "armature" ? "extract" : args.method, "--method");
+  ExtractOptions settings = options;
+  if (args.method == "baseline-threshold") settings.pyramid.criterion = MergeCriterion::kThreshold;
+  const Model model = method.kind == eval::MethodKind::kExtract
+                          ? extract(std::move(tracks), settings, args.groups)  // spares a copy of dense tracks
+                          : eval::method_model(method, tracks, args.groups, args.seed, settings);
   write_model_json(model, args.model, !args.no_timings);
 
   std::ostream& say = summary_stream(args.model);
