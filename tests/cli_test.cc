@@ -1,6 +1,8 @@
 // The `armature` command: exit codes, messages, and no output on bad input.
+#include "armature/eval/sweep.h"
 #include "armature/extract.h"
 #include "armature/json.h"
+#include "armature/model_json.h"
 #include "armature/trajectories_io.h"
 
 #include "cli_run.h"
@@ -70,6 +72,30 @@ TEST_F(Cli, MethodsToldTheNumberOfGroups) {
   EXPECT_EQ(told["motion"]["groups"], 2);
   fs::remove(path("model.json"));
   expect_failure("extract " + csv + " --method ssc --groups 1000", "groups must be in [1, ");
+}
+
+// `extract --method` runs each method as sweeps and the Hopkins table do (eval::method_of_kind,
+// eval::method_model): the model JSON it writes is the library's, byte for byte.
+TEST_F(Cli, ExtractRunsTheMethodsAsSweepsDo) {
+  const std::string csv = chain_csv();
+  const Trajectories tracks = read_trajectories(csv);
+  struct Case {
+    std::string flags, kind;
+    int groups;
+  };
+  for (const Case& c : std::vector<Case>{{"", "extract", 0},
+                                         {"--groups 3", "extract", 3},
+                                         {"--method ssc --groups 3", "ssc", 3},
+                                         {"--method ransac", "ransac", 0},
+                                         {"--method ransac --groups 2", "ransac", 2},
+                                         {"--paper --method baseline-threshold", "baseline-threshold", 0},
+                                         {"--paper --method baseline-triangles", "baseline-triangles", 0}}) {
+    SCOPED_TRACE(c.flags);
+    ASSERT_EQ(run("extract " + csv + " " + c.flags + " --no-timings -o " + path("cli.json")).status, 0);
+    const eval::MethodSpec m = eval::method_of_kind(c.kind, "test");
+    write_model_json(eval::method_model(m, tracks, c.groups, 1, m.options), path("library.json"), false);
+    EXPECT_EQ(read_text_file(path("cli.json")), read_text_file(path("library.json")));
+  }
 }
 
 TEST_F(Cli, RerunWithoutTimingsIsByteIdentical) {
