@@ -3,6 +3,7 @@
 
 #include "armature/model_json.h"
 #include "armature/trajectories_io.h"
+#include "armature/eval/hopkins.h"
 #include "armature/eval/score.h"
 #include "armature/synth/analytic.h"
 #include "armature/synth/generate.h"
@@ -332,6 +333,20 @@ TEST(Extract, APartIsSeenWhereItHasAFrameNotWhereItsLabelledPointsAre) {
   const nlohmann::ordered_json j = model_to_json(model, false);
   for (const auto& part : j["parts"]) EXPECT_EQ(part["seen"], nlohmann::ordered_json(every));
   EXPECT_EQ(model_to_json(parse_model_json(j.dump(), "m"), false), j);
+}
+
+TEST(Extract, ToldTheNumberOfGroupsTheGroupingThatExplainsThePointsBestStands) {
+  // Told K, stage 5b's merging is greedy, and an early merge across two bodies is not undone.
+  // It runs from nine scales and keeps the grouping of least total residual. On Hopkins'
+  // two_cranes, told three groups, the default scale alone misclassifies 33.0 % of the points;
+  // the grouping kept, 17.0 %.
+  const HopkinsMat mat = read_hopkins_mat(ARMATURE_SOURCE_DIR "/tests/data/hopkins155/two_cranes/two_cranes_truth.mat");
+  ASSERT_EQ(mat.groups, 3);
+  const Model model = extract(mat.tracks, {}, 3);
+  EXPECT_EQ(model.parts.size(), 3u);
+  const eval::Metrics m = eval::score(eval::hopkins_truth(mat, "two_cranes"), model);
+  EXPECT_LE(m.grouping.misclassification, 0.20);
+  EXPECT_EQ(m.grouping.unassigned, 0);
 }
 
 TEST(Extract, TracksOfAFewFramesGoToTheLinkTheyAreOn) {

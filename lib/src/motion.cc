@@ -876,23 +876,88 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   auto planar_fits = [&] {
     return fit_parts<RigidSums>(tracks, *result, decision_frames(frames, kDecisionFrames), origin, threads);
   };
-  if (options.model == MotionModel::kAffine) {
-    rounds(affine_fits());
+  auto affine_able = [&](const PartsResult& r) {
+    for (const Part& part : r.parts) {
+      if (static_cast<int>(part.points.size()) < least_fit<SubspaceSums>()) return false;
+    }
+    return true;
+  };
+  auto find = [&] {
+    if (options.model == MotionModel::kAffine) {
+      rounds(affine_fits());
+    } else {
+      rounds(planar_fits());
+    }
+    // 2c under the affine model whenever every part has the points its fit needs: told K, which
+    // K groups of the parts explain the points best is the question, and under an affine camera
+    // a rigid body that turns in depth is one subspace, where no planar rigid motion explains it
+    // (Hopkins: the pieces of one turning checkerboard). A planar part of fewer points (a sparse
+    // link) has no affine fit, and the planar model decides.
+    if (told > 0) {
+      out.merges += affine_able(*result)
+                        ? merge_and_assign(tracks, tri, filter, scaled, min_triangles, told, affine_fits(), out.noise,
+                                           origin, result, threads)
+                        : merge_and_assign(tracks, tri, filter, scaled, min_triangles, told, planar_fits(), out.noise,
+                                           origin, result, threads);
+    }
+  };
+  if (told == 0) {
+    find();
   } else {
-    rounds(planar_fits());
-  }
-  // 2c under the affine model whenever every part has the points its fit needs: told K, which
-  // K groups of the parts explain the points best is the question, and under an affine camera a
-  // rigid body that turns in depth is one subspace, where no planar rigid motion explains it
-  // (Hopkins: the pieces of one turning checkerboard). A planar part of fewer points (a sparse
-  // link) has no affine fit, and the planar model decides.
-  if (told > 0) {
-    bool affine = true;
-    for (const Part& part : parts) affine = affine && static_cast<int>(part.points.size()) >= least_fit<SubspaceSums>();
-    out.merges += affine ? merge_and_assign(tracks, tri, filter, scaled, min_triangles, told, affine_fits(), out.noise,
-                                            origin, result, threads)
-                         : merge_and_assign(tracks, tri, filter, scaled, min_triangles, told, planar_fits(), out.noise,
-                                            origin, result, threads);
+    // Told K, the merging is greedy: it merges the pair that adds least to the residual, and an
+    // early merge across two bodies is not undone. So it runs from the scales s · 2^(k/2), k in
+    // [−kToldStarts, kToldStarts] (each from the pyramid's parts: rounds, then step 2c), and the
+    // grouping that explains the points best stands: of those with the most parts and the
+    // fewest points left out, the least total residual under the affine model, among those whose
+    // every part it can fit, else under the planar one (sparse parts). The default scale goes
+    // first and keeps ties.
+    constexpr int kToldStarts = 4;
+    struct Candidate {
+      PartsResult parts;
+      MotionResult out;
+      int unassigned = 0;
+      bool affine = false;
+      double planar = 0, affine_residual = 0;
+    };
+    auto total = [&](auto probe, int frames_fitted) {
+      std::vector<decltype(probe)> sums;
+      std::vector<double> residual;
+      sum_parts(tracks, parts, decision_frames(frames, frames_fitted), origin, threads, &sums, &residual);
+      return std::accumulate(residual.begin(), residual.end(), 0.0);
+    };
+    std::vector<Candidate> candidates;
+    for (int j = 0; j <= 2 * kToldStarts; ++j) {
+      const int k = j % 2 == 1 ? -(j + 1) / 2 : j / 2;  // 0, −1, 1, −2, 2, …
+      *result = given;
+      scaled = options;
+      scaled.merge_scale *= std::pow(2.0, k / 2.0);
+      scaled.assign_scale *= std::pow(2.0, k / 2.0);
+      find();
+      Candidate c;
+      c.affine = affine_able(*result);
+      c.planar = total(RigidSums(), kDecisionFrames);
+      if (c.affine) c.affine_residual = total(SubspaceSums(), kSubspaceFrames);
+      c.unassigned = static_cast<int>(std::count(result->part_of_point.begin(), result->part_of_point.end(), -1));
+      c.parts = std::move(*result);
+      c.out = out;
+      candidates.push_back(std::move(c));
+    }
+    size_t most = 0;
+    for (const Candidate& c : candidates) most = std::max(most, c.parts.parts.size());
+    int fewest = std::numeric_limits<int>::max();
+    for (const Candidate& c : candidates) {
+      if (c.parts.parts.size() == most) fewest = std::min(fewest, c.unassigned);
+    }
+    auto eligible = [&](const Candidate& c) { return c.parts.parts.size() == most && c.unassigned == fewest; };
+    bool affine = false;
+    for (const Candidate& c : candidates) affine = affine || (eligible(c) && c.affine);
+    auto cost = [affine](const Candidate& c) { return affine ? c.affine_residual : c.planar; };
+    Candidate* best = nullptr;
+    for (Candidate& c : candidates) {
+      if (eligible(c) && (c.affine || !affine) && (!best || cost(c) < cost(*best))) best = &c;
+    }
+    *result = std::move(best->parts);
+    out = best->out;
   }
 
   // 3. Frames: each part's least-squares rigid motion of its own points (which are those within

@@ -76,7 +76,11 @@
 //    This step is under the affine model whenever every part has the five points its fit needs
 //    (else under the rounds' model): which K groups explain the points best is the question,
 //    and a rigid body that turns in depth is one affine subspace, where no planar rigid motion
-//    explains it.
+//    explains it. The merging is greedy and a wrong early merge stays, so steps 1–2c run from
+//    nine scales, merge_scale and assign_scale times 2^(k/2) for k in [−4, 4], each from the
+//    pyramid's parts, and the grouping with the least total residual stands: among those with
+//    the most parts and the fewest points unassigned, under the affine model if it fits every
+//    part of one of them (those it cannot fit are then out), else under the planar one.
 // 3. Frames (rigid_frames). Each part's frame at t becomes its points' least-squares rigid
 //    motion: origin at their centroid x̄(t), angle the rotation's, unwrapped from frame to frame
 //    (0 at frame 0), instead of stage 5's centroid of triangle vertices and mean triangle
