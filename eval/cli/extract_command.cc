@@ -37,7 +37,7 @@ void run_extract(const ExtractArgs& args) {
   // or the paper's with --paper), the threshold baseline's with the threshold criterion.
   const eval::MethodSpec method = eval::method_of_kind(args.method == "armature" ? "extract" : args.method, "--method");
   ExtractOptions settings = options;
-  if (args.method == "baseline-threshold") settings.pyramid.criterion = MergeCriterion::kThreshold;
+  eval::apply_method_kind(args.method, &settings);
   const Model model = method.kind == eval::MethodKind::kExtract
                           ? extract(std::move(tracks), settings, args.groups)  // spares a copy of dense tracks
                           : eval::method_model(method, tracks, args.groups, args.seed, settings);

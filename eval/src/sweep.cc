@@ -281,13 +281,17 @@ SweepConfig parse_sweep_config(const Json& j, const std::string& source) {
   return c;
 }
 
+void apply_method_kind(const std::string& kind, ExtractOptions* options) {
+  if (kind == "baseline-threshold") options->pyramid.criterion = MergeCriterion::kThreshold;
+}
+
 MethodSpec method_of_kind(const std::string& kind, const std::string& where) {
   MethodSpec m;
   m.name = kind;
   if (kind == "extract") return m;
   if (kind == "baseline-threshold" || kind == "baseline-triangles") {  // the paper's, with a Fig. 4 baseline
     m.options = ExtractOptions::paper();
-    if (kind == "baseline-threshold") m.options.pyramid.criterion = MergeCriterion::kThreshold;
+    apply_method_kind(kind, &m.options);
     if (kind == "baseline-triangles") m.kind = MethodKind::kBaselineTriangles;
     return m;
   }

@@ -87,6 +87,10 @@ struct MethodSpec {
 // paper's settings (baseline-threshold with the threshold criterion), ssc and ransac are told.
 // Throws Error naming `where` for another kind.
 MethodSpec method_of_kind(const std::string& kind, const std::string& where);
+// What a method of that kind changes in the settings it is given: baseline-threshold is them with
+// the threshold criterion; every other kind takes them as they are. method_of_kind applies it to
+// the paper's settings, `armature extract --method` to its flags'.
+void apply_method_kind(const std::string& kind, ExtractOptions* options);
 // The model of `tracks` by `m` with `options` (m's own, or as a run varies them), told `groups`
 // (> 0) or not; `seed` seeds the peers. Every kind but the oracle and command methods, which
 // need a run's truth and files (throws Error).
