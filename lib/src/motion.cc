@@ -842,8 +842,8 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   constexpr int kFinerScales = 12;
   const PartsResult given = told > 0 ? *result : PartsResult();
   MotionOptions scaled = options;  // at the scale that found the parts, which step 2c keeps
+  // The rounds from the pyramid's parts and their fits, at out.noise.
   auto rounds = [&](auto fits) {
-    out.noise = std::max(object_noise(*result, trimmed_own(tracks, *result, fits, origin, threads), filter.num_objects, min_triangles), floor);
     PartsResult best;
     MotionOptions best_scaled = scaled;
     int best_found = -1, best_merges = 0;
@@ -882,12 +882,8 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     }
     return true;
   };
-  auto find = [&] {
-    if (options.model == MotionModel::kAffine) {
-      rounds(affine_fits());
-    } else {
-      rounds(planar_fits());
-    }
+  auto find = [&](auto fits) {
+    rounds(std::move(fits));
     // 2c under the affine model whenever every part has the points its fit needs: told K, which
     // K groups of the parts explain the points best is the question, and under an affine camera
     // a rigid body that turns in depth is one subspace, where no planar rigid motion explains it
@@ -901,38 +897,41 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
                                            origin, result, threads);
     }
   };
-  if (told == 0) {
-    find();
-  } else {
-    // Told K, the merging is greedy: it merges the pair that adds least to the residual, and an
-    // early merge across two bodies is not undone. So it runs from the scales s · 2^(k/2), k in
-    // [−kToldStarts, kToldStarts] (each from the pyramid's parts: rounds, then step 2c), and the
-    // grouping that explains the points best stands: of those with the most parts and the
-    // fewest points left out, the least total residual under the affine model, among those whose
-    // every part it can fit, else under the planar one (sparse parts). The default scale goes
-    // first and keeps ties.
-    constexpr int kToldStarts = 4;
-    struct Candidate {
-      PartsResult parts;
-      MotionResult out;
-      int unassigned = 0;
-      bool affine = false;
-      double planar = 0, affine_residual = 0;
-    };
-    auto total = [&](auto probe, int frames_fitted) {
-      std::vector<decltype(probe)> sums;
-      std::vector<double> residual;
-      sum_parts(tracks, parts, decision_frames(frames, frames_fitted), origin, threads, &sums, &residual);
-      return std::accumulate(residual.begin(), residual.end(), 0.0);
-    };
-    std::vector<Candidate> candidates;
+  // Told K, the merging is greedy: it merges the pair that adds least to the residual, and an
+  // early merge across two bodies is not undone. So it runs from the scales s · 2^(k/2), k in
+  // [−kToldStarts, kToldStarts] (each from the pyramid's parts: rounds, then step 2c), and the
+  // grouping that explains the points best stands: of those with the most parts and the fewest
+  // points left out, the least total residual under the affine model, among those whose every
+  // part it can fit, else under the planar one (sparse parts). The default scale goes first and
+  // keeps ties. s and the pyramid's parts' fits are the same for every start.
+  constexpr int kToldStarts = 4;
+  struct Candidate {
+    PartsResult parts;
+    MotionResult out;
+    int unassigned = 0;
+    bool affine = false;
+    double planar = 0, affine_residual = 0;
+  };
+  auto total = [&](auto probe, int frames_fitted) {
+    std::vector<decltype(probe)> sums;
+    std::vector<double> residual;
+    sum_parts(tracks, parts, decision_frames(frames, frames_fitted), origin, threads, &sums, &residual);
+    return std::accumulate(residual.begin(), residual.end(), 0.0);
+  };
+  std::vector<Candidate> candidates;
+  auto stage = [&](auto fits) {  // of the pyramid's parts
+    out.noise = std::max(object_noise(*result, trimmed_own(tracks, *result, fits, origin, threads), filter.num_objects, min_triangles), floor);
+    if (told == 0) {
+      find(std::move(fits));
+      return;
+    }
     for (int j = 0; j <= 2 * kToldStarts; ++j) {
       const int k = j % 2 == 1 ? -(j + 1) / 2 : j / 2;  // 0, −1, 1, −2, 2, …
       *result = given;
       scaled = options;
       scaled.merge_scale *= std::pow(2.0, k / 2.0);
       scaled.assign_scale *= std::pow(2.0, k / 2.0);
-      find();
+      find(fits);
       Candidate c;
       c.affine = affine_able(*result);
       c.planar = total(RigidSums(), kDecisionFrames);
@@ -942,6 +941,13 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
       c.out = out;
       candidates.push_back(std::move(c));
     }
+  };
+  if (options.model == MotionModel::kAffine) {
+    stage(affine_fits());
+  } else {
+    stage(planar_fits());
+  }
+  if (told > 0) {
     size_t most = 0;
     for (const Candidate& c : candidates) most = std::max(most, c.parts.parts.size());
     int fewest = std::numeric_limits<int>::max();
