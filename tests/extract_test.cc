@@ -349,6 +349,22 @@ TEST(Extract, ToldTheNumberOfGroupsTheGroupingThatExplainsThePointsBestStands) {
   EXPECT_EQ(m.grouping.unassigned, 0);
 }
 
+TEST(Extract, ToldTheNumberOfGroupsEachGroupIsChargedForTheDimensionsItsFitTakes) {
+  // Of the nine groupings, the one of least total affine residual on Hopkins' 2T3RCRT_g13 (two
+  // checkerboard objects, told two) misclassifies 34.5 % of the points: a third dimension of one
+  // group's fit soaks up the other body's points. Each group charged, per dimension its fit
+  // takes, what that dimension takes from pure noise of the measured scale, the labels' grouping
+  // (0.2 %) is the one kept.
+  const HopkinsMat mat = read_hopkins_mat(ARMATURE_SOURCE_DIR
+                                          "/tests/data/hopkins155-checkerboard/2T3RCRT_g13/2T3RCRT_g13_truth.mat");
+  ASSERT_EQ(mat.groups, 2);
+  const Model model = extract(mat.tracks, {}, 2);
+  EXPECT_EQ(model.parts.size(), 2u);
+  const eval::Metrics m = eval::score(eval::hopkins_truth(mat, "2T3RCRT_g13"), model);
+  EXPECT_LE(m.grouping.misclassification, 0.01);
+  EXPECT_EQ(m.grouping.unassigned, 0);
+}
+
 TEST(Extract, TracksOfAFewFramesGoToTheLinkTheyAreOn) {
   // A dense human whose tracks live 150 frames on average (3374 tracks over 300 frames, a few
   // frames to the whole sequence). Over a short track neighbouring links move alike; where it

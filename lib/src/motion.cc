@@ -15,6 +15,8 @@
 #include <queue>
 #include <set>
 #include <tuple>
+#include <utility>
+#include <vector>
 
 namespace armature {
 namespace {
@@ -205,6 +207,25 @@ double subspace_residual(const SubspaceSums& s) {
   return sum;
 }
 double SubspaceSums::residual() const { return subspace_residual(*this); }
+
+// Which of several groupings explains the points best, told their number: a group's least
+// residual over the dimensions d ≤ kSubspaceDim its points may span (a body that only
+// translates spans fewer, and a spare dimension soaks up another body's points), each dimension
+// fitted charged what a fitted direction takes from pure noise of variance `variance` per
+// coordinate: the largest eigenvalue of an n × D noise matrix's scatter, σ²(√n + √D)² (the
+// Marchenko–Pastur edge). The scale is the measured noise; nothing here is fitted to data.
+double penalised_residual(const SubspaceSums& s, double variance) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(s.scatter(), Eigen::EigenvaluesOnly);
+  const Eigen::VectorXd& values = solver.eigenvalues();  // ascending
+  const double edge = variance * std::pow(std::sqrt(s.n) + std::sqrt(static_cast<double>(values.size())), 2);
+  double best = std::numeric_limits<double>::infinity();
+  for (int d = 1; d <= kSubspaceDim; ++d) {
+    double sum = d * edge;
+    for (Eigen::Index k = 0; k + d < values.size(); ++k) sum += std::max(0.0, values[k]);
+    best = std::min(best, sum);
+  }
+  return best;
+}
 
 double union_residual(const SubspaceSums& a, const SubspaceSums& b) {
   SubspaceSums u = a;
@@ -901,8 +922,9 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   // early merge across two bodies is not undone. So it runs from the scales s · 2^(k/2), k in
   // [−kToldStarts, kToldStarts] (each from the pyramid's parts: rounds, then step 2c), and the
   // grouping that explains the points best stands: of those with the most parts and the fewest
-  // points left out, the least total residual under the affine model, among those whose every
-  // part it can fit, else under the planar one (sparse parts). The default scale goes first and
+  // points left out, the least penalised residual under the affine model (penalised_residual),
+  // among those whose every part it can fit, else the least total residual under the planar one
+  // (sparse parts). The default scale goes first and
   // keeps ties. s and the pyramid's parts' fits are the same for every start.
   constexpr int kToldStarts = 4;
   struct Candidate {
@@ -912,11 +934,21 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     bool affine = false;
     double planar = 0, affine_residual = 0;
   };
-  auto total = [&](auto probe, int frames_fitted) {
-    std::vector<decltype(probe)> sums;
-    std::vector<double> residual;
-    sum_parts(tracks, parts, decision_frames(frames, frames_fitted), origin, threads, &sums, &residual);
+  auto fitted = [&](auto probe, int frames_fitted) {  // each part's sums and residual
+    std::pair<std::vector<decltype(probe)>, std::vector<double>> f;
+    sum_parts(tracks, parts, decision_frames(frames, frames_fitted), origin, threads, &f.first, &f.second);
+    return f;
+  };
+  auto planar_total = [&] {
+    const std::vector<double> residual = fitted(RigidSums(), kDecisionFrames).second;
     return std::accumulate(residual.begin(), residual.end(), 0.0);
+  };
+  auto affine_total = [&] {
+    double sum = 0;
+    for (const SubspaceSums& s : fitted(SubspaceSums(), kSubspaceFrames).first) {
+      sum += penalised_residual(s, out.noise * out.noise / 2);
+    }
+    return sum;
   };
   std::vector<Candidate> candidates;
   auto stage = [&](auto fits) {  // of the pyramid's parts
@@ -934,8 +966,8 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
       find(fits);
       Candidate c;
       c.affine = affine_able(*result);
-      c.planar = total(RigidSums(), kDecisionFrames);
-      if (c.affine) c.affine_residual = total(SubspaceSums(), kSubspaceFrames);
+      c.planar = planar_total();
+      if (c.affine) c.affine_residual = affine_total();
       c.unassigned = static_cast<int>(std::count(result->part_of_point.begin(), result->part_of_point.end(), -1));
       c.parts = std::move(*result);
       c.out = out;

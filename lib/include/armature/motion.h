@@ -78,9 +78,16 @@
 //    and a rigid body that turns in depth is one affine subspace, where no planar rigid motion
 //    explains it. The merging is greedy and a wrong early merge stays, so steps 1–2c run from
 //    nine scales, merge_scale and assign_scale times 2^(k/2) for k in [−4, 4], each from the
-//    pyramid's parts, and the grouping with the least total residual stands: among those with
+//    pyramid's parts, and the grouping that explains the points best stands: among those with
 //    the most parts and the fewest points unassigned, under the affine model if it fits every
-//    part of one of them (those it cannot fit are then out), else under the planar one.
+//    part of one of them (those it cannot fit are then out), the least sum over groups of
+//        min over d ≤ 3 of  SSR_d + d · σ² (√n + √D)²
+//    (SSR_d the residual of the group's n trajectories, D coordinates each, about their best
+//    subspace of dimension d; σ² = s²/2 the noise per coordinate; σ² (√n + √D)² the largest
+//    eigenvalue pure noise gives an n × D scatter, the Marchenko–Pastur edge, so what a fitted
+//    dimension takes from noise alone), else the least total residual under the planar model.
+//    Charging each dimension keeps a group that spans fewer than 3 (a translating or planar
+//    body) from soaking up another body's points in its spare one.
 // 3. Frames (rigid_frames). Each part's frame at t becomes its points' least-squares rigid
 //    motion: origin at their centroid x̄(t), angle the rotation's, unwrapped from frame to frame
 //    (0 at frame 0), instead of stage 5's centroid of triangle vertices and mean triangle
