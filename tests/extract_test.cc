@@ -335,18 +335,33 @@ TEST(Extract, APartIsSeenWhereItHasAFrameNotWhereItsLabelledPointsAre) {
   EXPECT_EQ(model_to_json(parse_model_json(j.dump(), "m"), false), j);
 }
 
+// The default's model of a shipped Hopkins sequence (tests/data/FOLDER/NAME), told `told`
+// groups (0: not told), scored against its labels; `parts` its number of parts.
+eval::Metrics hopkins_default(const std::string& folder, const std::string& name, int told, size_t* parts) {
+  const HopkinsMat mat =
+      read_hopkins_mat(ARMATURE_SOURCE_DIR "/tests/data/" + folder + "/" + name + "/" + name + "_truth.mat");
+  const Model model = extract(mat.tracks, {}, told);
+  *parts = model.parts.size();
+  return eval::score(eval::hopkins_truth(mat, name), model);
+}
+
+// Told its number of groups, the default labels every point, into that many parts, at most
+// `most` of them misclassified.
+void expect_told(const std::string& folder, const std::string& name, int groups, double most) {
+  SCOPED_TRACE(name);
+  size_t parts = 0;
+  const eval::Metrics m = hopkins_default(folder, name, groups, &parts);
+  EXPECT_EQ(parts, static_cast<size_t>(groups));
+  EXPECT_LE(m.grouping.misclassification, most);
+  EXPECT_EQ(m.grouping.unassigned, 0);
+}
+
 TEST(Extract, ToldTheNumberOfGroupsTheGroupingThatExplainsThePointsBestStands) {
   // Told K, stage 5b's merging is greedy, and an early merge across two bodies is not undone.
-  // It runs from nine scales and keeps the grouping of least total residual. On Hopkins'
+  // It runs from nine scales and keeps the grouping that explains the points best. On Hopkins'
   // two_cranes, told three groups, the default scale alone misclassifies 33.0 % of the points;
   // the grouping kept, 17.0 %.
-  const HopkinsMat mat = read_hopkins_mat(ARMATURE_SOURCE_DIR "/tests/data/hopkins155/two_cranes/two_cranes_truth.mat");
-  ASSERT_EQ(mat.groups, 3);
-  const Model model = extract(mat.tracks, {}, 3);
-  EXPECT_EQ(model.parts.size(), 3u);
-  const eval::Metrics m = eval::score(eval::hopkins_truth(mat, "two_cranes"), model);
-  EXPECT_LE(m.grouping.misclassification, 0.20);
-  EXPECT_EQ(m.grouping.unassigned, 0);
+  expect_told("hopkins155", "two_cranes", 3, 0.20);
 }
 
 TEST(Extract, ToldTheNumberOfGroupsEachGroupIsChargedForTheDimensionsItsFitTakes) {
@@ -355,14 +370,18 @@ TEST(Extract, ToldTheNumberOfGroupsEachGroupIsChargedForTheDimensionsItsFitTakes
   // group's fit soaks up the other body's points. Each group charged, per dimension its fit
   // takes, what that dimension takes from pure noise of the measured scale, the labels' grouping
   // (0.2 %) is the one kept.
-  const HopkinsMat mat = read_hopkins_mat(ARMATURE_SOURCE_DIR
-                                          "/tests/data/hopkins155-checkerboard/2T3RCRT_g13/2T3RCRT_g13_truth.mat");
-  ASSERT_EQ(mat.groups, 2);
-  const Model model = extract(mat.tracks, {}, 2);
-  EXPECT_EQ(model.parts.size(), 2u);
-  const eval::Metrics m = eval::score(eval::hopkins_truth(mat, "2T3RCRT_g13"), model);
-  EXPECT_LE(m.grouping.misclassification, 0.01);
-  EXPECT_EQ(m.grouping.unassigned, 0);
+  expect_told("hopkins155-checkerboard", "2T3RCRT_g13", 2, 0.01);
+}
+
+TEST(Extract, PiecesOfABodyTurningInDepthAreOnePart) {
+  // Hopkins' arm (two groups, not told): no planar rigid motion explains the forearm turning in
+  // depth, and the rounds of stage 5b leave it in pieces (36.4 % misclassified); under an affine
+  // camera the pieces lie in one subspace of no more dimensions than each, and step 2d merges
+  // them.
+  size_t parts = 0;
+  const eval::Metrics m = hopkins_default("hopkins155", "arm", 0, &parts);
+  EXPECT_EQ(parts, 2u);
+  EXPECT_LE(m.grouping.misclassification, 0.05);
 }
 
 TEST(Extract, TracksOfAFewFramesGoToTheLinkTheyAreOn) {

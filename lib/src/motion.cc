@@ -208,21 +208,25 @@ double subspace_residual(const SubspaceSums& s) {
 }
 double SubspaceSums::residual() const { return subspace_residual(*this); }
 
-// Which of several groupings explains the points best, told their number: a group's least
-// residual over the dimensions d ≤ kSubspaceDim its points may span (a body that only
-// translates spans fewer, and a spare dimension soaks up another body's points), each dimension
-// fitted charged what a fitted direction takes from pure noise of variance `variance` per
-// coordinate: the largest eigenvalue of an n × D noise matrix's scatter, σ²(√n + √D)² (the
-// Marchenko–Pastur edge). The scale is the measured noise; nothing here is fitted to data.
-double penalised_residual(const SubspaceSums& s, double variance) {
+// Which of several groupings explains the points best: a group's least residual over the
+// dimensions d ≤ `most` its points may span (a body that only translates spans fewer, and a
+// spare dimension soaks up another body's points), each dimension fitted charged what a
+// fitted direction takes from pure noise of variance `variance` per coordinate: the largest
+// eigenvalue of an n × D noise matrix's scatter, σ²(√n + √D)² (the Marchenko–Pastur edge). The
+// scale is the measured noise; nothing here is fitted to data. `dim`, if given, is set to the d
+// of the least.
+double penalised_residual(const SubspaceSums& s, double variance, int most = kSubspaceDim, int* dim = nullptr) {
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(s.scatter(), Eigen::EigenvaluesOnly);
   const Eigen::VectorXd& values = solver.eigenvalues();  // ascending
   const double edge = variance * std::pow(std::sqrt(s.n) + std::sqrt(static_cast<double>(values.size())), 2);
   double best = std::numeric_limits<double>::infinity();
-  for (int d = 1; d <= kSubspaceDim; ++d) {
+  for (int d = 1; d <= most; ++d) {
     double sum = d * edge;
     for (Eigen::Index k = 0; k + d < values.size(); ++k) sum += std::max(0.0, values[k]);
-    best = std::min(best, sum);
+    if (sum < best) {
+      best = sum;
+      if (dim) *dim = d;
+    }
   }
   return best;
 }
@@ -503,15 +507,17 @@ std::set<std::pair<int, int>> candidate_pairs(const Triangulation& tri, const st
   return adjacent;
 }
 
-// The merging of step 1 over the candidate pairs `adjacent`, the least cost first (ties: the
-// lower ids), while it is at most `limit`. The heap holds each pair's cost as computed at its
-// parts' versions; a merge bumps the surviving part's version, which makes its older entries
-// stale, and pushes its new costs. Merged sums and residuals are left at the survivors, each
-// set's lowest id. Told the number of parts (`keep` > 0), the limit is ignored and the merging
-// stops when `keep` parts are left.
-template <class Sums>
-int merge_parts(const std::set<std::pair<int, int>>& adjacent, double limit, int keep, std::vector<Sums>* sums,
-                std::vector<double>* residual, DisjointSets* merged_into, int threads) {
+// Greedy merging over the candidate pairs `adjacent`, the least cost first (ties: the lower
+// ids), while it is at most `limit`: `cost(a, b, r_a, r_b)` of two parts' sums and residuals,
+// `fit(&s)` a merged part's residual (which may note in s what it found). The heap holds each
+// pair's cost as computed at its parts' versions; a merge bumps the surviving part's version,
+// which makes its older entries stale, and pushes its new costs. Merged sums and residuals are
+// left at the survivors, each set's lowest id. With `keep` > 0 the limit is ignored and the
+// merging stops when `keep` parts are left.
+template <class Sums, class Cost, class Fit>
+int merge_greedily(const std::set<std::pair<int, int>>& adjacent, double limit, int keep, std::vector<Sums>* sums,
+                   std::vector<double>* residual, DisjointSets* merged_into, int threads, const Cost& cost_of,
+                   const Fit& fit) {
   const int num_parts = static_cast<int>(sums->size());
   if (keep > 0) limit = std::numeric_limits<double>::infinity();
   std::vector<std::set<int>> adjacent_parts = neighbour_sets(adjacent, num_parts);
@@ -521,16 +527,7 @@ int merge_parts(const std::set<std::pair<int, int>>& adjacent, double limit, int
     int version_a, version_b;
     bool operator>(const Candidate& o) const { return std::tie(cost, a, b) > std::tie(o.cost, o.a, o.b); }
   };
-  // Not told, whether two parts are one body is the question: the excess d, a displacement per
-  // point. Told the number, the K parts that explain the points best are: the merge that adds
-  // the least to the total residual, d² · n_A n_B / (n_A + n_B) per frame (Ward's criterion), so
-  // that a few stray points do not outweigh a body.
-  auto cost = [&](int a, int b) {
-    const double d = excess((*sums)[a], (*sums)[b], (*residual)[a], (*residual)[b]);
-    if (keep == 0) return d;
-    const double na = (*sums)[a].n, nb = (*sums)[b].n;
-    return d * d * na * nb / (na + nb);
-  };
+  auto cost = [&](int a, int b) { return cost_of((*sums)[a], (*sums)[b], (*residual)[a], (*residual)[b]); };
   std::vector<int> version(num_parts, 0);
   std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>> heap;
   {
@@ -554,7 +551,7 @@ int merge_parts(const std::set<std::pair<int, int>>& adjacent, double limit, int
     const int a = c.a, b = c.b;  // b joins a
     (*sums)[a].add((*sums)[b]);
     (*sums)[b] = Sums();
-    (*residual)[a] = (*sums)[a].residual();
+    (*residual)[a] = fit(&(*sums)[a]);
     merged_into->unite(a, b);
     ++version[a];
     ++merges;
@@ -573,6 +570,23 @@ int merge_parts(const std::set<std::pair<int, int>>& adjacent, double limit, int
     }
   }
   return merges;
+}
+
+// The merging of step 1 (and 2c) over the candidate pairs `adjacent`. Not told, whether two
+// parts are one body is the question: the excess d, a displacement per point, at most `limit`.
+// Told the number of parts (`keep` > 0), the K parts that explain the points best are: the
+// merge that adds the least to the total residual, d² · n_A n_B / (n_A + n_B) per frame (Ward's
+// criterion), so that a few stray points do not outweigh a body.
+template <class Sums>
+int merge_parts(const std::set<std::pair<int, int>>& adjacent, double limit, int keep, std::vector<Sums>* sums,
+                std::vector<double>* residual, DisjointSets* merged_into, int threads) {
+  auto cost = [keep](const Sums& a, const Sums& b, double ra, double rb) {
+    const double d = excess(a, b, ra, rb);
+    if (keep == 0) return d;
+    return d * d * a.n * b.n / (a.n + b.n);
+  };
+  return merge_greedily(adjacent, limit, keep, sums, residual, merged_into, threads, cost,
+                        [](const Sums* s) { return s->residual(); });
 }
 
 // The points in no part (label −1) grouped as step 1 merges parts, from one point each: two
@@ -624,6 +638,41 @@ std::vector<int> keep_parts(size_t least, std::vector<Part> from, std::vector<Pa
   return new_id;
 }
 
+// The parts and their sums that `merged_into` unites (a set's representative is its lowest
+// id), in the order of their lowest former id, into `merged`: the union of their triangles and
+// frame points, the triangle-weighted mean of their orientation signals (as the pyramid's
+// contraction would), the least object id. Returns each former part's new id.
+template <class Sums>
+std::vector<int> unite_parts(DisjointSets* merged_into, std::vector<Part>* parts, std::vector<Sums>* sums,
+                             std::vector<Part>* merged, std::vector<Sums>* merged_sums) {
+  const int num_parts = static_cast<int>(parts->size());
+  std::vector<int> new_id(num_parts, -1);
+  for (int p = 0; p < num_parts; ++p) {
+    Part& part = (*parts)[p];
+    const int r = merged_into->find(p);
+    if (r == p) {
+      new_id[p] = static_cast<int>(merged->size());
+      merged->push_back(std::move(part));
+      merged_sums->push_back(std::move((*sums)[p]));
+      merged->back().orientation *= static_cast<double>(merged->back().triangles.size());
+    } else {
+      Part& into = (*merged)[new_id[r]];
+      into.orientation += static_cast<double>(part.triangles.size()) * part.orientation;
+      into.triangles.insert(into.triangles.end(), part.triangles.begin(), part.triangles.end());
+      into.frame_points.insert(into.frame_points.end(), part.frame_points.begin(), part.frame_points.end());
+      into.object = std::min(into.object, part.object);
+      new_id[p] = new_id[r];
+    }
+  }
+  for (Part& part : *merged) {
+    if (!part.triangles.empty()) part.orientation /= static_cast<double>(part.triangles.size());
+    std::sort(part.triangles.begin(), part.triangles.end());
+    std::sort(part.frame_points.begin(), part.frame_points.end());
+    part.frame_points.erase(std::unique(part.frame_points.begin(), part.frame_points.end()), part.frame_points.end());
+  }
+  return new_id;
+}
+
 // Rounds of steps 1, 2 and 2b under one model; returns the number of merges. The rounds end
 // when one leaves the parts as it found them, or after kRounds, a bound. Told the number of
 // parts (`told` > 0), one round of step 2c instead.
@@ -654,26 +703,9 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
     merges += merge_parts(candidate_pairs(tri, label, num_parts, telling), options.merge_scale * noise,
                           telling ? told : 0, &sums, &residual, &merged_into, threads);
 
-    // The merged parts, in the order of their lowest former id (a root is its set's lowest id).
-    std::vector<int> new_id(num_parts, -1);
     std::vector<Part> merged;
     std::vector<Sums> merged_sums;
-    for (int p = 0; p < num_parts; ++p) {
-      const int r = merged_into.find(p);
-      if (r == p) {
-        new_id[p] = static_cast<int>(merged.size());
-        merged.push_back(std::move(parts[p]));
-        merged_sums.push_back(std::move(sums[p]));
-        merged.back().orientation *= static_cast<double>(merged.back().triangles.size());
-      } else {
-        Part& into = merged[new_id[r]];
-        into.orientation += static_cast<double>(parts[p].triangles.size()) * parts[p].orientation;
-        into.triangles.insert(into.triangles.end(), parts[p].triangles.begin(), parts[p].triangles.end());
-        into.frame_points.insert(into.frame_points.end(), parts[p].frame_points.begin(), parts[p].frame_points.end());
-        into.object = std::min(into.object, parts[p].object);
-        new_id[p] = new_id[r];
-      }
-    }
+    std::vector<int> new_id = unite_parts(&merged_into, &parts, &sums, &merged, &merged_sums);
     // Parts still smaller than min_triangles go; their points are assigned below like the rest.
     {
       std::vector<int> kept_id(merged.size(), -1);
@@ -707,11 +739,6 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
     std::vector<decltype(motion_of(Sums()))> motions(num_merged);
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
     for (int p = 0; p < num_merged; ++p) {
-      Part& part = merged[p];
-      if (!part.triangles.empty()) part.orientation /= static_cast<double>(part.triangles.size());
-      std::sort(part.triangles.begin(), part.triangles.end());
-      std::sort(part.frame_points.begin(), part.frame_points.end());
-      part.frame_points.erase(std::unique(part.frame_points.begin(), part.frame_points.end()), part.frame_points.end());
       motions[p] = motion_of(merged_sums[p]);
       if (members[p].empty() || static_cast<double>(members[p].size()) != merged_sums[p].n) continue;
       std::vector<double> e;
@@ -796,6 +823,64 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
   result->unassigned.clear();
   for (int i = 0; i < n; ++i) {
     if (label[i] < 0) result->unassigned.push_back(i);
+  }
+  return merges;
+}
+
+// 2d. Not told, once the rounds end: nearby parts that one affine subspace of no more
+// dimensions than either's own explains better than two merge, each group charged per
+// dimension its fit takes what that dimension takes from pure noise (penalised_residual, as in
+// step 2c's choice among groupings); the pair that lowers the total most first, while one does.
+// Under an affine camera the pieces of one body that turns in depth, which no planar rigid
+// motion explains whole, lie in one subspace, and each spans it; two links hinged together, or
+// two bodies moving apart, need more dimensions than either and stay apart. Returns the number
+// of merges.
+struct DimensionedSums {
+  SubspaceSums sums;
+  int dim = 0;  // of its fit
+  void add(const DimensionedSums& o) {
+    sums.add(o.sums);
+    dim = std::max(dim, o.dim);
+  }
+};
+
+int merge_by_subspace(const Trajectories& tracks, const Triangulation& tri, bool rigid_frames, double noise,
+                      Complex origin, PartsResult* result, int threads) {
+  std::vector<Part>& parts = result->parts;
+  const int num_parts = static_cast<int>(parts.size());
+  if (num_parts < 2) return 0;
+  const double variance = noise * noise / 2;
+  const std::vector<int> sample = decision_frames(tracks.num_frames, kSubspaceFrames);
+  std::vector<DimensionedSums> sums(num_parts);
+  std::vector<double> residual(num_parts);
+#pragma omp parallel for num_threads(threads) schedule(dynamic)
+  for (int p = 0; p < num_parts; ++p) {
+    sums[p].sums = SubspaceSums(sample.size());
+    for (int i : parts[p].points) sums[p].sums.add_point(tracks, sample, i, origin);
+    residual[p] = penalised_residual(sums[p].sums, variance, kSubspaceDim, &sums[p].dim);
+  }
+  auto gain = [variance](const DimensionedSums& a, const DimensionedSums& b, double ra, double rb) {
+    SubspaceSums u = a.sums;
+    u.add(b.sums);
+    return penalised_residual(u, variance, std::max(a.dim, b.dim)) - ra - rb;
+  };
+  auto fit = [variance](DimensionedSums* s) { return penalised_residual(s->sums, variance, s->dim, &s->dim); };
+  // Only parts the affine model fits with freedom left: a subspace holds any d + 1 points, so
+  // the dimension of a smaller part says nothing of its body.
+  std::set<std::pair<int, int>> pairs;
+  for (const auto& [a, b] : candidate_pairs(tri, result->part_of_point, num_parts, false)) {
+    if (freedom(sums[a].sums) > 0 && freedom(sums[b].sums) > 0) pairs.insert({a, b});
+  }
+  DisjointSets merged_into(num_parts);
+  const int merges = merge_greedily(pairs, 0.0, 0, &sums, &residual, &merged_into, threads, gain, fit);
+  if (merges == 0) return 0;
+  std::vector<Part> merged;
+  std::vector<DimensionedSums> merged_sums;
+  const std::vector<int> new_id = unite_parts(&merged_into, &parts, &sums, &merged, &merged_sums);
+  for (int& l : result->part_of_point) l = l >= 0 ? new_id[l] : -1;
+  keep_parts(1, std::move(merged), &parts, &result->part_of_point);
+  if (!rigid_frames) {
+    for (Part& part : parts) part.centroid = mean_track(tracks, part.frame_points);
   }
   return merges;
 }
@@ -955,6 +1040,7 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     out.noise = std::max(object_noise(*result, trimmed_own(tracks, *result, fits, origin, threads), filter.num_objects, min_triangles), floor);
     if (told == 0) {
       find(std::move(fits));
+      out.merges += merge_by_subspace(tracks, tri, options.rigid_frames, out.noise, origin, result, threads);
       return;
     }
     for (int j = 0; j <= 2 * kToldStarts; ++j) {

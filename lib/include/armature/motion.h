@@ -88,6 +88,14 @@
 //    dimension takes from noise alone), else the least total residual under the planar model.
 //    Charging each dimension keeps a group that spans fewer than 3 (a translating or planar
 //    body) from soaking up another body's points in its spare one.
+// 2d. Not told, once the rounds end: two nearby parts merge when one affine subspace of no more
+//    dimensions than either's own (its d above) explains their points at a lower charged cost
+//    (the sum above) than two, the pair that lowers it most first, while one does; only parts
+//    of at least five points (a subspace of dimension 3 holds any four). Under an affine camera
+//    the pieces of one body that turns in depth, which no planar rigid motion explains whole,
+//    lie in one subspace that each spans; two links hinged together span more than either (a
+//    planar link spans 2, the pair up to 4), and so do two bodies moving apart, and stay apart.
+//    The points keep their labels (the pieces' union is the part).
 // 3. Frames (rigid_frames). Each part's frame at t becomes its points' least-squares rigid
 //    motion: origin at their centroid x̄(t), angle the rotation's, unwrapped from frame to frame
 //    (0 at frame 0), instead of stage 5's centroid of triangle vertices and mean triangle
