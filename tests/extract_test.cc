@@ -335,12 +335,14 @@ TEST(Extract, APartIsSeenWhereItHasAFrameNotWhereItsLabelledPointsAre) {
   EXPECT_EQ(model_to_json(parse_model_json(j.dump(), "m"), false), j);
 }
 
-// The default's model of a shipped Hopkins sequence (tests/data/FOLDER/NAME), told `told`
-// groups (0: not told), scored against its labels; `parts` its number of parts.
-eval::Metrics hopkins_default(const std::string& folder, const std::string& name, int told, size_t* parts) {
+// The default's model of a shipped Hopkins sequence (tests/data/FOLDER/NAME) of `groups` motion
+// groups, told them or not, scored against its labels; `parts` its number of parts.
+eval::Metrics hopkins_default(const std::string& folder, const std::string& name, int groups, bool told,
+                              size_t* parts) {
   const HopkinsMat mat =
       read_hopkins_mat(ARMATURE_SOURCE_DIR "/tests/data/" + folder + "/" + name + "/" + name + "_truth.mat");
-  const Model model = extract(mat.tracks, {}, told);
+  EXPECT_EQ(mat.groups, groups);
+  const Model model = extract(mat.tracks, {}, told ? groups : 0);
   *parts = model.parts.size();
   return eval::score(eval::hopkins_truth(mat, name), model);
 }
@@ -350,7 +352,7 @@ eval::Metrics hopkins_default(const std::string& folder, const std::string& name
 void expect_told(const std::string& folder, const std::string& name, int groups, double most) {
   SCOPED_TRACE(name);
   size_t parts = 0;
-  const eval::Metrics m = hopkins_default(folder, name, groups, &parts);
+  const eval::Metrics m = hopkins_default(folder, name, groups, true, &parts);
   EXPECT_EQ(parts, static_cast<size_t>(groups));
   EXPECT_LE(m.grouping.misclassification, most);
   EXPECT_EQ(m.grouping.unassigned, 0);
@@ -379,7 +381,7 @@ TEST(Extract, PiecesOfABodyTurningInDepthAreOnePart) {
   // camera the pieces lie in one subspace of no more dimensions than each, and step 2d merges
   // them.
   size_t parts = 0;
-  const eval::Metrics m = hopkins_default("hopkins155", "arm", 0, &parts);
+  const eval::Metrics m = hopkins_default("hopkins155", "arm", 2, false, &parts);
   EXPECT_EQ(parts, 2u);
   EXPECT_LE(m.grouping.misclassification, 0.05);
 }

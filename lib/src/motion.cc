@@ -280,20 +280,20 @@ struct Fits {
   std::vector<double> residual, own;
 };
 
-// Each part's sums at `sample` and their residual (0 for a part too small to leave its fit any
-// freedom).
+// Each part's sums at `sample` and, unless `residual` is null, their residual (0 for a part too
+// small to leave its fit any freedom).
 template <class Sums>
 void sum_parts(const Trajectories& tracks, const std::vector<Part>& parts, const std::vector<int>& sample,
                Complex origin, int threads, std::vector<Sums>* sums, std::vector<double>* residual) {
   const int num_parts = static_cast<int>(parts.size());
   sums->assign(num_parts, Sums());
-  residual->assign(num_parts, 0);
+  if (residual) residual->assign(num_parts, 0);
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
   for (int p = 0; p < num_parts; ++p) {
     Sums& s = (*sums)[p];
     s = Sums(sample.size());
     for (int i : parts[p].points) s.add_point(tracks, sample, i, origin);
-    if (freedom(s) > 0) (*residual)[p] = s.residual();
+    if (residual && freedom(s) > 0) (*residual)[p] = s.residual();
   }
 }
 
@@ -850,13 +850,13 @@ int merge_by_subspace(const Trajectories& tracks, const Triangulation& tri, bool
   const int num_parts = static_cast<int>(parts.size());
   if (num_parts < 2) return 0;
   const double variance = noise * noise / 2;
-  const std::vector<int> sample = decision_frames(tracks.num_frames, kSubspaceFrames);
+  std::vector<SubspaceSums> fitted;
+  sum_parts(tracks, parts, decision_frames(tracks.num_frames, kSubspaceFrames), origin, threads, &fitted, nullptr);
   std::vector<DimensionedSums> sums(num_parts);
   std::vector<double> residual(num_parts);
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
   for (int p = 0; p < num_parts; ++p) {
-    sums[p].sums = SubspaceSums(sample.size());
-    for (int i : parts[p].points) sums[p].sums.add_point(tracks, sample, i, origin);
+    sums[p].sums = std::move(fitted[p]);
     residual[p] = penalised_residual(sums[p].sums, variance, kSubspaceDim, &sums[p].dim);
   }
   auto gain = [variance](const DimensionedSums& a, const DimensionedSums& b, double ra, double rb) {
@@ -1009,8 +1009,8 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   // grouping that explains the points best stands: of those with the most parts and the fewest
   // points left out, the least penalised residual under the affine model (penalised_residual),
   // among those whose every part it can fit, else the least total residual under the planar one
-  // (sparse parts). The default scale goes first and
-  // keeps ties. s and the pyramid's parts' fits are the same for every start.
+  // (sparse parts). The default scale goes first and keeps ties. s and the pyramid's parts' fits
+  // are the same for every start.
   constexpr int kToldStarts = 4;
   struct Candidate {
     PartsResult parts;
@@ -1019,20 +1019,17 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     bool affine = false;
     double planar = 0, affine_residual = 0;
   };
-  auto fitted = [&](auto probe, int frames_fitted) {  // each part's sums and residual
-    std::pair<std::vector<decltype(probe)>, std::vector<double>> f;
-    sum_parts(tracks, parts, decision_frames(frames, frames_fitted), origin, threads, &f.first, &f.second);
-    return f;
-  };
   auto planar_total = [&] {
-    const std::vector<double> residual = fitted(RigidSums(), kDecisionFrames).second;
+    std::vector<RigidSums> sums;
+    std::vector<double> residual;
+    sum_parts(tracks, parts, decision_frames(frames, kDecisionFrames), origin, threads, &sums, &residual);
     return std::accumulate(residual.begin(), residual.end(), 0.0);
   };
   auto affine_total = [&] {
+    std::vector<SubspaceSums> sums;
+    sum_parts(tracks, parts, decision_frames(frames, kSubspaceFrames), origin, threads, &sums, nullptr);
     double sum = 0;
-    for (const SubspaceSums& s : fitted(SubspaceSums(), kSubspaceFrames).first) {
-      sum += penalised_residual(s, out.noise * out.noise / 2);
-    }
+    for (const SubspaceSums& s : sums) sum += penalised_residual(s, out.noise * out.noise / 2);
     return sum;
   };
   std::vector<Candidate> candidates;
