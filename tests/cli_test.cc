@@ -313,8 +313,8 @@ TEST_F(Cli, TheHopkinsTableRunsEveryMethodOnEachSequence) {
   const CliRun table = run("hopkins " + path("seqs") + " -j 1 -o " + path("h.md"));
   ASSERT_EQ(table.status, 0) << table.output;
   const std::string md = read_text_file(path("h.md"));
-  auto cells_of = [&](const std::string& start) {
-    const size_t at = md.find(start);
+  auto cells_of = [&](const std::string& start, size_t from = 0) {
+    const size_t at = md.find(start, from);
     std::vector<std::string> cells;
     EXPECT_NE(at, std::string::npos) << start;
     if (at == std::string::npos) return cells;
@@ -344,6 +344,19 @@ TEST_F(Cli, TheHopkinsTableRunsEveryMethodOnEachSequence) {
   }
   for (const std::string method : {"paper", "default", "default told", "ssc told", "ransac", "ransac told"}) {
     EXPECT_NE(std::find(heading.begin(), heading.end(), method + ": parts"), heading.end()) << method;
+  }
+  // Where each method's misclassified points are: the shares (unassigned / split / mixed) add
+  // up to its mean misclassification, the sequence's own here. The paper leaves the arm in 11
+  // parts, so most of its error is split off.
+  const size_t shares = md.find("## Where the misclassified points are");
+  ASSERT_NE(shares, std::string::npos);
+  for (const std::string method : {"paper", "default", "ssc told", "ransac"}) {
+    const std::vector<std::string> mean = cells_of("| " + method + " |"), split = cells_of("| " + method + " |", shares);
+    ASSERT_GE(split.size(), 3u) << method;
+    double unassigned = 0, off = 0, mixed = 0;
+    ASSERT_EQ(std::sscanf(split[2].c_str(), "%lf / %lf / %lf", &unassigned, &off, &mixed), 3) << split[2];
+    EXPECT_NEAR(unassigned + off + mixed, std::stod(mean[2]), 0.15) << method;
+    if (method == "paper") EXPECT_GT(off, mixed + unassigned) << split[2];
   }
 }
 

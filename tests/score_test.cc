@@ -219,6 +219,25 @@ TEST(Score, MetricDirectionsComeFromTheTable) {
 namespace armature::eval {
 namespace {
 
+TEST(CompareLabels, TheMisclassifiedPointsAreUnassignedSplitOffOrMixedIn) {
+  // Class 0: three points in part 5, one unassigned. Class 1: one point in part 5 (paired with
+  // class 0), three in part 7 (paired with it), two in part 9 (paired with none). A point of
+  // no class in part 7 is mixed in; one left unassigned is right.
+  const std::vector<int> truth = {0, 0, 0, 0, 1, 1, 1, 1, 1, 1, -1, -1};
+  const std::vector<int> found = {5, 5, 5, -1, 5, 7, 7, 7, 9, 9, 7, -1};
+  const LabelAgreement a = compare_labels(truth, found);
+  EXPECT_DOUBLE_EQ(a.misclassification, 5.0 / 12);
+  EXPECT_DOUBLE_EQ(a.unassigned, 2.0 / 12);
+  EXPECT_DOUBLE_EQ(a.split, 2.0 / 12);
+  EXPECT_DOUBLE_EQ(a.mixed, 2.0 / 12);
+  EXPECT_DOUBLE_EQ(a.misclassification, a.unassigned - 1.0 / 12 + a.split + a.mixed);
+  // Swapping the roles (more classes than parts) pairs the same way round.
+  const LabelAgreement b = compare_labels({0, 0, 1, 1, 2}, {4, 4, 4, 4, 4});
+  EXPECT_DOUBLE_EQ(b.misclassification, 3.0 / 5);
+  EXPECT_DOUBLE_EQ(b.split, 0.0);
+  EXPECT_DOUBLE_EQ(b.mixed, 3.0 / 5);
+}
+
 TEST(CompareLabels, ManyFoundPartsCostTheirPointsNotTheirSquare) {
   // 20 000 points of two true parts, each point a part of its own: the matching keeps two of
   // them (once a dense 20 000² assignment, 3.3 GB and over a minute).
@@ -245,7 +264,13 @@ TEST(CompareLabels, ManyFoundPartsCostTheirPointsNotTheirSquare) {
   add(10, 0, 2);
   add(50, 1, 0);
   add(40, 1, 3);
-  EXPECT_DOUBLE_EQ(compare_labels(t, f).misclassification, 1.0 - 100.0 / 190);
+  const LabelAgreement pieces = compare_labels(t, f);
+  EXPECT_DOUBLE_EQ(pieces.misclassification, 1.0 - 100.0 / 190);
+  // Its misclassified points: part 0's 30- and 10-pieces, paired with no class, and part 1's
+  // 50 points in the piece paired with part 0.
+  EXPECT_DOUBLE_EQ(pieces.split, 40.0 / 190);
+  EXPECT_DOUBLE_EQ(pieces.mixed, 50.0 / 190);
+  EXPECT_DOUBLE_EQ(pieces.unassigned, 0.0);
   // Many labels on both sides are refused, by name.
   std::vector<int> many(2 * kMaxMatchedGroups + 2);
   for (size_t i = 0; i < many.size(); ++i) many[i] = static_cast<int>(i / 2);

@@ -41,6 +41,7 @@ constexpr Peer kPeers[] = {{"GPCA", 6.22, 32.87, 2.88, 16.85},   {"LSA", 2.64, 5
 
 struct Outcome {
   double parts = 0, trees = 0;  // misclassification with parts or kinematic trees as labels
+  double unassigned = 0, split = 0, mixed = 0;  // where the misclassified points are, by parts
   double seconds = 0;           // the method's, wall clock
   int num_parts = 0, num_trees = 0;
 };
@@ -71,7 +72,11 @@ Outcome evaluate(const eval::HopkinsSequence& seq, const Method& method) {
   }
   Outcome o;
   o.seconds = seconds;
-  o.parts = eval::compare_labels(seq.labels, by_part).misclassification;
+  const eval::LabelAgreement by_parts = eval::compare_labels(seq.labels, by_part);
+  o.parts = by_parts.misclassification;
+  o.unassigned = by_parts.unassigned;
+  o.split = by_parts.split;
+  o.mixed = by_parts.mixed;
   o.trees = eval::compare_labels(seq.labels, by_tree).misclassification;
   o.num_parts = static_cast<int>(model.parts.size());
   for (size_t p = 0; p < model.parts.size(); ++p) o.num_trees += root(static_cast<int>(p)) == static_cast<int>(p);
@@ -180,6 +185,9 @@ void run_hopkins(const HopkinsArgs& args) {
           values[{c.heading(), m.label(), "parts"}].push_back(o.parts);
           values[{c.heading(), m.label(), "trees"}].push_back(o.trees);
           values[{c.heading(), m.label(), "seconds"}].push_back(o.seconds);
+          values[{c.heading(), m.label(), "unassigned"}].push_back(o.unassigned);
+          values[{c.heading(), m.label(), "split"}].push_back(o.split);
+          values[{c.heading(), m.label(), "mixed"}].push_back(o.mixed);
         }
       }
       md << " |\n";
@@ -225,6 +233,24 @@ void run_hopkins(const HopkinsArgs& args) {
           "motion segmentation methods told the number of groups.\n";
   };
   summary("Mean misclassification by parts (%)", "parts", false, true);
+  md << "\n## Where the misclassified points are, by parts (mean %: unassigned / split / mixed)\n\n"
+     << "The mean above in three shares that add up to it: points left *unassigned*; points in a part "
+        "*split* off their group (the matching pairs it with no group: over-segmentation); points "
+        "*mixed* into a part paired with another group (groups merged, or a part taking another "
+        "group's points).\n\n";
+  header("method");
+  for (const Method& m : methods) {
+    md << "| " << m.label() << " |";
+    for (const Column& c : columns) {
+      const auto& u = values[{c.heading(), m.label(), "unassigned"}];
+      md << " "
+         << (u.empty() ? std::string("–")
+                       : pct(mean_of(u)) + " / " + pct(mean_of(values[{c.heading(), m.label(), "split"}])) + " / " +
+                             pct(mean_of(values[{c.heading(), m.label(), "mixed"}])))
+         << " |";
+    }
+    md << "\n";
+  }
   md << "\n";
   summary("Median misclassification by parts (%)", "parts", true, false);
   md << "\n";

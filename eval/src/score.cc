@@ -31,10 +31,10 @@ std::map<int, int> dense(const std::vector<int>& labels) {
 
 double choose2(double n) { return n * (n - 1) / 2; }
 
-// The greatest total gain of a one-to-one assignment of every row to a distinct column of
-// `gain` (rows ≤ columns): the Hungarian method with potentials on the rectangular matrix,
-// O(rows² · columns).
-long max_gain_assignment(const std::vector<std::vector<long>>& gain) {
+// The one-to-one assignment of every row to a distinct column of `gain` (rows ≤ columns) of the
+// greatest total gain, as each row's column: the Hungarian method with potentials on the
+// rectangular matrix, O(rows² · columns).
+std::vector<int> max_gain_assignment(const std::vector<std::vector<long>>& gain) {
   const int n = static_cast<int>(gain.size()), m = static_cast<int>(gain[0].size());
   constexpr long kInf = std::numeric_limits<long>::max() / 4;
   // Minimising cost = −gain; rows and columns 1-based, column 0 the free row's start.
@@ -78,11 +78,11 @@ long max_gain_assignment(const std::vector<std::vector<long>>& gain) {
       j0 = j1;
     } while (j0 != 0);
   }
-  long total = 0;
+  std::vector<int> column_of(n, -1);
   for (int j = 1; j <= m; ++j) {
-    if (row_of[j] != 0) total += gain[row_of[j] - 1][j - 1];
+    if (row_of[j] != 0) column_of[row_of[j] - 1] = j - 1;
   }
-  return total;
+  return column_of;
 }
 
 }  // namespace
@@ -115,6 +115,7 @@ LabelAgreement compare_labels(const std::vector<int>& truth, const std::vector<i
                 " on the smaller side");
   }
   long matched = 0;
+  std::vector<int> class_of_part(cols - 1, -1);  // the true class each found part is matched to
   if (small > 0) {
     const bool by_row = rows <= cols;  // the smaller side indexes the candidates' owners
     std::vector<std::vector<std::pair<long, int>>> best(small);  // (count, partner)
@@ -132,15 +133,38 @@ LabelAgreement compare_labels(const std::vector<int>& truth, const std::vector<i
       for (const auto& [count, partner] : b) partner_index.emplace(partner, 0);
     }
     int k = 0;
-    for (auto& [partner, index] : partner_index) index = k++;
+    std::vector<int> partner_at;  // column of the assignment -> candidate partner
+    for (auto& [partner, index] : partner_index) {
+      index = k++;
+      partner_at.push_back(partner);
+    }
     std::vector<std::vector<long>> gain(small, std::vector<long>(std::max(k, small), 0));  // rows ≤ columns
     for (int owner = 0; owner < small; ++owner) {
       for (const auto& [count, partner] : best[owner]) gain[owner][partner_index[partner]] = count;
     }
-    matched = max_gain_assignment(gain);
+    const std::vector<int> column_of = max_gain_assignment(gain);
+    for (int owner = 0; owner < small; ++owner) {
+      const int column = column_of[owner];
+      if (column >= k || gain[owner][column] == 0) continue;  // paired with no part sharing a point
+      matched += gain[owner][column];
+      const int partner = partner_at[column];
+      class_of_part[by_row ? partner : owner] = by_row ? owner : partner;
+    }
   }
   out.misclassification = 1.0 - static_cast<double>(matched + unlabelled_left_alone) / n;
   out.unassigned = static_cast<double>(unassigned) / n;
+  size_t split = 0, mixed = 0;
+  for (const auto& [rc, count] : table) {
+    const auto [r, c] = rc;
+    if (c == cols - 1) continue;
+    if (class_of_part[c] < 0) {
+      split += count;
+    } else if (class_of_part[c] != r || r == rows - 1) {
+      mixed += count;
+    }
+  }
+  out.split = static_cast<double>(split) / n;
+  out.mixed = static_cast<double>(mixed) / n;
 
   // Adjusted Rand index (Hubert & Arabie).
   double index = 0, a = 0, b = 0;

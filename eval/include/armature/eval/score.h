@@ -116,9 +116,15 @@ std::vector<MetricField> flatten(const Metrics& m);
 std::string brief_report(const Metrics& m);
 
 // Misclassification and ARI of found labels (−1: unassigned) against true labels (−1: "no
-// class", right when unassigned), one entry per point.
+// class", right when unassigned), one entry per point. Where the misclassified points are, as
+// fractions of all: unassigned (found −1; those of no class among them are right), in a found
+// part that the matching pairs with no class (`split`: a class in several parts keeps one), or
+// in a part paired with another class than theirs (`mixed`: classes in one part, or points of
+// no class in a part), so that misclassification = unassigned − (no class and unassigned) +
+// split + mixed.
 struct LabelAgreement {
   double misclassification = 0, unassigned = 0, ari = 0;
+  double split = 0, mixed = 0;
 };
 // Work and memory grow with the points and with k² · c for k labels on the smaller side and
 // c ≤ k² candidates on the other; k above kMaxMatchedGroups is refused (Error).
