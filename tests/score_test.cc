@@ -49,6 +49,7 @@ TEST(Score, PermutedLabellingScoresZeroError) {
   const Metrics s = score(truth3(), m);
   EXPECT_EQ(s.grouping.misclassification, 0.0);
   EXPECT_EQ(s.grouping.unassigned, 0.0);
+  EXPECT_EQ(s.grouping.split + s.grouping.mixed, 0.0);
   EXPECT_DOUBLE_EQ(s.grouping.ari, 1.0);
   EXPECT_EQ(s.grouping.over_segmented, 0);
   EXPECT_EQ(s.grouping.under_segmented, 0);
@@ -67,6 +68,9 @@ TEST(Score, UnassignedAndMergedPointsAreMisclassified) {
   const Metrics s = score(truth3(), m);
   EXPECT_NEAR(s.grouping.misclassification, 6.0 / 12, 1e-12);
   EXPECT_NEAR(s.grouping.unassigned, 2.0 / 12, 1e-12);
+  // The other four wrong are the merged part's points of the true part it is not matched to.
+  EXPECT_NEAR(s.grouping.mixed, 4.0 / 12, 1e-12);
+  EXPECT_EQ(s.grouping.split, 0.0);
   EXPECT_EQ(s.grouping.under_segmented, 1);
   EXPECT_EQ(s.grouping.parts_found, 2);
   EXPECT_EQ(s.grouping.parts_true, 3);

@@ -227,6 +227,8 @@ GroupingMetrics grouping_metrics(const synth::Truth& truth, const Model& model, 
   const LabelAgreement agreement = compare_labels(t_labels, f_labels);
   g.misclassification = agreement.misclassification;
   g.unassigned = agreement.unassigned;
+  g.split = agreement.split;
+  g.mixed = agreement.mixed;
   g.ari = agreement.ari;
   g.parts_found = static_cast<int>(model.parts.size());
   for (const synth::TruthPart& p : truth.parts) g.parts_true += options.background || !p.background;
@@ -427,6 +429,8 @@ const std::vector<MetricSpec>& metric_table() {
       {"grouping.misclassification", "fraction", Better::kLower, "misclassification", true,
        [](M m) { return m.grouping.misclassification; }},
       {"grouping.unassigned", "fraction", Better::kLower, "unassigned", false, [](M m) { return m.grouping.unassigned; }},
+      {"grouping.split", "fraction", Better::kLower, "split off their part", false, [](M m) { return m.grouping.split; }},
+      {"grouping.mixed", "fraction", Better::kLower, "mixed into another part", false, [](M m) { return m.grouping.mixed; }},
       {"grouping.ari", "", Better::kHigher, "adjusted Rand index", false, [](M m) { return m.grouping.ari; }},
       {"grouping.parts_found", "count", Better::kNeither, "parts found", false, [](M m) { return double(m.grouping.parts_found); }},
       {"grouping.parts_true", "count", Better::kNeither, "true parts", false, [](M m) { return double(m.grouping.parts_true); }},
