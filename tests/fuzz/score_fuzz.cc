@@ -25,8 +25,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;  // the model does not fit the truth (other points or frames): refused with a message
   }
   const auto fraction = [](double v) { return std::isnan(v) || (v >= 0 && v <= 1); };
-  if (!fraction(m.grouping.misclassification) || !fraction(m.grouping.unassigned)) {
+  if (!fraction(m.grouping.misclassification) || !fraction(m.grouping.unassigned) || !fraction(m.grouping.split) ||
+      !fraction(m.grouping.mixed)) {
     fuzz::fail("a grouping fraction outside [0, 1]");
+  }
+  // The misclassified points are unassigned, split off or mixed in, each counted once.
+  if (m.grouping.split + m.grouping.mixed > m.grouping.misclassification + 1e-12 ||
+      m.grouping.misclassification > m.grouping.unassigned + m.grouping.split + m.grouping.mixed + 1e-12) {
+    fuzz::fail("the misclassification's shares do not add up");
   }
   return 0;
 }

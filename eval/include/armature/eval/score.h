@@ -46,7 +46,7 @@ struct GroupingMetrics {
   int points = 0;                   // points scored
   double misclassification = 0;     // fraction of points scored
   double unassigned = 0;            // fraction of points scored left without a part
-  double split = 0, mixed = 0;      // fractions misclassified so (LabelAgreement)
+  double split = 0, mixed = 0;      // fractions misclassified in split-off or mixed parts (LabelAgreement)
   double ari = 0;                   // adjusted Rand index
   int parts_found = 0, parts_true = 0;
   int over_segmented = 0, under_segmented = 0;
