@@ -814,11 +814,7 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
   // A part left with one point has no rigid frame (step 3 frames a part by its points): it goes,
   // its point unassigned. (Within the rounds it stays, for the next round to merge into a
   // neighbour or drop; without rigid_frames its triangles' corners frame it.)
-  if (options.rigid_frames) {
-    keep_parts(2, std::move(parts), &parts, &label);
-  } else {
-    for (Part& part : parts) part.centroid = mean_track(tracks, part.frame_points);
-  }
+  if (options.rigid_frames) keep_parts(2, std::move(parts), &parts, &label);
   result->part_of_point = label;
   result->unassigned.clear();
   for (int i = 0; i < n; ++i) {
@@ -844,8 +840,8 @@ struct DimensionedSums {
   }
 };
 
-int merge_by_subspace(const Trajectories& tracks, const Triangulation& tri, bool rigid_frames, double noise,
-                      Complex origin, PartsResult* result, int threads) {
+int merge_by_subspace(const Trajectories& tracks, const Triangulation& tri, double noise, Complex origin,
+                      PartsResult* result, int threads) {
   std::vector<Part>& parts = result->parts;
   const int num_parts = static_cast<int>(parts.size());
   if (num_parts < 2) return 0;
@@ -879,9 +875,6 @@ int merge_by_subspace(const Trajectories& tracks, const Triangulation& tri, bool
   const std::vector<int> new_id = unite_parts(&merged_into, &parts, &sums, &merged, &merged_sums);
   for (int& l : result->part_of_point) l = l >= 0 ? new_id[l] : -1;
   keep_parts(1, std::move(merged), &parts, &result->part_of_point);
-  if (!rigid_frames) {
-    for (Part& part : parts) part.centroid = mean_track(tracks, part.frame_points);
-  }
   return merges;
 }
 
@@ -1037,7 +1030,7 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     out.noise = std::max(object_noise(*result, trimmed_own(tracks, *result, fits, origin, threads), filter.num_objects, min_triangles), floor);
     if (told == 0) {
       find(std::move(fits));
-      out.merges += merge_by_subspace(tracks, tri, options.rigid_frames, out.noise, origin, result, threads);
+      out.merges += merge_by_subspace(tracks, tri, out.noise, origin, result, threads);
       return;
     }
     for (int j = 0; j <= 2 * kToldStarts; ++j) {
@@ -1082,9 +1075,14 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   }
 
   // 3. Frames: each part's least-squares rigid motion of its own points (which are those within
-  // assign_scale · s of it: a point that fits badly is no longer there to drag it).
-  if (!options.rigid_frames) return out;
+  // assign_scale · s of it: a point that fits badly is no longer there to drag it). Without
+  // rigid_frames, stage 5's frames of the merged parts: the centroid of their triangles'
+  // corners (the orientation signals are merged with the triangles).
   const int num_final = static_cast<int>(parts.size());
+  if (!options.rigid_frames) {
+    for (Part& part : parts) part.centroid = mean_track(tracks, part.frame_points);
+    return out;
+  }
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
   for (int p = 0; p < num_final; ++p) {
     parts[p].frame_points = parts[p].points;
