@@ -386,6 +386,19 @@ TEST(Extract, PiecesOfABodyTurningInDepthAreOnePart) {
   EXPECT_LE(m.grouping.misclassification, 0.05);
 }
 
+TEST(Extract, PointsGoToThePartWhoseSubspaceExplainsThem) {
+  // Hopkins' head (two groups, 99 points, not told): near the boundary between the head and
+  // the body, the planar rigid motion of the wrong part fits some points better than their
+  // own part's, which turns in depth: after step 2d, 9 points were misclassified, 5 of them
+  // mixed into the other group's part and 4 split off into a fragment. Each part's affine
+  // subspace explains its own points better than its neighbours' do, and step 2e moves 4 of
+  // the 5 back.
+  size_t parts = 0;
+  const eval::Metrics m = hopkins_default("hopkins155", "head", 2, false, &parts);
+  EXPECT_LE(m.grouping.mixed, 1.5 / 99);
+  EXPECT_LE(m.grouping.misclassification, 5.5 / 99);
+}
+
 TEST(Extract, TracksOfAFewFramesGoToTheLinkTheyAreOn) {
   // A dense human whose tracks live 150 frames on average (3374 tracks over 300 frames, a few
   // frames to the whole sequence). Over a short track neighbouring links move alike; where it

@@ -214,11 +214,9 @@ double SubspaceSums::residual() const { return subspace_residual(*this); }
 // fitted direction takes from pure noise of variance `variance` per coordinate: the largest
 // eigenvalue of an n × D noise matrix's scatter, σ²(√n + √D)² (the Marchenko–Pastur edge). The
 // scale is the measured noise; nothing here is fitted to data. `dim`, if given, is set to the d
-// of the least.
-double penalised_residual(const SubspaceSums& s, double variance, int most = kSubspaceDim, int* dim = nullptr) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(s.scatter(), Eigen::EigenvaluesOnly);
-  const Eigen::VectorXd& values = solver.eigenvalues();  // ascending
-  const double edge = variance * std::pow(std::sqrt(s.n) + std::sqrt(static_cast<double>(values.size())), 2);
+// of the least. `values` are the scatter's eigenvalues of the n points, ascending.
+double penalised_residual(const Eigen::VectorXd& values, double n, double variance, int most, int* dim) {
+  const double edge = variance * std::pow(std::sqrt(n) + std::sqrt(static_cast<double>(values.size())), 2);
   double best = std::numeric_limits<double>::infinity();
   for (int d = 1; d <= most; ++d) {
     double sum = d * edge;
@@ -231,6 +229,11 @@ double penalised_residual(const SubspaceSums& s, double variance, int most = kSu
   return best;
 }
 
+double penalised_residual(const SubspaceSums& s, double variance, int most = kSubspaceDim, int* dim = nullptr) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(s.scatter(), Eigen::EigenvaluesOnly);
+  return penalised_residual(solver.eigenvalues(), s.n, variance, most, dim);
+}
+
 double union_residual(const SubspaceSums& a, const SubspaceSums& b) {
   SubspaceSums u = a;
   u.add(b);
@@ -239,7 +242,7 @@ double union_residual(const SubspaceSums& a, const SubspaceSums& b) {
 
 struct Subspace {
   Eigen::VectorXd mean;
-  Eigen::MatrixXd basis;  // 2F × kSubspaceDim, orthonormal
+  Eigen::MatrixXd basis;  // 2F × d, orthonormal: d = kSubspaceDim but in step 2e
 };
 
 Subspace motion_of(const SubspaceSums& s) {
@@ -453,6 +456,17 @@ void add_seeds(DisjointSets sets, int frames, int num_objects, int least, std::v
     for (int i : seed.points) (*label)[i] = static_cast<int>(parts->size());
     parts->push_back(std::move(seed));
   }
+}
+
+// Each point's Delaunay neighbours (with repeats).
+std::vector<std::vector<int>> point_neighbours(const Triangulation& tri, int n) {
+  std::vector<std::vector<int>> neighbours(n);
+  for (const auto& t : tri.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      for (int m = 1; m < 3; ++m) neighbours[t[k]].push_back(t[(k + m) % 3]);
+    }
+  }
+  return neighbours;
 }
 
 // Each part's partners in `pairs`.
@@ -687,12 +701,7 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
   std::vector<Sums> sums = std::move(fits.sums);
   std::vector<double> residual = std::move(fits.residual);
   std::vector<int> label = result->part_of_point;
-  std::vector<std::vector<int>> neighbours(n);
-  for (const auto& t : tri.triangles) {
-    for (int k = 0; k < 3; ++k) {
-      for (int m = 1; m < 3; ++m) neighbours[t[k]].push_back(t[(k + m) % 3]);
-    }
-  }
+  const std::vector<std::vector<int>> neighbours = point_neighbours(tri, n);
   const double assign_limit = options.assign_scale * noise;
   int merges = 0;
   const bool telling = told > 0;
@@ -878,6 +887,90 @@ int merge_by_subspace(const Trajectories& tracks, const Triangulation& tri, doub
   return merges;
 }
 
+// 2e. Not told, after 2d: each point goes to the part whose affine subspace, at the dimension
+// its charged residual picks (penalised_residual), explains its trajectory best among its own
+// part's and its Delaunay neighbours' parts; the subspaces are refitted to the points they
+// gained and lost until no point moves (k-subspaces, at most kRounds times). The planar
+// rounds assigned each point by a rigid motion, which a body turning in depth or bending
+// elastically only approximates, and near a boundary the wrong body's motion can fit better;
+// its subspace describes the body's motion as it is. Only parts of at least five points have
+// a subspace to offer (a subspace of dimension 3 holds any four), and the points of smaller
+// parts stay where they are, so that a sparse link keeps its own. The points that the rounds
+// left unassigned, which no nearby part's rigid motion explains within assign_scale · s, stay
+// so: a subspace has more freedom than a rigid motion, and near a hinge the neighbouring
+// link's explains them well enough, while the part's rigid frames (step 3) would follow them.
+void assign_by_subspace(const Trajectories& tracks, const Triangulation& tri, double noise, size_t least,
+                        Complex origin, PartsResult* result, int threads) {
+  const int n = tracks.num_points();
+  const std::vector<int> sample = decision_frames(tracks.num_frames, kSubspaceFrames);
+  const std::vector<std::vector<int>> neighbours = point_neighbours(tri, n);
+  const size_t fitted_least = static_cast<size_t>(least_fit<SubspaceSums>());
+  const double variance = noise * noise / 2;
+  std::vector<int>& label = result->part_of_point;
+  std::vector<Part>& parts = result->parts;
+  // Each part's subspace, refitted only when its points changed.
+  std::vector<Subspace> spaces(parts.size());
+  std::vector<char> fitted(parts.size(), 0), stale(parts.size(), 1);
+  bool moved = false;
+  for (int round = 0; round < kRounds; ++round) {
+    const int num_parts = static_cast<int>(parts.size());
+#pragma omp parallel for num_threads(threads) schedule(dynamic)
+    for (int p = 0; p < num_parts; ++p) {
+      if (!stale[p]) continue;
+      fitted[p] = parts[p].points.size() >= fitted_least;
+      if (!fitted[p]) continue;
+      SubspaceSums sums(sample.size());
+      for (int i : parts[p].points) sums.add_point(tracks, sample, i, origin);
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(sums.scatter());
+      int dim = kSubspaceDim;
+      penalised_residual(solver.eigenvalues(), sums.n, variance, kSubspaceDim, &dim);
+      spaces[p] = {sums.sy / sums.n, solver.eigenvectors().rightCols(dim)};
+    }
+    std::vector<int> next = label;
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 64)
+    for (int i = 0; i < n; ++i) {
+      if (label[i] < 0 || !fitted[label[i]]) continue;
+      std::vector<int> c = {label[i]};
+      for (int j : neighbours[i]) {
+        if (label[j] >= 0 && fitted[label[j]]) c.push_back(label[j]);
+      }
+      std::sort(c.begin(), c.end());
+      c.erase(std::unique(c.begin(), c.end()), c.end());
+      double best = std::numeric_limits<double>::infinity();
+      for (int p : c) {
+        const double e = point_residual(tracks, sample, i, spaces[p], origin);
+        if (e < best) {  // ties: the lower part id
+          best = e;
+          next[i] = p;
+        }
+      }
+    }
+    if (next == label) break;
+    moved = true;
+    std::fill(stale.begin(), stale.end(), 0);
+    for (int i = 0; i < n; ++i) {
+      if (next[i] != label[i]) stale[label[i]] = stale[next[i]] = 1;
+    }
+    label.swap(next);
+    const std::vector<int> new_id = keep_parts(1, std::move(parts), &parts, &label);
+    for (int p = 0; p < num_parts; ++p) {
+      if (new_id[p] < 0 || new_id[p] == p) continue;
+      spaces[new_id[p]] = std::move(spaces[p]);
+      fitted[new_id[p]] = fitted[p];
+      stale[new_id[p]] = stale[p];
+    }
+    spaces.resize(parts.size());
+    fitted.resize(parts.size());
+    stale.resize(parts.size());
+  }
+  if (!moved) return;
+  keep_parts(least, std::move(result->parts), &result->parts, &label);
+  result->unassigned.clear();
+  for (int i = 0; i < n; ++i) {
+    if (label[i] < 0) result->unassigned.push_back(i);
+  }
+}
+
 }  // namespace
 
 const std::vector<std::string>& motion_model_names() {
@@ -1031,6 +1124,7 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     if (told == 0) {
       find(std::move(fits));
       out.merges += merge_by_subspace(tracks, tri, out.noise, origin, result, threads);
+      assign_by_subspace(tracks, tri, out.noise, options.rigid_frames ? 2 : 1, origin, result, threads);
       return;
     }
     for (int j = 0; j <= 2 * kToldStarts; ++j) {
