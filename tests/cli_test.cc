@@ -356,7 +356,9 @@ TEST_F(Cli, TheHopkinsTableRunsEveryMethodOnEachSequence) {
     double unassigned = 0, off = 0, mixed = 0;
     ASSERT_EQ(std::sscanf(split[2].c_str(), "%lf / %lf / %lf", &unassigned, &off, &mixed), 3) << split[2];
     EXPECT_NEAR(unassigned + off + mixed, std::stod(mean[2]), 0.15) << method;
-    if (method == "paper") EXPECT_GT(off, mixed + unassigned) << split[2];
+    if (method == "paper") {
+      EXPECT_GT(off, mixed + unassigned) << split[2];
+    }
   }
 }
 
