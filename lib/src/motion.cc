@@ -469,6 +469,21 @@ std::vector<std::vector<int>> point_neighbours(const Triangulation& tri, int n) 
   return neighbours;
 }
 
+// The parts among which point i is assigned (steps 2 and 2e): its own and its Delaunay
+// neighbours', those that `offers` (a part id), ascending.
+template <class Offers>
+std::vector<int> nearby_parts(int i, const std::vector<int>& label, const std::vector<std::vector<int>>& neighbours,
+                              Offers offers) {
+  std::vector<int> c;
+  if (label[i] >= 0 && offers(label[i])) c.push_back(label[i]);
+  for (int j : neighbours[i]) {
+    if (label[j] >= 0 && offers(label[j])) c.push_back(label[j]);
+  }
+  std::sort(c.begin(), c.end());
+  c.erase(std::unique(c.begin(), c.end()), c.end());
+  return c;
+}
+
 // Each part's partners in `pairs`.
 std::vector<std::set<int>> neighbour_sets(const std::set<std::pair<int, int>>& pairs, int num_parts) {
   std::vector<std::set<int>> out(num_parts);
@@ -771,13 +786,9 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
         if (telling) {
           c.resize(num_merged);
           std::iota(c.begin(), c.end(), 0);
+        } else {
+          c = nearby_parts(i, label, neighbours, [](int) { return true; });
         }
-        if (label[i] >= 0) c.push_back(label[i]);
-        for (int j : neighbours[i]) {
-          if (label[j] >= 0 && !telling) c.push_back(label[j]);
-        }
-        std::sort(c.begin(), c.end());
-        c.erase(std::unique(c.begin(), c.end()), c.end());
         int best_part = -1;
         double best = std::numeric_limits<double>::infinity();
         for (int p : c) {
@@ -908,12 +919,12 @@ void assign_by_subspace(const Trajectories& tracks, const Triangulation& tri, do
   const double variance = noise * noise / 2;
   std::vector<int>& label = result->part_of_point;
   std::vector<Part>& parts = result->parts;
-  // Each part's subspace, refitted only when its points changed.
-  std::vector<Subspace> spaces(parts.size());
-  std::vector<char> fitted(parts.size(), 0), stale(parts.size(), 1);
-  bool moved = false;
+  // Each part's subspace, refitted only when its points changed. Parts keep their ids through
+  // the rounds (one left without points has none to fit); the empty go at the end.
+  const int num_parts = static_cast<int>(parts.size());
+  std::vector<Subspace> spaces(num_parts);
+  std::vector<char> fitted(num_parts, 0), stale(num_parts, 1);
   for (int round = 0; round < kRounds; ++round) {
-    const int num_parts = static_cast<int>(parts.size());
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
     for (int p = 0; p < num_parts; ++p) {
       if (!stale[p]) continue;
@@ -930,14 +941,8 @@ void assign_by_subspace(const Trajectories& tracks, const Triangulation& tri, do
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 64)
     for (int i = 0; i < n; ++i) {
       if (label[i] < 0 || !fitted[label[i]]) continue;
-      std::vector<int> c = {label[i]};
-      for (int j : neighbours[i]) {
-        if (label[j] >= 0 && fitted[label[j]]) c.push_back(label[j]);
-      }
-      std::sort(c.begin(), c.end());
-      c.erase(std::unique(c.begin(), c.end()), c.end());
       double best = std::numeric_limits<double>::infinity();
-      for (int p : c) {
+      for (int p : nearby_parts(i, label, neighbours, [&fitted](int p) { return fitted[p] != 0; })) {
         const double e = point_residual(tracks, sample, i, spaces[p], origin);
         if (e < best) {  // ties: the lower part id
           best = e;
@@ -946,25 +951,14 @@ void assign_by_subspace(const Trajectories& tracks, const Triangulation& tri, do
       }
     }
     if (next == label) break;
-    moved = true;
     std::fill(stale.begin(), stale.end(), 0);
     for (int i = 0; i < n; ++i) {
       if (next[i] != label[i]) stale[label[i]] = stale[next[i]] = 1;
     }
     label.swap(next);
-    const std::vector<int> new_id = keep_parts(1, std::move(parts), &parts, &label);
-    for (int p = 0; p < num_parts; ++p) {
-      if (new_id[p] < 0 || new_id[p] == p) continue;
-      spaces[new_id[p]] = std::move(spaces[p]);
-      fitted[new_id[p]] = fitted[p];
-      stale[new_id[p]] = stale[p];
-    }
-    spaces.resize(parts.size());
-    fitted.resize(parts.size());
-    stale.resize(parts.size());
+    keep_parts(0, std::move(parts), &parts, &label);  // every part, its points from the labels
   }
-  if (!moved) return;
-  keep_parts(least, std::move(result->parts), &result->parts, &label);
+  keep_parts(least, std::move(parts), &parts, &label);
   result->unassigned.clear();
   for (int i = 0; i < n; ++i) {
     if (label[i] < 0) result->unassigned.push_back(i);
