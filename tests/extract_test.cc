@@ -375,6 +375,14 @@ TEST(Extract, ToldTheNumberOfGroupsEachGroupIsChargedForTheDimensionsItsFitTakes
   expect_told("hopkins155-checkerboard", "2T3RCRT_g13", 2, 0.01);
 }
 
+TEST(Extract, ToldTheNumberOfGroupsPointsGoToTheSubspaceThatExplainsThem) {
+  // Hopkins' head told two groups: step 2c assigns each point once, to the group whose fit to
+  // the points of its merged parts explains it best, and in the grouping kept 5 of the 99 points
+  // are in the other group's part. Step 2e, refitting each part's subspace to the points it
+  // gains and loses until none moves, takes 4 of them back.
+  expect_told("hopkins155", "head", 2, 1.5 / 99);
+}
+
 TEST(Extract, PiecesOfABodyTurningInDepthAreOnePart) {
   // Hopkins' arm (two groups, not told): no planar rigid motion explains the forearm turning in
   // depth, and the rounds of stage 5b leave it in pieces (36.4 % misclassified); under an affine

@@ -898,10 +898,11 @@ int merge_by_subspace(const Trajectories& tracks, const Triangulation& tri, doub
   return merges;
 }
 
-// 2e. Not told, after 2d: each point goes to the part whose affine subspace, at the dimension
-// its charged residual picks (penalised_residual), explains its trajectory best among its own
-// part's and its Delaunay neighbours' parts; the subspaces are refitted to the points they
-// gained and lost until no point moves (k-subspaces, at most kRounds times). The planar
+// 2e. After 2d (not told), or on the grouping 2c chose (told): each point goes to the part
+// whose affine subspace, at the dimension its charged residual picks (penalised_residual),
+// explains its trajectory best among its own part's and its Delaunay neighbours' parts; the
+// subspaces are refitted to the points they gained and lost until no point moves (k-subspaces,
+// at most kRounds times). The planar
 // rounds assigned each point by a rigid motion, which a body turning in depth or bending
 // elastically only approximates, and near a boundary the wrong body's motion can fit better;
 // its subspace describes the body's motion as it is. Only parts of at least five points have
@@ -1160,6 +1161,11 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     }
     *result = std::move(best->parts);
     out = best->out;
+    // 2e on the chosen grouping: the told number of parts stands, so a reassignment that would
+    // leave one of them too few points is not taken.
+    PartsResult chosen = *result;
+    assign_by_subspace(tracks, tri, out.noise, options.rigid_frames ? 2 : 1, origin, result, threads);
+    if (parts.size() < chosen.parts.size()) *result = std::move(chosen);
   }
 
   // 3. Frames: each part's least-squares rigid motion of its own points (which are those within
