@@ -407,6 +407,18 @@ TEST(Extract, PointsGoToThePartWhoseSubspaceExplainsThem) {
   EXPECT_LE(m.grouping.misclassification, 5.5 / 99);
 }
 
+TEST(Extract, SmallPiecesAndLoosePointsJoinTheSubspaceThatExplainsThem) {
+  // Hopkins' 1R2RC_g23 (two checkerboard objects, not told): one of them turns in depth, and the
+  // rounds of stage 5b leave it as a part of 27 points, 30 parts of 2 to 5 points and 19
+  // unassigned points (32 parts, 26.5 % misclassified), most too small for a subspace.
+  // The large part's subspace explains them about as well as its own points, and step 2f joins
+  // them to it.
+  size_t parts = 0;
+  const eval::Metrics m = hopkins_default("hopkins155-checkerboard", "1R2RC_g23", 2, false, &parts);
+  EXPECT_LE(parts, 3u);
+  EXPECT_LE(m.grouping.misclassification, 0.05);
+}
+
 TEST(Extract, TracksOfAFewFramesGoToTheLinkTheyAreOn) {
   // A dense human whose tracks live 150 frames on average (3374 tracks over 300 frames, a few
   // frames to the whole sequence). Over a short track neighbouring links move alike; where it

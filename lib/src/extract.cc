@@ -403,12 +403,13 @@ void refresh_joints(const std::vector<Part>& parts, const VerifyOptions& verify,
   }
 }
 
-// The tracks that frame part p: its labelled points (indices in `tracks`) and those it took
-// (taken[p], indices in `other`).
+// The tracks that frame part p: the labelled points that frame it (indices in `tracks`: its
+// points but those stage 5b joined by their subspace alone) and those it took (taken[p],
+// indices in `other`).
 std::vector<TrackRef> framing_tracks(const Trajectories& tracks, const Trajectories& other, const Part& part,
                                      const std::vector<int>& taken) {
   std::vector<TrackRef> refs;
-  for (int i : part.points) refs.push_back({&tracks, i});
+  for (int i : part.frame_points) refs.push_back({&tracks, i});
   for (int i : taken) refs.push_back({&other, i});
   return refs;
 }

@@ -898,6 +898,34 @@ int merge_by_subspace(const Trajectories& tracks, const Triangulation& tri, doub
   return merges;
 }
 
+// What steps 2e and 2f share: the subspaces' decision frames, the points' Delaunay neighbours,
+// the fewest points a subspace is fitted to and the noise per coordinate, σ² = s²/2.
+struct SubspaceSetting {
+  std::vector<int> sample;
+  std::vector<std::vector<int>> neighbours;
+  size_t fitted_least;
+  double variance;
+  SubspaceSetting(const Trajectories& tracks, const Triangulation& tri, double noise)
+      : sample(decision_frames(tracks.num_frames, kSubspaceFrames)),
+        neighbours(point_neighbours(tri, tracks.num_points())),
+        fitted_least(static_cast<size_t>(least_fit<SubspaceSums>())),
+        variance(noise * noise / 2) {}
+};
+
+// The affine subspace of `points` at the frames `sample`, at the dimension d ≤ 3 that their
+// charged residual picks (penalised_residual, σ² = variance); `sums` (if not null) their sums.
+Subspace fit_subspace(const Trajectories& tracks, const std::vector<int>& sample, const std::vector<int>& points,
+                      double variance, Complex origin, SubspaceSums* sums_out = nullptr) {
+  SubspaceSums sums(sample.size());
+  for (int i : points) sums.add_point(tracks, sample, i, origin);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(sums.scatter());
+  int dim = kSubspaceDim;
+  penalised_residual(solver.eigenvalues(), sums.n, variance, kSubspaceDim, &dim);
+  Subspace space{sums.sy / sums.n, solver.eigenvectors().rightCols(dim)};
+  if (sums_out) *sums_out = std::move(sums);
+  return space;
+}
+
 // 2e. After 2d (not told), or on the grouping 2c chose (told): each point goes to the part
 // whose affine subspace, at the dimension its charged residual picks (penalised_residual),
 // explains its trajectory best among its own part's and its Delaunay neighbours' parts; the
@@ -914,10 +942,7 @@ int merge_by_subspace(const Trajectories& tracks, const Triangulation& tri, doub
 void assign_by_subspace(const Trajectories& tracks, const Triangulation& tri, double noise, size_t least,
                         Complex origin, PartsResult* result, int threads) {
   const int n = tracks.num_points();
-  const std::vector<int> sample = decision_frames(tracks.num_frames, kSubspaceFrames);
-  const std::vector<std::vector<int>> neighbours = point_neighbours(tri, n);
-  const size_t fitted_least = static_cast<size_t>(least_fit<SubspaceSums>());
-  const double variance = noise * noise / 2;
+  const SubspaceSetting c(tracks, tri, noise);
   std::vector<int>& label = result->part_of_point;
   std::vector<Part>& parts = result->parts;
   // Each part's subspace, refitted only when its points changed. Parts keep their ids through
@@ -929,22 +954,17 @@ void assign_by_subspace(const Trajectories& tracks, const Triangulation& tri, do
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
     for (int p = 0; p < num_parts; ++p) {
       if (!stale[p]) continue;
-      fitted[p] = parts[p].points.size() >= fitted_least;
+      fitted[p] = parts[p].points.size() >= c.fitted_least;
       if (!fitted[p]) continue;
-      SubspaceSums sums(sample.size());
-      for (int i : parts[p].points) sums.add_point(tracks, sample, i, origin);
-      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(sums.scatter());
-      int dim = kSubspaceDim;
-      penalised_residual(solver.eigenvalues(), sums.n, variance, kSubspaceDim, &dim);
-      spaces[p] = {sums.sy / sums.n, solver.eigenvectors().rightCols(dim)};
+      spaces[p] = fit_subspace(tracks, c.sample, parts[p].points, c.variance, origin);
     }
     std::vector<int> next = label;
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 64)
     for (int i = 0; i < n; ++i) {
       if (label[i] < 0 || !fitted[label[i]]) continue;
       double best = std::numeric_limits<double>::infinity();
-      for (int p : nearby_parts(i, label, neighbours, [&fitted](int p) { return fitted[p] != 0; })) {
-        const double e = point_residual(tracks, sample, i, spaces[p], origin);
+      for (int p : nearby_parts(i, label, c.neighbours, [&fitted](int p) { return fitted[p] != 0; })) {
+        const double e = point_residual(tracks, c.sample, i, spaces[p], origin);
         if (e < best) {  // ties: the lower part id
           best = e;
           next[i] = p;
@@ -960,6 +980,98 @@ void assign_by_subspace(const Trajectories& tracks, const Triangulation& tri, do
     keep_parts(0, std::move(parts), &parts, &label);  // every part, its points from the labels
   }
   keep_parts(least, std::move(parts), &parts, &label);
+  result->unassigned.clear();
+  for (int i = 0; i < n; ++i) {
+    if (label[i] < 0) result->unassigned.push_back(i);
+  }
+}
+
+// 2f. Not told, after 2e: the parts too small for a subspace of their own (fewer than five
+// points) and the unassigned points join the nearby part whose subspace explains them within
+// assign_scale times the part's own points' median residual (freedom-corrected, `freedom`):
+// where a body's motion is not a planar rigid one (it turns in depth), the rounds leave it in
+// small pieces and loose points that no rigid motion explains within assign_scale · s, and its
+// largest piece's subspace explains them as well as it explains its own points. A small part
+// joins whole (every point within), the part that explains its worst point best. The joined
+// parts refit their subspaces and the rest are offered again, until none joins (at most kRounds
+// times). The scale is the part's own residual, not s: a sparse link next to another, or a
+// point at a hinge, lies further from the neighbour's subspace than its points do.
+void join_by_subspace(const Trajectories& tracks, const Triangulation& tri, double noise, double scale, size_t least,
+                      Complex origin, PartsResult* result, std::vector<char>* joined, int threads) {
+  const int n = tracks.num_points();
+  joined->assign(n, 0);
+  const SubspaceSetting c(tracks, tri, noise);
+  std::vector<int>& label = result->part_of_point;
+  std::vector<Part>& parts = result->parts;
+  const int num_parts = static_cast<int>(parts.size());
+  std::vector<Subspace> spaces(num_parts);
+  std::vector<double> limit(num_parts, -1);  // −1: no subspace
+  std::vector<char> stale(num_parts, 1);
+  DisjointSets into(num_parts);
+  for (int round = 0; round < kRounds; ++round) {
+#pragma omp parallel for num_threads(threads) schedule(dynamic)
+    for (int p = 0; p < num_parts; ++p) {
+      if (!stale[p] || parts[p].points.size() < c.fitted_least) continue;
+      SubspaceSums sums;
+      spaces[p] = fit_subspace(tracks, c.sample, parts[p].points, c.variance, origin, &sums);
+      std::vector<double> own;
+      for (int i : parts[p].points) own.push_back(point_residual(tracks, c.sample, i, spaces[p], origin));
+      limit[p] = scale * upper_median(std::move(own)) * freedom(sums);
+    }
+    // The units offered: each small part's points, each unassigned point.
+    std::vector<std::vector<int>> units;
+    std::vector<int> unit_part;  // −1 for an unassigned point
+    for (int p = 0; p < num_parts; ++p) {
+      if (limit[p] < 0 && !parts[p].points.empty()) {
+        units.push_back(parts[p].points);
+        unit_part.push_back(p);
+      }
+    }
+    for (int i = 0; i < n; ++i) {
+      if (label[i] < 0) {
+        units.push_back({i});
+        unit_part.push_back(-1);
+      }
+    }
+    const int num_units = static_cast<int>(units.size());
+    std::vector<int> host(num_units, -1);
+#pragma omp parallel for num_threads(threads) schedule(dynamic)
+    for (int u = 0; u < num_units; ++u) {
+      std::set<int> offers;
+      for (int i : units[u]) {
+        for (int p : nearby_parts(i, label, c.neighbours, [&limit](int p) { return limit[p] >= 0; })) offers.insert(p);
+      }
+      double best = std::numeric_limits<double>::infinity();
+      for (int p : offers) {  // ascending: ties go to the lower part id
+        double worst = 0;
+        for (int i : units[u]) worst = std::max(worst, point_residual(tracks, c.sample, i, spaces[p], origin));
+        if (worst < best && worst <= limit[p]) {
+          best = worst;
+          host[u] = p;
+        }
+      }
+    }
+    std::fill(stale.begin(), stale.end(), 0);
+    bool any = false;
+    for (int u = 0; u < num_units; ++u) {
+      if (host[u] < 0) continue;
+      any = true;
+      stale[host[u]] = 1;
+      for (int i : units[u]) {
+        label[i] = host[u];
+        (*joined)[i] = 1;
+      }
+      if (unit_part[u] >= 0) into.unite(unit_part[u], host[u]);
+    }
+    if (!any) break;
+    keep_parts(0, std::move(parts), &parts, &label);  // every part, its points from the labels
+  }
+  // The joined small parts' triangles and frame points go to the part they joined.
+  std::vector<Part> merged;
+  std::vector<char> unused(num_parts), merged_unused;
+  const std::vector<int> new_id = unite_parts(&into, &parts, &unused, &merged, &merged_unused);
+  for (int& l : label) l = l >= 0 ? new_id[l] : -1;
+  keep_parts(least, std::move(merged), &parts, &label);
   result->unassigned.clear();
   for (int i = 0; i < n; ++i) {
     if (label[i] < 0) result->unassigned.push_back(i);
@@ -1114,12 +1226,15 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     return sum;
   };
   std::vector<Candidate> candidates;
+  std::vector<char> joined;  // the points step 2f joined (not told)
   auto stage = [&](auto fits) {  // of the pyramid's parts
     out.noise = std::max(object_noise(*result, trimmed_own(tracks, *result, fits, origin, threads), filter.num_objects, min_triangles), floor);
     if (told == 0) {
       find(std::move(fits));
       out.merges += merge_by_subspace(tracks, tri, out.noise, origin, result, threads);
       assign_by_subspace(tracks, tri, out.noise, options.rigid_frames ? 2 : 1, origin, result, threads);
+      join_by_subspace(tracks, tri, out.noise, options.assign_scale, options.rigid_frames ? 2 : 1, origin, result,
+                       &joined, threads);
       return;
     }
     for (int j = 0; j <= 2 * kToldStarts; ++j) {
@@ -1169,7 +1284,8 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   }
 
   // 3. Frames: each part's least-squares rigid motion of its own points (which are those within
-  // assign_scale · s of it: a point that fits badly is no longer there to drag it). Without
+  // assign_scale · s of it: a point that fits badly is no longer there to drag it), but those
+  // that step 2f joined by their subspace, which no rigid motion explained within that. Without
   // rigid_frames, stage 5's frames of the merged parts: the centroid of their triangles'
   // corners (the orientation signals are merged with the triangles).
   const int num_final = static_cast<int>(parts.size());
@@ -1179,8 +1295,12 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   }
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
   for (int p = 0; p < num_final; ++p) {
-    parts[p].frame_points = parts[p].points;
-    fit_rigid_frames(tracks, parts[p].points, &parts[p]);
+    std::vector<int>& framing = parts[p].frame_points;
+    framing.clear();
+    for (int i : parts[p].points) {
+      if (joined.empty() || !joined[i]) framing.push_back(i);
+    }
+    fit_rigid_frames(tracks, framing, &parts[p]);
   }
   return out;
 }

@@ -109,10 +109,22 @@
 //    explains them well enough to drag the part's frames. Told, it runs on the grouping 2c
 //    chose (whose assignment fitted each group once, to the points of its merged parts); should
 //    it leave a part too few points to stay, the told number stands and 2c's grouping with it.
+// 2f. Not told, after 2e: the parts of fewer than five points and the unassigned points join
+//    the nearby part (a Delaunay neighbour's) whose subspace explains them within assign_scale
+//    times the median residual of that part's own points under it (corrected for the fit's
+//    freedom); a small part joins whole, every point within, the part that explains its worst
+//    point best. The parts that gained refit their subspaces and the rest are offered again,
+//    until none joins (at most 8 times). Where a body turns in depth, the rounds leave it in
+//    small pieces and loose points that no rigid motion explains within assign_scale · s, and
+//    its largest piece's subspace explains them as well as its own points; a sparse link beside
+//    another, or a point at a hinge, lies farther from the neighbour's subspace than that
+//    subspace's own points do, and stays. The points joined so are in the part but do not
+//    frame it (step 3): no rigid motion explained them.
 // 3. Frames (rigid_frames). Each part's frame at t becomes its points' least-squares rigid
 //    motion: origin at their centroid x̄(t), angle the rotation's, unwrapped from frame to frame
 //    (0 at frame 0), instead of stage 5's centroid of triangle vertices and mean triangle
-//    orientation. Points beyond assign_scale · s are not in the part, so none drags the fit.
+//    orientation. Points beyond assign_scale · s are not in the part, so none drags the fit,
+//    and those step 2f joined are not among the part's frame points.
 //    The joints' local positions are in these frames.
 #pragma once
 
