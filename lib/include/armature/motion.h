@@ -101,9 +101,9 @@
 //    cost (as in 2c), and each point of such a part goes to the subspace that explains its
 //    trajectory best (least RMS distance over the frames) among its own part's and its Delaunay
 //    neighbours' parts; the subspaces are refitted and the points reassigned until none moves
-//    (at most 8 times). A planar rigid
-//    motion only approximates a body that turns in depth or bends, and near a boundary the
-//    wrong one can fit a point better; its subspace describes the motion as it is. Points of
+//    (at most 8 times). A planar rigid motion only approximates a body that turns in depth or
+//    bends, and near a boundary the wrong one can fit a point better; its subspace describes
+//    the motion as it is. Points of
 //    smaller parts stay (a sparse link keeps its own), and so do the unassigned ones: a
 //    subspace has more freedom than a rigid motion, and near a hinge the neighbouring link's
 //    explains them well enough to drag the part's frames. Told, it runs on the grouping 2c
