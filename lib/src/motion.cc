@@ -469,7 +469,7 @@ std::vector<std::vector<int>> point_neighbours(const Triangulation& tri, int n) 
   return neighbours;
 }
 
-// The parts among which point i is assigned (steps 2 and 2e): its own and its Delaunay
+// The parts among which point i is assigned (steps 2, 2e and 2f): its own and its Delaunay
 // neighbours', those that `offers` (a part id), ascending.
 template <class Offers>
 std::vector<int> nearby_parts(int i, const std::vector<int>& label, const std::vector<std::vector<int>>& neighbours,
@@ -898,8 +898,9 @@ int merge_by_subspace(const Trajectories& tracks, const Triangulation& tri, doub
   return merges;
 }
 
-// What steps 2e and 2f share: the subspaces' decision frames, the points' Delaunay neighbours,
-// the fewest points a subspace is fitted to and the noise per coordinate, σ² = s²/2.
+// What steps 2e and 2f share, built once for both: the subspaces' decision frames, the points'
+// Delaunay neighbours, the fewest points a subspace is fitted to and the noise per coordinate,
+// σ² = s²/2.
 struct SubspaceSetting {
   std::vector<int> sample;
   std::vector<std::vector<int>> neighbours;
@@ -939,10 +940,9 @@ Subspace fit_subspace(const Trajectories& tracks, const std::vector<int>& sample
 // left unassigned, which no nearby part's rigid motion explains within assign_scale · s, stay
 // so: a subspace has more freedom than a rigid motion, and near a hinge the neighbouring
 // link's explains them well enough, while the part's rigid frames (step 3) would follow them.
-void assign_by_subspace(const Trajectories& tracks, const Triangulation& tri, double noise, size_t least,
-                        Complex origin, PartsResult* result, int threads) {
+void assign_by_subspace(const Trajectories& tracks, const SubspaceSetting& c, size_t least, Complex origin,
+                        PartsResult* result, int threads) {
   const int n = tracks.num_points();
-  const SubspaceSetting c(tracks, tri, noise);
   std::vector<int>& label = result->part_of_point;
   std::vector<Part>& parts = result->parts;
   // Each part's subspace, refitted only when its points changed. Parts keep their ids through
@@ -996,11 +996,10 @@ void assign_by_subspace(const Trajectories& tracks, const Triangulation& tri, do
 // parts refit their subspaces and the rest are offered again, until none joins (at most kRounds
 // times). The scale is the part's own residual, not s: a sparse link next to another, or a
 // point at a hinge, lies further from the neighbour's subspace than its points do.
-void join_by_subspace(const Trajectories& tracks, const Triangulation& tri, double noise, double scale, size_t least,
-                      Complex origin, PartsResult* result, std::vector<char>* joined, int threads) {
+void join_by_subspace(const Trajectories& tracks, const SubspaceSetting& c, double scale, size_t least, Complex origin,
+                      PartsResult* result, std::vector<char>* joined, int threads) {
   const int n = tracks.num_points();
   joined->assign(n, 0);
-  const SubspaceSetting c(tracks, tri, noise);
   std::vector<int>& label = result->part_of_point;
   std::vector<Part>& parts = result->parts;
   const int num_parts = static_cast<int>(parts.size());
@@ -1232,9 +1231,10 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     if (told == 0) {
       find(std::move(fits));
       out.merges += merge_by_subspace(tracks, tri, out.noise, origin, result, threads);
-      assign_by_subspace(tracks, tri, out.noise, options.rigid_frames ? 2 : 1, origin, result, threads);
-      join_by_subspace(tracks, tri, out.noise, options.assign_scale, options.rigid_frames ? 2 : 1, origin, result,
-                       &joined, threads);
+      const SubspaceSetting subspaces(tracks, tri, out.noise);
+      assign_by_subspace(tracks, subspaces, options.rigid_frames ? 2 : 1, origin, result, threads);
+      join_by_subspace(tracks, subspaces, options.assign_scale, options.rigid_frames ? 2 : 1, origin, result, &joined,
+                       threads);
       return;
     }
     for (int j = 0; j <= 2 * kToldStarts; ++j) {
@@ -1279,7 +1279,8 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     // 2e on the chosen grouping: the told number of parts stands, so a reassignment that would
     // leave one of them too few points is not taken.
     PartsResult chosen = *result;
-    assign_by_subspace(tracks, tri, out.noise, options.rigid_frames ? 2 : 1, origin, result, threads);
+    assign_by_subspace(tracks, SubspaceSetting(tracks, tri, out.noise), options.rigid_frames ? 2 : 1, origin, result,
+                       threads);
     if (parts.size() < chosen.parts.size()) *result = std::move(chosen);
   }
 
