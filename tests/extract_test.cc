@@ -419,6 +419,19 @@ TEST(Extract, SmallPiecesAndLoosePointsJoinTheSubspaceThatExplainsThem) {
   EXPECT_LE(m.grouping.misclassification, 0.05);
 }
 
+TEST(Extract, PyramidPartsTheRoundsLeftWithoutABodyAreRestored) {
+  // Hopkins' 1R2RCT_B_g13 (two checkerboard objects, 326 points, not told): one of them (61
+  // points) turns in depth, and the planar rounds of stage 5b turn all of its points away and
+  // re-seed them in pieces of 2 to 3 points, too small for a subspace, so that no step after
+  // them has a piece to join them to (15 parts, 17.5 % misclassified). The pyramid's parts on
+  // it are restored (step 2d), and after steps 2d to 2f a part of 46 of its points stands (4
+  // parts, 4.6 %).
+  size_t parts = 0;
+  const eval::Metrics m = hopkins_default("hopkins155-checkerboard", "1R2RCT_B_g13", 2, false, &parts);
+  EXPECT_LE(parts, 4u);
+  EXPECT_LE(m.grouping.misclassification, 0.06);
+}
+
 TEST(Extract, TracksOfAFewFramesGoToTheLinkTheyAreOn) {
   // A dense human whose tracks live 150 frames on average (3374 tracks over 300 frames, a few
   // frames to the whole sequence). Over a short track neighbouring links move alike; where it

@@ -843,6 +843,50 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
   return merges;
 }
 
+// 2d, first (not told): the pyramid's parts whose points the rounds left mostly without a body
+// (unassigned, or in parts of fewer than `fitted` points, too few for a subspace) are
+// restored, with those points, wherever their subspace's fit at `frames` leaves them at least
+// half their freedom. Where a body turns in depth the planar rounds turn every point of it
+// away and re-seed it in pairs, which no subspace can test; the pyramid's parts grew on its
+// rigid triangles, and their subspaces can. Fewer points are not a test: a sparse link's own
+// small part stays, and the pyramid's part across it and its neighbour with it. The points
+// the rounds gave to larger parts stay there. Returns the number restored.
+int restore_parts(const std::vector<Part>& pyramid, size_t fitted, size_t frames, bool rigid_frames,
+                  PartsResult* result) {
+  // n D ≤ 2 (n − 1 − d)(D − d) (freedom, squared, at most 2), which no n meets when D ≤ 2d.
+  const double d = kSubspaceDim, dims = 2.0 * static_cast<double>(frames);
+  if (dims <= 2 * d) return 0;
+  const size_t least = std::max(fitted, static_cast<size_t>(std::ceil(2 * (1 + d) * (dims - d) / (dims - 2 * d))));
+  std::vector<Part>& parts = result->parts;
+  std::vector<int>& label = result->part_of_point;
+  std::vector<size_t> size(parts.size());
+  for (size_t p = 0; p < parts.size(); ++p) size[p] = parts[p].points.size();
+  auto loose = [&](int i) { return label[i] < 0 || size[label[i]] < fitted; };
+  int restored = 0;
+  for (const Part& from : pyramid) {
+    if (from.triangles.empty()) continue;  // a seed of step 0, not the pyramid's
+    std::vector<int> points;
+    for (int i : from.points) {
+      if (loose(i)) points.push_back(i);
+    }
+    if (points.size() < least || 2 * points.size() <= from.points.size()) continue;
+    for (int i : points) label[i] = static_cast<int>(parts.size());
+    Part part = from;
+    part.points = points;
+    part.frame_points = std::move(points);
+    parts.push_back(std::move(part));
+    size.push_back(parts.back().points.size());
+    ++restored;
+  }
+  if (restored == 0) return 0;
+  keep_parts(rigid_frames ? 2 : 1, std::move(parts), &parts, &label);
+  result->unassigned.clear();
+  for (size_t i = 0; i < label.size(); ++i) {
+    if (label[i] < 0) result->unassigned.push_back(static_cast<int>(i));
+  }
+  return restored;
+}
+
 // 2d. Not told, once the rounds end: nearby parts that one affine subspace of no more
 // dimensions than either's own explains better than two merge, each group charged per
 // dimension its fit takes what that dimension takes from pure noise (penalised_residual, as in
@@ -1229,7 +1273,10 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   auto stage = [&](auto fits) {  // of the pyramid's parts
     out.noise = std::max(object_noise(*result, trimmed_own(tracks, *result, fits, origin, threads), filter.num_objects, min_triangles), floor);
     if (told == 0) {
+      const std::vector<Part> pyramid = result->parts;
       find(std::move(fits));
+      restore_parts(pyramid, least_fit<SubspaceSums>(), decision_frames(frames, kSubspaceFrames).size(),
+                    options.rigid_frames, result);
       out.merges += merge_by_subspace(tracks, tri, out.noise, origin, result, threads);
       const SubspaceSetting subspaces(tracks, tri, out.noise);
       assign_by_subspace(tracks, subspaces, options.rigid_frames ? 2 : 1, origin, result, threads);

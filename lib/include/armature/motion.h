@@ -88,7 +88,13 @@
 //    dimension takes from noise alone), else the least total residual under the planar model.
 //    Charging each dimension keeps a group that spans fewer than 3 (a translating or planar
 //    body) from soaking up another body's points in its spare one.
-// 2d. Not told, once the rounds end: two nearby parts merge when one affine subspace of no more
+// 2d. Not told, once the rounds end. First, each of the pyramid's parts whose points the rounds
+//    left mostly (more than half) without a body, unassigned or in parts of fewer than five
+//    points, is restored with those points, wherever they are enough that a subspace fitted to
+//    them keeps at least half their freedom (n D ≤ 2 (n − 1 − d)(D − d), d = 3; 9 points at 32
+//    frames): where a body turns in depth the planar rounds can turn every point of it away and
+//    re-seed it in pairs, which no subspace can test, while the pyramid's parts grew on its
+//    rigid triangles. Then two nearby parts merge when one affine subspace of no more
 //    dimensions than either's own (its d above) explains their points at a lower charged cost
 //    (the sum above) than two, the pair that lowers it most first, while one does; only parts
 //    of at least five points (a subspace of dimension 3 holds any four). Under an affine camera
