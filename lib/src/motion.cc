@@ -848,9 +848,10 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
 // restored, with those points, wherever their subspace's fit at `frames` leaves them at least
 // half their freedom. Where a body turns in depth the planar rounds turn every point of it
 // away and re-seed it in pairs, which no subspace can test; the pyramid's parts grew on its
-// rigid triangles, and their subspaces can. Fewer points are not a test: a sparse link's own
-// small part stays, and the pyramid's part across it and its neighbour with it. The points
-// the rounds gave to larger parts stay there. Returns the number restored.
+// rigid triangles, and their subspaces can. Fewer points are no test of one body: a pyramid's
+// part of five points across two sparse links, each of which the rounds gave a small part of
+// its own, stays undone. The points the rounds gave to larger parts stay there. Returns the
+// number restored.
 int restore_parts(const std::vector<Part>& pyramid, size_t fitted, size_t frames, bool rigid_frames,
                   PartsResult* result) {
   // n D ≤ 2 (n − 1 − d)(D − d) (freedom, squared, at most 2), which no n meets when D ≤ 2d.
