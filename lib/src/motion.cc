@@ -647,6 +647,14 @@ DisjointSets motion_sets(const Trajectories& tracks, const Triangulation& tri, c
   return sets;
 }
 
+// result->unassigned from its labels: the points in no part, ascending.
+void list_unassigned(PartsResult* result) {
+  result->unassigned.clear();
+  for (size_t i = 0; i < result->part_of_point.size(); ++i) {
+    if (result->part_of_point[i] < 0) result->unassigned.push_back(static_cast<int>(i));
+  }
+}
+
 // The parts of `from` that `label` gives at least `least` points, with those points, into
 // `parts`, in order; the others' points are unassigned. Returns each part's new id (−1: gone)
 // and relabels `label`.
@@ -836,26 +844,39 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
   // neighbour or drop; without rigid_frames its triangles' corners frame it.)
   if (options.rigid_frames) keep_parts(2, std::move(parts), &parts, &label);
   result->part_of_point = label;
-  result->unassigned.clear();
-  for (int i = 0; i < n; ++i) {
-    if (label[i] < 0) result->unassigned.push_back(i);
-  }
+  list_unassigned(result);
   return merges;
 }
 
+// What steps 2d (its restoring), 2e and 2f share, built once for them: the subspaces' decision
+// frames, the points' Delaunay neighbours, the fewest points a subspace is fitted to and the
+// noise per coordinate, σ² = s²/2.
+struct SubspaceSetting {
+  std::vector<int> sample;
+  std::vector<std::vector<int>> neighbours;
+  size_t fitted_least;
+  double variance;
+  SubspaceSetting(const Trajectories& tracks, const Triangulation& tri, double noise)
+      : sample(decision_frames(tracks.num_frames, kSubspaceFrames)),
+        neighbours(point_neighbours(tri, tracks.num_points())),
+        fitted_least(static_cast<size_t>(least_fit<SubspaceSums>())),
+        variance(noise * noise / 2) {}
+};
+
 // 2d, first (not told): the pyramid's parts whose points the rounds left mostly without a body
-// (unassigned, or in parts of fewer than `fitted` points, too few for a subspace) are
-// restored, with those points, wherever their subspace's fit at `frames` leaves them at least
+// (unassigned, or in parts of fewer than c.fitted_least points, too few for a subspace) are
+// restored, with those points, wherever their subspace's fit at c.sample leaves them at least
 // half their freedom. Where a body turns in depth the planar rounds turn every point of it
 // away and re-seed it in pairs, which no subspace can test; the pyramid's parts grew on its
 // rigid triangles, and their subspaces can. Fewer points are no test of one body: a pyramid's
 // part of five points across two sparse links, each of which the rounds gave a small part of
 // its own, stays undone. The points the rounds gave to larger parts stay there. Returns the
 // number restored.
-int restore_parts(const std::vector<Part>& pyramid, size_t fitted, size_t frames, bool rigid_frames,
+int restore_parts(const std::vector<Part>& pyramid, const SubspaceSetting& c, bool rigid_frames,
                   PartsResult* result) {
   // n D ≤ 2 (n − 1 − d)(D − d) (freedom, squared, at most 2), which no n meets when D ≤ 2d.
-  const double d = kSubspaceDim, dims = 2.0 * static_cast<double>(frames);
+  const size_t fitted = c.fitted_least;
+  const double d = kSubspaceDim, dims = 2.0 * static_cast<double>(c.sample.size());
   if (dims <= 2 * d) return 0;
   const size_t least = std::max(fitted, static_cast<size_t>(std::ceil(2 * (1 + d) * (dims - d) / (dims - 2 * d))));
   std::vector<Part>& parts = result->parts;
@@ -881,10 +902,7 @@ int restore_parts(const std::vector<Part>& pyramid, size_t fitted, size_t frames
   }
   if (restored == 0) return 0;
   keep_parts(rigid_frames ? 2 : 1, std::move(parts), &parts, &label);
-  result->unassigned.clear();
-  for (size_t i = 0; i < label.size(); ++i) {
-    if (label[i] < 0) result->unassigned.push_back(static_cast<int>(i));
-  }
+  list_unassigned(result);
   return restored;
 }
 
@@ -942,21 +960,6 @@ int merge_by_subspace(const Trajectories& tracks, const Triangulation& tri, doub
   keep_parts(1, std::move(merged), &parts, &result->part_of_point);
   return merges;
 }
-
-// What steps 2e and 2f share, built once for both: the subspaces' decision frames, the points'
-// Delaunay neighbours, the fewest points a subspace is fitted to and the noise per coordinate,
-// σ² = s²/2.
-struct SubspaceSetting {
-  std::vector<int> sample;
-  std::vector<std::vector<int>> neighbours;
-  size_t fitted_least;
-  double variance;
-  SubspaceSetting(const Trajectories& tracks, const Triangulation& tri, double noise)
-      : sample(decision_frames(tracks.num_frames, kSubspaceFrames)),
-        neighbours(point_neighbours(tri, tracks.num_points())),
-        fitted_least(static_cast<size_t>(least_fit<SubspaceSums>())),
-        variance(noise * noise / 2) {}
-};
 
 // The affine subspace of `points` at the frames `sample`, at the dimension d ≤ 3 that their
 // charged residual picks (penalised_residual, σ² = variance); `sums` (if not null) their sums.
@@ -1025,10 +1028,7 @@ void assign_by_subspace(const Trajectories& tracks, const SubspaceSetting& c, si
     keep_parts(0, std::move(parts), &parts, &label);  // every part, its points from the labels
   }
   keep_parts(least, std::move(parts), &parts, &label);
-  result->unassigned.clear();
-  for (int i = 0; i < n; ++i) {
-    if (label[i] < 0) result->unassigned.push_back(i);
-  }
+  list_unassigned(result);
 }
 
 // 2f. Not told, after 2e: the parts too small for a subspace of their own (fewer than five
@@ -1116,10 +1116,7 @@ void join_by_subspace(const Trajectories& tracks, const SubspaceSetting& c, doub
   const std::vector<int> new_id = unite_parts(&into, &parts, &unused, &merged, &merged_unused);
   for (int& l : label) l = l >= 0 ? new_id[l] : -1;
   keep_parts(least, std::move(merged), &parts, &label);
-  result->unassigned.clear();
-  for (int i = 0; i < n; ++i) {
-    if (label[i] < 0) result->unassigned.push_back(i);
-  }
+  list_unassigned(result);
 }
 
 }  // namespace
@@ -1276,10 +1273,9 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     if (told == 0) {
       const std::vector<Part> pyramid = result->parts;
       find(std::move(fits));
-      restore_parts(pyramid, least_fit<SubspaceSums>(), decision_frames(frames, kSubspaceFrames).size(),
-                    options.rigid_frames, result);
-      out.merges += merge_by_subspace(tracks, tri, out.noise, origin, result, threads);
       const SubspaceSetting subspaces(tracks, tri, out.noise);
+      restore_parts(pyramid, subspaces, options.rigid_frames, result);
+      out.merges += merge_by_subspace(tracks, tri, out.noise, origin, result, threads);
       assign_by_subspace(tracks, subspaces, options.rigid_frames ? 2 : 1, origin, result, threads);
       join_by_subspace(tracks, subspaces, options.assign_scale, options.rigid_frames ? 2 : 1, origin, result, &joined,
                        threads);
