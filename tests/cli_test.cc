@@ -1,4 +1,5 @@
 // The `armature` command: exit codes, messages, and no output on bad input.
+#include "armature/eval/process.h"
 #include "armature/eval/sweep.h"
 #include "armature/extract.h"
 #include "armature/json.h"
@@ -14,6 +15,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 
@@ -360,6 +362,58 @@ TEST_F(Cli, TheHopkinsTableRunsEveryMethodOnEachSequence) {
       EXPECT_GT(off, mixed + unassigned) << split[2];
     }
   }
+}
+
+// A column of the user's beside the table's own: a command method (argument vector, no shell)
+// scored like the others, here as its own model scores directly; --only picks the table's own.
+// A command that fails on a sequence stops the table with its message, and nothing is written.
+TEST_F(Cli, TheHopkinsTableRunsTheUsersMethodBesideTheChosenColumns) {
+  const std::string mat = ARMATURE_SOURCE_DIR "/tests/data/hopkins155/arm/arm_truth.mat";
+  const std::string scripts = ARMATURE_SOURCE_DIR "/tests/data/methods/";
+  fs::create_directories(path("seqs/arm"));
+  fs::copy_file(mat, path("seqs/arm/arm_truth.mat"));
+  auto command = [&](const std::string& script) {
+    return nlohmann::json{{"method", "command"}, {"command", {"python3", scripts + script, "{tracks}", "{model}"}}}.dump();
+  };
+  const CliRun table = testing::run_cli(
+      {"hopkins", path("seqs"), "-j", "1", "--only", "default-told", "--method", "mine=" + command("one_part.py"),
+       "-o", path("h.md")});
+  ASSERT_EQ(table.status, 0) << table.output;
+  const std::string md = read_text_file(path("h.md"));
+  EXPECT_NE(md.find("| default told: parts | % by parts | % by trees | mine: parts | % by parts | % by trees |"),
+            std::string::npos) << md;
+  EXPECT_EQ(md.find("paper: parts"), std::string::npos);
+  EXPECT_EQ(md.find("| ssc told |"), std::string::npos);
+  // The script's model of the same tracks, scored against the labels.
+  ASSERT_EQ(run("convert " + mat + " " + path("arm.csv")).status, 0);
+  const eval::ProgramRun own = eval::run_program({"python3", scripts + "one_part.py", path("arm.csv"), path("own.json")});
+  ASSERT_EQ(own.status, 0) << own.output << own.error;
+  const CliRun scored = run("score " + mat + " " + path("own.json"));
+  ASSERT_EQ(scored.status, 0) << scored.output;
+  char row[64];
+  std::snprintf(row, sizeof row, "| 1 | %.1f | %.1f |",
+                100 * nlohmann::json::parse(scored.output)["grouping"]["misclassification"].get<double>(),
+                100 * nlohmann::json::parse(scored.output)["grouping"]["misclassification"].get<double>());
+  const size_t arm = md.find("| arm |");
+  ASSERT_NE(arm, std::string::npos);
+  const std::string line = md.substr(arm, md.find('\n', arm) - arm);
+  EXPECT_EQ(line.substr(line.size() - std::strlen(row)), row) << line;
+
+  const CliRun failed = testing::run_cli(
+      {"hopkins", path("seqs"), "-j", "1", "--only", "default", "--method", "bad=" + command("fails.py"), "-o", path("f.md")});
+  EXPECT_EQ(failed.status, 1);
+  EXPECT_NE(failed.output.find("arm, method bad: command python3 exited with status 3: no luck with "), std::string::npos)
+      << failed.output;
+  EXPECT_FALSE(fs::exists(path("f.md")));
+  const CliRun unknown = run("hopkins " + path("seqs") + " --only default,kmeans -o " + path("u.md"));
+  EXPECT_EQ(unknown.status, 1);
+  EXPECT_NE(unknown.output.find("--only: no column kmeans (expected some of paper, default, default-told,"),
+            std::string::npos) << unknown.output;
+  const CliRun twice = testing::run_cli({"hopkins", path("seqs"), "--method", "default={}", "-o", path("u.md")});
+  EXPECT_EQ(twice.status, 1);
+  EXPECT_NE(twice.output.find("--method default: a column of that name is already in the table"), std::string::npos)
+      << twice.output;
+  EXPECT_FALSE(fs::exists(path("u.md")));
 }
 
 TEST_F(Cli, UnwritableOutputIsAnError) {

@@ -27,6 +27,8 @@ struct HopkinsArgs {
   std::string output = "results/hopkins155.md";
   int threads = 0;
   ExtractOptions options;  // the `default` columns': the defaults, or as the settings flags say
+  std::vector<std::string> only;     // the built-in columns to run (their names with '-' for ' '), or all
+  std::vector<std::string> methods;  // NAME=JSON: the user's, as a sweep config's "methods" has them
 };
 
 // The peers' means per category and number of groups (../shared/data/*/PROVENANCE.md): every one
@@ -51,13 +53,50 @@ struct Outcome {
 struct Method {
   std::string name;
   eval::MethodSpec spec;
-  std::string label() const { return name + (spec.told ? " told" : ""); }
+  bool user = false;  // named by the user (--method), whose name is the label
+  std::string label() const { return user ? name : name + (spec.told ? " told" : ""); }
+  std::string flag_name() const {  // the label as --only takes it
+    std::string s = label();
+    std::replace(s.begin(), s.end(), ' ', '-');
+    return s;
+  }
 };
+
+// A column of the user's: --method NAME=JSON, JSON being what a sweep config's "methods" holds
+// under NAME (sweep.h). A command method is told iff its arguments ask for {groups}.
+Method user_method(const std::string& text) {
+  const size_t eq = text.find('=');
+  const std::string name = text.substr(0, eq);
+  if (eq == std::string::npos || name.empty() || name.find_first_of("|`/\n\r") != std::string::npos) {
+    throw Error("--method " + text + ": expected NAME=JSON, NAME non-empty and without |, `, / or line breaks");
+  }
+  const std::string where = "--method " + name;
+  nlohmann::ordered_json settings;
+  try {
+    settings = nlohmann::ordered_json::parse(text.substr(eq + 1));
+  } catch (const nlohmann::json::parse_error& e) {
+    throw Error(where + ": the settings are not JSON (" + e.what() + ")");
+  }
+  Method m{name, eval::parse_method(name, settings, where), true};
+  if (m.spec.kind == eval::MethodKind::kOracle) throw Error(where + ": the oracle needs a synthetic truth's joints");
+  if (m.spec.kind == eval::MethodKind::kCommand) {
+    m.spec.told = std::any_of(m.spec.command.begin(), m.spec.command.end(),
+                              [](const std::string& a) { return a.find("{groups}") != std::string::npos; });
+  }
+  return m;
+}
 
 // Labels per point: the model's parts, and the trees of its kinematic forest.
 Outcome evaluate(const eval::HopkinsSequence& seq, const Method& method) {
   const auto start = std::chrono::steady_clock::now();
-  const Model model = eval::method_model(method.spec, seq.tracks, method.spec.told ? seq.groups : 0, 1, method.spec.options);
+  Model model;
+  try {
+    model = method.spec.kind == eval::MethodKind::kCommand
+                ? eval::command_model(method.spec, seq.tracks, seq.groups, seq.name)
+                : eval::method_model(method.spec, seq.tracks, method.spec.told ? seq.groups : 0, 1, method.spec.options);
+  } catch (const Error& e) {
+    throw Error(seq.name + ", method " + method.label() + ": " + e.what());
+  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::vector<int> tree_of(model.parts.size());
   std::iota(tree_of.begin(), tree_of.end(), 0);
@@ -125,6 +164,29 @@ void run_hopkins(const HopkinsArgs& args) {
                              of("ransac", "ransac", true),
                              of("baseline-threshold", "baseline-threshold", false),
                              of("baseline-triangles", "baseline-triangles", false)};
+    if (!args.only.empty()) {
+      std::vector<Method> chosen;
+      for (const std::string& name : args.only) {
+        const auto at = std::find_if(m.begin(), m.end(), [&](const Method& x) { return x.flag_name() == name; });
+        if (at == m.end()) {
+          std::string known;
+          for (const Method& x : m) known += (known.empty() ? "" : ", ") + x.flag_name();
+          throw Error("--only: no column " + name + " (expected some of " + known + ")");
+        }
+        if (std::none_of(chosen.begin(), chosen.end(), [&](const Method& x) { return x.flag_name() == name; })) {
+          chosen.push_back(*at);
+        }
+      }
+      m = std::move(chosen);
+    }
+    for (const std::string& text : args.methods) {
+      Method user = user_method(text);
+      if (std::any_of(m.begin(), m.end(), [&](const Method& x) { return x.label() == user.label(); })) {
+        throw Error("--method " + user.name + ": a column of that name is already in the table");
+      }
+      m.push_back(std::move(user));
+    }
+    if (m.empty()) throw Error("--only: no column to run");
     for (Method& method : m) method.spec.options.num_threads = args.threads;
     return m;
   }();
@@ -148,6 +210,11 @@ void run_hopkins(const HopkinsArgs& args) {
   }
   std::string sources;
   for (const std::string& d : args.dirs) sources += " " + d;
+  if (!args.only.empty()) {
+    sources += " --only ";
+    for (size_t k = 0; k < args.only.size(); ++k) sources += (k ? "," : "") + args.only[k];
+  }
+  for (const std::string& text : args.methods) sources += " --method '" + text + "'";
   std::ostringstream md;
   md << "# Hopkins 155\n\n"
      << "Generated by `armature hopkins" << sources << "`. Misclassification (%) after the best "
@@ -163,7 +230,11 @@ void run_hopkins(const HopkinsArgs& args) {
      << "all run here in the same process; *told* methods are given each sequence's number of groups "
      << "(`extract --groups K`), the others find it. `ssc` needs it, `paper` and the baselines cannot use it. The peers' "
      << "groups get joints from armature's joint stages, hence their trees. Hopkins labels motion "
-     << "groups, not joints, so joints are not scored here.\n\n";
+     << "groups, not joints, so joints are not scored here.";
+  for (const Method& m : methods) {
+    if (m.user) md << " `" << m.name << "` is the user's method (`--method`)" << (m.spec.told ? ", told" : "") << ".";
+  }
+  md << "\n\n";
   // (column heading, method label, "parts" | "trees" | "seconds") -> one value per sequence.
   std::map<std::tuple<std::string, std::string, std::string>, std::vector<double>> values;
   for (const std::string& category : categories) {
@@ -201,7 +272,7 @@ void run_hopkins(const HopkinsArgs& args) {
   auto header = [&](const std::string& first) {
     md << "| " << first << " |";
     for (const Column& c : columns) {
-      md << " " << c.heading() << " (" << values[{c.heading(), "paper", "parts"}].size() << ") |";
+      md << " " << c.heading() << " (" << values[{c.heading(), methods.front().label(), "parts"}].size() << ") |";
     }
     md << "\n|---|";
     for (size_t c = 0; c < columns.size(); ++c) md << "---|";
@@ -293,6 +364,16 @@ void add_hopkins_command(CLI::App& app) {
       ->required();
   cmd->add_option("-o,--output", args->output, "Markdown table to write")->capture_default_str();
   add_threads_flag(cmd, &args->threads, "each extraction");
+  cmd->add_option("--only", args->only,
+                  "Run only these of the table's own columns, comma-separated: paper, default, default-told, "
+                  "ssc-told, ransac, ransac-told, baseline-threshold, baseline-triangles (default: all)")
+      ->delimiter(',');
+  cmd->add_option("--method", args->methods,
+                  "NAME=JSON: a column of your own, JSON as a sweep config's \"methods\" holds it, e.g. "
+                  "mine='{\"method\": \"command\", \"command\": [\"python3\", \"mine.py\", \"{tracks}\", "
+                  "\"{model}\"]}' (run without a shell; {groups}, if given, becomes the sequence's number of groups "
+                  "and makes the column told) or fine='{\"merge_scale\": 2}'; repeatable. A method that fails on "
+                  "a sequence stops the table with its message");
   add_setting_flags(cmd, extract_settings(), &args->options, "Settings of the default column", true);
 }
 

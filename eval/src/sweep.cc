@@ -142,6 +142,50 @@ void apply_method_setting_text(const std::string& key, const std::string& text, 
   apply_setting_text(method_settings(), key, text, where, o);
 }
 
+MethodSpec parse_method(const std::string& name, const Json& settings, const std::string& where) {
+  MethodSpec m;
+  m.name = name;
+  if (settings.is_object() && settings.contains("method")) {
+    m = method_of_kind(json_field<std::string>(settings, "method", where), where + ".method");
+    m.name = name;
+    if (m.kind == MethodKind::kCommand) {
+      if (settings.size() != 2 || !settings.contains("command")) {
+        throw Error(where + ": a command method takes the key \"command\" and no other");
+      }
+      const auto& command = settings["command"];
+      if (!command.is_array() || command.empty()) {
+        throw Error(where + ".command: expected an array of strings, the program and its arguments");
+      }
+      for (const auto& a : command) {
+        if (!a.is_string()) throw Error(where + ".command: expected strings only, got " + a.dump());
+        m.command.push_back(a.get<std::string>());
+      }
+      for (const char* needed : {"{tracks}", "{model}"}) {
+        if (std::none_of(m.command.begin(), m.command.end(),
+                         [&](const std::string& a) { return a.find(needed) != std::string::npos; })) {
+          throw Error(where + ".command: needs " + needed + " in an argument");
+        }
+      }
+      return m;
+    }
+    if (m.kind == MethodKind::kOracle && settings.size() != 1) throw Error(where + ": the oracle takes no settings");
+  }
+  Json rest = settings;
+  if (settings.is_object() && settings.contains("told")) {
+    m.told = json_field<bool>(settings, "told", where);
+    if (m.kind == MethodKind::kSsc && !m.told) throw Error(where + ".told: ssc is always told the number of parts");
+    if (m.kind == MethodKind::kBaselineTriangles && m.told) {
+      throw Error(where + ".told: the paper's baselines cannot be told the number of parts");
+    }
+    rest.erase("told");
+  }
+  apply_method_settings(rest, where, &m.options);
+  if (m.told && m.kind == MethodKind::kExtract && !m.options.motion.enabled) {
+    throw Error(where + ".told: told the number of parts, the method needs motion_groups (stage 5b)");
+  }
+  return m;
+}
+
 SweepConfig parse_sweep_config(const Json& j, const std::string& source) {
   check_keys(j, {"name", "frames", "seeds", "scenes", "grids", "methods"}, source);
   SweepConfig c;
@@ -234,49 +278,7 @@ SweepConfig parse_sweep_config(const Json& j, const std::string& source) {
       throw Error(source + ".methods: the name \"" + name +
                   "\" must be non-empty, without commas, quotes or line breaks (it is a CSV field)");
     }
-    MethodSpec m;
-    m.name = name;
-    const std::string where = source + ": methods." + name;
-    if (settings.is_object() && settings.contains("method")) {
-      m = method_of_kind(json_field<std::string>(settings, "method", where), where + ".method");
-      m.name = name;
-      if (m.kind == MethodKind::kCommand) {
-        if (settings.size() != 2 || !settings.contains("command")) {
-          throw Error(where + ": a command method takes the key \"command\" and no other");
-        }
-        const auto& command = settings["command"];
-        if (!command.is_array() || command.empty()) {
-          throw Error(where + ".command: expected an array of strings, the program and its arguments");
-        }
-        for (const auto& a : command) {
-          if (!a.is_string()) throw Error(where + ".command: expected strings only, got " + a.dump());
-          m.command.push_back(a.get<std::string>());
-        }
-        for (const char* needed : {"{tracks}", "{model}"}) {
-          if (std::none_of(m.command.begin(), m.command.end(),
-                           [&](const std::string& a) { return a.find(needed) != std::string::npos; })) {
-            throw Error(where + ".command: needs " + needed + " in an argument");
-          }
-        }
-        c.methods.push_back(std::move(m));
-        continue;
-      }
-      if (m.kind == MethodKind::kOracle && settings.size() != 1) throw Error(where + ": the oracle takes no settings");
-    }
-    Json rest = settings;
-    if (settings.is_object() && settings.contains("told")) {
-      m.told = json_field<bool>(settings, "told", where);
-      if (m.kind == MethodKind::kSsc && !m.told) throw Error(where + ".told: ssc is always told the number of parts");
-      if (m.kind == MethodKind::kBaselineTriangles && m.told) {
-        throw Error(where + ".told: the paper's baselines cannot be told the number of parts");
-      }
-      rest.erase("told");
-    }
-    apply_method_settings(rest, where, &m.options);
-    if (m.told && m.kind == MethodKind::kExtract && !m.options.motion.enabled) {
-      throw Error(where + ".told: told the number of parts, the method needs motion_groups (stage 5b)");
-    }
-    c.methods.push_back(std::move(m));
+    c.methods.push_back(parse_method(name, settings, source + ": methods." + name));
   }
   return c;
 }
@@ -364,11 +366,11 @@ std::string replaced(std::string s, const std::string& from, const std::string& 
   return s;
 }
 
-// The user's method: its program run on the run's tracks, in a directory of its own, removed after.
-Model command_model(const MethodSpec& m, const synth::SynthOutput& data, int run) {
+}  // namespace
+
+Model command_model(const MethodSpec& m, const Trajectories& tracks, int groups, const std::string& tag) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() /
-                       ("armature-" + std::to_string(getpid()) + "-run" + std::to_string(run) + "-" + m.name);
+  const fs::path dir = fs::temp_directory_path() / ("armature-" + std::to_string(getpid()) + "-" + tag + "-" + m.name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   struct Cleanup {
@@ -378,12 +380,12 @@ Model command_model(const MethodSpec& m, const synth::SynthOutput& data, int run
       fs::remove_all(dir, ignored);
     }
   } cleanup{dir};
-  const std::string tracks = (dir / "tracks.csv").string(), model = (dir / "model.json").string();
-  write_trajectories_csv(data.tracks, tracks);
+  const std::string tracks_path = (dir / "tracks.csv").string(), model = (dir / "model.json").string();
+  write_trajectories_csv(tracks, tracks_path);
   std::vector<std::string> argv;
   for (const std::string& a : m.command) {
-    argv.push_back(replaced(replaced(replaced(a, "{tracks}", tracks), "{model}", model), "{groups}",
-                            std::to_string(true_parts(data.truth))));
+    argv.push_back(replaced(replaced(replaced(a, "{tracks}", tracks_path), "{model}", model), "{groups}",
+                            std::to_string(groups)));
   }
   const auto start = std::chrono::steady_clock::now();
   const ProgramRun r = run_program(argv, (dir / "output.txt").string());
@@ -404,8 +406,6 @@ Model command_model(const MethodSpec& m, const synth::SynthOutput& data, int run
     throw Error(who + " wrote a bad model: " + replaced(e.what(), model, "{model}"));
   }
 }
-
-}  // namespace
 
 namespace {
 
@@ -447,7 +447,7 @@ std::vector<RunResult> execute_run(const SweepConfig& c, const Run& run) {
     try {
       const ExtractOptions options = method_options(m, run);  // runs, not stages, share the cores
       const Model model = m.kind == MethodKind::kOracle    ? oracle_model(data.tracks, data.truth)
-                          : m.kind == MethodKind::kCommand ? command_model(m, data, run.index)
+                          : m.kind == MethodKind::kCommand ? command_model(m, data.tracks, true_parts(data.truth), "run" + std::to_string(run.index))
                                                            : method_model(m, data.tracks, m.told ? true_parts(data.truth) : 0,
                                                                           run.seed, options);
       r.metrics = score(data.truth, model);

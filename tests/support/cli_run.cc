@@ -27,6 +27,12 @@ CliRun run_cli(const std::string& args) {
     return {-1, "run_cli: arguments are split at spaces, with no quoting or redirection: " + args};
   }
   const std::vector<std::string> argv = cli_argv(args);
+  return run_cli(std::vector<std::string>(argv.begin() + 1, argv.end()));
+}
+
+CliRun run_cli(const std::vector<std::string>& args) {
+  std::vector<std::string> argv = {ARMATURE_CLI};
+  argv.insert(argv.end(), args.begin(), args.end());
   std::string capture = (std::filesystem::temp_directory_path() / "armature-cli-XXXXXX").string();
   const int fd = mkstemp(capture.data());
   if (fd < 0) return {-1, "run_cli: cannot create a temporary file for the output"};

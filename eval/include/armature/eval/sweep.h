@@ -96,6 +96,13 @@ void apply_method_kind(const std::string& kind, ExtractOptions* options);
 // need a run's truth and files (throws Error).
 Model method_model(const MethodSpec& m, const Trajectories& tracks, int groups, uint64_t seed,
                    const ExtractOptions& options);
+// The model of `tracks` by a command method: its program run on them, {groups} replaced by
+// `groups`, in a temporary directory of its own (named by the process, `tag` and m's name) that
+// is removed after; throws Error with the reason when it fails (see the config's "command").
+Model command_model(const MethodSpec& m, const Trajectories& tracks, int groups, const std::string& tag);
+// A method of a sweep config, `settings` being its value under "methods" (a method's settings, or
+// {"method": KIND, ...}); throws Error naming `where`.
+MethodSpec parse_method(const std::string& name, const nlohmann::ordered_json& settings, const std::string& where);
 
 struct SweepConfig {
   std::string name = "sweep";
