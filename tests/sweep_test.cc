@@ -9,7 +9,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
+#include <sstream>
 
 #include <unistd.h>
 
@@ -317,6 +319,53 @@ TEST_F(SweepCli, WritesCsvSummaryAndPlotsAndResumes) {
   const std::string again = read_text_file(path("out/t.csv"));
   EXPECT_EQ(without_timings(again), without_timings(csv));
   EXPECT_EQ(again.substr(0, pos), csv.substr(0, pos)) << "rows already done are kept as they were";
+}
+
+// The user's method beside the config's, from the command line: --only keeps some of the
+// config's, --method adds one (a command here); the config's rows are those of a run without it.
+TEST_F(SweepCli, TheCommandLineChoosesAndAddsMethods) {
+  const std::string mine = nlohmann::json{{"method", "command"},
+                                          {"command", {"python3", std::string(ARMATURE_SOURCE_DIR) +
+                                                                      "/tests/data/methods/one_part.py",
+                                                                  "{tracks}", "{model}"}}}.dump();
+  const CliRun plain = run("sweep " + path("c.json") + " -o " + path("plain") + " --only default --no-report");
+  ASSERT_EQ(plain.status, 0) << plain.output;
+  const CliRun added = armature::testing::run_cli({"sweep", path("c.json"), "-o", path("added"), "--only", "default",
+                                                   "--method", "mine=" + mine, "--no-report"});
+  ASSERT_EQ(added.status, 0) << added.output;
+  const std::vector<std::string> alone = without_timings(read_text_file(path("plain/t.csv")));
+  const std::vector<std::string> both = without_timings(read_text_file(path("added/t.csv")));
+  ASSERT_EQ(alone.size(), 1u + 12);
+  ASSERT_EQ(both.size(), 1u + 12 * 2);
+  const std::string header = read_text_file(path("added/t.csv")).substr(0, csv_header().size());
+  ASSERT_EQ(header, csv_header());
+  std::vector<std::string> names;
+  for (std::istringstream in(header); std::getline(in, names.emplace_back(), ',');) {}
+  const size_t found = std::find(names.begin(), names.end(), "grouping.parts_found") - names.begin();
+  ASSERT_LT(found, names.size());
+  for (size_t k = 1; k < both.size(); ++k) {
+    std::vector<std::string> cells;
+    for (std::istringstream in(both[k]); std::getline(in, cells.emplace_back(), ',');) {}
+    ASSERT_GT(cells.size(), found) << both[k];
+    if (k % 2 == 1) {
+      EXPECT_EQ(cells[1], "default");
+      EXPECT_EQ(both[k], alone[(k + 1) / 2]) << "the config's rows as without the user's method";
+    } else {
+      EXPECT_EQ(cells[1], "mine");
+      EXPECT_EQ(cells[found], "1") << both[k];  // every point in one part
+    }
+  }
+  const CliRun unknown = run("sweep " + path("c.json") + " -o " + path("u") + " --only default,kmeans");
+  EXPECT_EQ(unknown.status, 1);
+  EXPECT_NE(unknown.output.find("has no method kmeans (it has paper, default)"), std::string::npos) << unknown.output;
+  const CliRun twice = armature::testing::run_cli({"sweep", path("c.json"), "-o", path("u"), "--method", "paper={}"});
+  EXPECT_EQ(twice.status, 1);
+  EXPECT_NE(twice.output.find("--method paper: the sweep already has a method of that name"), std::string::npos)
+      << twice.output;
+  const CliRun comma = armature::testing::run_cli({"sweep", path("c.json"), "-o", path("u"), "--method", "a,b={}"});
+  EXPECT_EQ(comma.status, 1);
+  EXPECT_NE(comma.output.find("NAME non-empty and without commas"), std::string::npos) << comma.output;
+  EXPECT_FALSE(fs::exists(path("u/t.csv")));
 }
 
 TEST_F(SweepCli, ShardsMergeToTheWholeSweep) {

@@ -65,20 +65,9 @@ struct Method {
 // A column of the user's: --method NAME=JSON, JSON being what a sweep config's "methods" holds
 // under NAME (sweep.h). A command method is told iff its arguments ask for {groups}.
 Method user_method(const std::string& text) {
-  const size_t eq = text.find('=');
-  const std::string name = text.substr(0, eq);
-  if (eq == std::string::npos || name.empty() || name.find_first_of("|`/\n\r") != std::string::npos) {
-    throw Error("--method " + text + ": expected NAME=JSON, NAME non-empty and without |, `, / or line breaks");
-  }
-  const std::string where = "--method " + name;
-  nlohmann::ordered_json settings;
-  try {
-    settings = nlohmann::ordered_json::parse(text.substr(eq + 1));
-  } catch (const nlohmann::json::parse_error& e) {
-    throw Error(where + ": the settings are not JSON (" + e.what() + ")");
-  }
-  Method m{name, eval::parse_method(name, settings, where), true};
-  if (m.spec.kind == eval::MethodKind::kOracle) throw Error(where + ": the oracle needs a synthetic truth's joints");
+  eval::MethodSpec spec = eval::parse_method_flag(text);
+  Method m{spec.name, std::move(spec), true};
+  if (m.spec.kind == eval::MethodKind::kOracle) throw Error("--method " + m.name + ": the oracle needs a synthetic truth");
   if (m.spec.kind == eval::MethodKind::kCommand) {
     m.spec.told = std::any_of(m.spec.command.begin(), m.spec.command.end(),
                               [](const std::string& a) { return a.find("{groups}") != std::string::npos; });

@@ -9,6 +9,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -24,6 +25,8 @@ namespace {
 struct SweepArgs {
   std::string config, dir = "results", shard;
   std::vector<std::string> merge;
+  std::vector<std::string> only;     // of the config's methods, or all
+  std::vector<std::string> methods;  // NAME=JSON, added to them
   int threads = 0;
   bool no_report = false;
 };
@@ -75,8 +78,36 @@ void write_report(const std::string& csv, const std::string& dir, const std::str
   if (r.status != 0) throw Error("sweep: the report script " + args[1] + " failed on " + csv);
 }
 
+// The config's methods as --only picks them, then the user's (--method).
+eval::SweepConfig chosen_methods(eval::SweepConfig config, const SweepArgs& args) {
+  auto named = [](const std::vector<eval::MethodSpec>& in, const std::string& name) {
+    return std::find_if(in.begin(), in.end(), [&](const eval::MethodSpec& m) { return m.name == name; });
+  };
+  if (!args.only.empty()) {
+    std::vector<eval::MethodSpec> chosen;
+    for (const std::string& name : args.only) {
+      const auto at = named(config.methods, name);
+      if (at == config.methods.end()) {
+        std::string known;
+        for (const eval::MethodSpec& m : config.methods) known += (known.empty() ? "" : ", ") + m.name;
+        throw Error("--only: " + args.config + " has no method " + name + " (it has " + known + ")");
+      }
+      if (named(chosen, name) == chosen.end()) chosen.push_back(*at);
+    }
+    config.methods = std::move(chosen);
+  }
+  for (const std::string& text : args.methods) {
+    eval::MethodSpec m = eval::parse_method_flag(text);
+    if (named(config.methods, m.name) != config.methods.end()) {
+      throw Error("--method " + m.name + ": the sweep already has a method of that name");
+    }
+    config.methods.push_back(std::move(m));
+  }
+  return config;
+}
+
 void run_sweep(const SweepArgs& args) {
-  const eval::SweepConfig config = eval::read_sweep_config(args.config);
+  const eval::SweepConfig config = chosen_methods(eval::read_sweep_config(args.config), args);
   if (!args.merge.empty()) {
     const std::string csv = eval::merge_sweep_csvs(config, args.dir, args.merge);
     std::cout << "merged " << args.merge.size() << " CSV(s) into " << csv << "\n";
@@ -116,6 +147,11 @@ void add_sweep_command(CLI::App& app) {
                   "task's (SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_COUNT; eval/slurm/)");
   cmd->add_option("--merge", args->merge, "Join these shard CSVs into DIR/NAME.csv and report");
   cmd->add_flag("--no-report", args->no_report, "Write only the CSV");
+  cmd->add_option("--only", args->only, "Run only these of the config's methods, comma-separated")->delimiter(',');
+  cmd->add_option("--method", args->methods,
+                  "NAME=JSON: a method of your own beside the config's, JSON as its \"methods\" holds it, e.g. "
+                  "mine='{\"method\": \"command\", \"command\": [\"python3\", \"mine.py\", \"{tracks}\", "
+                  "\"{model}\"]}'; repeatable. A resumed sweep, its shards and --merge take the same --only and --method");
 }
 
 }  // namespace armature::cli

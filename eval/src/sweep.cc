@@ -186,6 +186,23 @@ MethodSpec parse_method(const std::string& name, const Json& settings, const std
   return m;
 }
 
+MethodSpec parse_method_flag(const std::string& text) {
+  const size_t eq = text.find('=');
+  const std::string name = text.substr(0, eq);
+  if (eq == std::string::npos || name.empty() || name.find_first_of(",\"|`/\n\r") != std::string::npos) {
+    throw Error("--method " + text + ": expected NAME=JSON, NAME non-empty and without commas, quotes, |, `, / or "
+                "line breaks");
+  }
+  const std::string where = "--method " + name;
+  Json settings;
+  try {
+    settings = Json::parse(text.substr(eq + 1));
+  } catch (const nlohmann::json::parse_error& e) {
+    throw Error(where + ": the settings are not JSON (" + e.what() + ")");
+  }
+  return parse_method(name, settings, where);
+}
+
 SweepConfig parse_sweep_config(const Json& j, const std::string& source) {
   check_keys(j, {"name", "frames", "seeds", "scenes", "grids", "methods"}, source);
   SweepConfig c;

@@ -103,6 +103,10 @@ Model command_model(const MethodSpec& m, const Trajectories& tracks, int groups,
 // A method of a sweep config, `settings` being its value under "methods" (a method's settings, or
 // {"method": KIND, ...}); throws Error naming `where`.
 MethodSpec parse_method(const std::string& name, const nlohmann::ordered_json& settings, const std::string& where);
+// A method from the command line, NAME=JSON (`--method`), JSON as parse_method takes it; NAME is
+// a CSV field and a table's column, so without commas, quotes, |, `, / or line breaks. Throws
+// Error naming "--method NAME".
+MethodSpec parse_method_flag(const std::string& text);
 
 struct SweepConfig {
   std::string name = "sweep";
