@@ -2,12 +2,16 @@
 // chosen; errors reach main() as armature::Error and become a message and exit status 1.
 #pragma once
 
+#include "armature/types.h"
+
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace armature::cli {
 
@@ -24,6 +28,28 @@ std::pair<CLI::App*, std::shared_ptr<Args>> add_command(CLI::App& app, const std
 // Where a command's summary goes: standard output, or standard error when its output file is
 // "-" (standard output), so that the two do not mix.
 inline std::ostream& summary_stream(const std::string& output) { return output == "-" ? std::cerr : std::cout; }
+
+// --only: the items of `all` that `names` name (`name_of(item)`), in the order named, each once.
+// A name that no item has is an Error: `unknown` and the name, then the known names after
+// `known`, in parentheses.
+template <class T, class NameOf>
+std::vector<T> only_named(const std::vector<T>& all, const std::vector<std::string>& names, const NameOf& name_of,
+                          const std::string& unknown, const std::string& known) {
+  std::vector<T> chosen;
+  auto named = [&](const std::vector<T>& in, const std::string& name) {
+    return std::find_if(in.begin(), in.end(), [&](const T& x) { return name_of(x) == name; });
+  };
+  for (const std::string& name : names) {
+    const auto at = named(all, name);
+    if (at == all.end()) {
+      std::string list;
+      for (const T& x : all) list += (list.empty() ? "" : ", ") + name_of(x);
+      throw Error(unknown + name + " (" + known + " " + list + ")");
+    }
+    if (named(chosen, name) == chosen.end()) chosen.push_back(*at);
+  }
+  return chosen;
+}
 
 void add_extract_command(CLI::App& app);
 void add_synth_command(CLI::App& app);

@@ -154,19 +154,8 @@ void run_hopkins(const HopkinsArgs& args) {
                              of("baseline-threshold", "baseline-threshold", false),
                              of("baseline-triangles", "baseline-triangles", false)};
     if (!args.only.empty()) {
-      std::vector<Method> chosen;
-      for (const std::string& name : args.only) {
-        const auto at = std::find_if(m.begin(), m.end(), [&](const Method& x) { return x.flag_name() == name; });
-        if (at == m.end()) {
-          std::string known;
-          for (const Method& x : m) known += (known.empty() ? "" : ", ") + x.flag_name();
-          throw Error("--only: no column " + name + " (expected some of " + known + ")");
-        }
-        if (std::none_of(chosen.begin(), chosen.end(), [&](const Method& x) { return x.flag_name() == name; })) {
-          chosen.push_back(*at);
-        }
-      }
-      m = std::move(chosen);
+      m = only_named(m, args.only, [](const Method& x) { return x.flag_name(); }, "--only: no column ",
+                     "expected some of");
     }
     for (const std::string& text : args.methods) {
       Method user = user_method(text);
@@ -175,7 +164,6 @@ void run_hopkins(const HopkinsArgs& args) {
       }
       m.push_back(std::move(user));
     }
-    if (m.empty()) throw Error("--only: no column to run");
     for (Method& method : m) method.spec.options.num_threads = args.threads;
     return m;
   }();

@@ -80,25 +80,14 @@ void write_report(const std::string& csv, const std::string& dir, const std::str
 
 // The config's methods as --only picks them, then the user's (--method).
 eval::SweepConfig chosen_methods(eval::SweepConfig config, const SweepArgs& args) {
-  auto named = [](const std::vector<eval::MethodSpec>& in, const std::string& name) {
-    return std::find_if(in.begin(), in.end(), [&](const eval::MethodSpec& m) { return m.name == name; });
-  };
   if (!args.only.empty()) {
-    std::vector<eval::MethodSpec> chosen;
-    for (const std::string& name : args.only) {
-      const auto at = named(config.methods, name);
-      if (at == config.methods.end()) {
-        std::string known;
-        for (const eval::MethodSpec& m : config.methods) known += (known.empty() ? "" : ", ") + m.name;
-        throw Error("--only: " + args.config + " has no method " + name + " (it has " + known + ")");
-      }
-      if (named(chosen, name) == chosen.end()) chosen.push_back(*at);
-    }
-    config.methods = std::move(chosen);
+    config.methods = only_named(config.methods, args.only, [](const eval::MethodSpec& m) { return m.name; },
+                                "--only: " + args.config + " has no method ", "it has");
   }
   for (const std::string& text : args.methods) {
     eval::MethodSpec m = eval::parse_method_flag(text);
-    if (named(config.methods, m.name) != config.methods.end()) {
+    if (std::any_of(config.methods.begin(), config.methods.end(),
+                    [&](const eval::MethodSpec& x) { return x.name == m.name; })) {
       throw Error("--method " + m.name + ": the sweep already has a method of that name");
     }
     config.methods.push_back(std::move(m));
