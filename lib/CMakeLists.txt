@@ -7,11 +7,13 @@ set(ARMATURE_CORE_SOURCES
   src/hopkins_mat.cc
   src/json.cc
   src/model_json.cc
+  src/ordered_residuals.cc
   src/orientation.cc
   src/motion.cc
   src/parts.cc
   src/pyramid.cc
   src/ransac.cc
+  src/spectral.cc
   src/ssc.cc
   src/settings.cc
   src/kernels/joint_selection.cc

@@ -344,7 +344,21 @@ TEST_F(Cli, TheHopkinsTableRunsEveryMethodOnEachSequence) {
     std::snprintf(percent, sizeof percent, "%.1f", 100 * score["grouping"]["misclassification"].get<double>());
     EXPECT_EQ(row[k + 1], percent) << method;
   }
-  for (const std::string method : {"paper", "default", "default told", "ssc told", "ransac", "ransac told"}) {
+  {  // told under the affine model: extract --motion-model affine --groups K
+    const auto column = std::find(heading.begin(), heading.end(), "affine told: parts");
+    ASSERT_NE(column, heading.end());
+    const size_t k = column - heading.begin();
+    ASSERT_EQ(run("extract " + mat + " --motion-model affine --groups 2 -o " + path("affine.json")).status, 0);
+    const CliRun scored = run("score " + mat + " " + path("affine.json"));
+    ASSERT_EQ(scored.status, 0) << scored.output;
+    const auto score = nlohmann::json::parse(scored.output);
+    char percent[16];
+    std::snprintf(percent, sizeof percent, "%.1f", 100 * score["grouping"]["misclassification"].get<double>());
+    EXPECT_EQ(row[k], "2");
+    EXPECT_EQ(row[k + 1], percent);
+  }
+  for (const std::string method :
+       {"paper", "default", "default told", "affine told", "ssc told", "ransac", "ransac told"}) {
     EXPECT_NE(std::find(heading.begin(), heading.end(), method + ": parts"), heading.end()) << method;
   }
   // Where each method's misclassified points are: the shares (unassigned / split / mixed) add

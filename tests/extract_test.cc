@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <map>
 #include <set>
+#include <tuple>
 
 namespace armature {
 namespace {
@@ -336,14 +337,14 @@ TEST(Extract, APartIsSeenWhereItHasAFrameNotWhereItsLabelledPointsAre) {
 }
 
 // The default's model of a shipped Hopkins sequence (tests/data/FOLDER/NAME) of `groups` motion
-// groups, told them or not, scored against its labels; `parts` its number of parts.
+// groups, told them or not, scored against its labels; `parts` (if not null) its number of parts.
 eval::Metrics hopkins_default(const std::string& folder, const std::string& name, int groups, bool told,
                               size_t* parts) {
   const HopkinsMat mat =
       read_hopkins_mat(ARMATURE_SOURCE_DIR "/tests/data/" + folder + "/" + name + "/" + name + "_truth.mat");
   EXPECT_EQ(mat.groups, groups);
   const Model model = extract(mat.tracks, {}, told ? groups : 0);
-  *parts = model.parts.size();
+  if (parts) *parts = model.parts.size();
   return eval::score(eval::hopkins_truth(mat, name), model);
 }
 
@@ -364,6 +365,30 @@ TEST(Extract, ToldTheNumberOfGroupsTheGroupingThatExplainsThePointsBestStands) {
   // two_cranes, told three groups, the default scale alone misclassifies 33.0 % of the points;
   // the grouping kept, 17.0 %.
   expect_told("hopkins155", "two_cranes", 3, 0.20);
+}
+
+TEST(Extract, ToldUnderTheAffineModelTheOrderedResidualKernelGroupsThePoints) {
+  // Told K under the affine model, stage 5b's grouping is the ordered residual kernel's
+  // (ordered_residuals.h), not merged pieces. On Hopkins' two_cranes_g13 the default (planar)
+  // told two groups mixes the two cranes, 42.9 % misclassified; the kernel's grouping 0.0 %. On
+  // two_cranes, three groups: 10.6 % and 3.2 %. The model does not depend on the thread count.
+  for (const auto& [name, groups, most] : {std::tuple<const char*, int, double>{"two_cranes_g13", 2, 0.01},
+                                           {"two_cranes", 3, 0.05}}) {
+    SCOPED_TRACE(name);
+    const HopkinsMat mat = read_hopkins_mat(ARMATURE_SOURCE_DIR "/tests/data/hopkins155/" + std::string(name) + "/" +
+                                            name + "_truth.mat");
+    ExtractOptions affine;
+    affine.motion.model = MotionModel::kAffine;
+    affine.num_threads = 1;
+    const Model model = extract(mat.tracks, affine, groups);
+    EXPECT_EQ(model.parts.size(), static_cast<size_t>(groups));
+    const eval::Metrics m = eval::score(eval::hopkins_truth(mat, name), model);
+    EXPECT_LE(m.grouping.misclassification, most);
+    EXPECT_EQ(m.grouping.unassigned, 0);
+    EXPECT_GT(hopkins_default("hopkins155", name, groups, true, nullptr).grouping.misclassification, 0.1);
+    affine.num_threads = 2;
+    EXPECT_EQ(model_to_json(extract(mat.tracks, affine, groups), false), model_to_json(model, false));
+  }
 }
 
 TEST(Extract, ToldTheNumberOfGroupsEachGroupIsChargedForTheDimensionsItsFitTakes) {

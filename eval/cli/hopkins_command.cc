@@ -145,9 +145,13 @@ void run_hopkins(const HopkinsArgs& args) {
       m.spec.options = options;
       return m;
     };
+    // Told under the affine model, stage 5b groups by the ordered residual kernel (motion.h).
+    ExtractOptions affine = args.options;
+    affine.motion.model = MotionModel::kAffine;
     std::vector<Method> m = {extracting("paper", ExtractOptions::paper(), false),
                              extracting("default", args.options, false),
                              extracting("default", args.options, true),
+                             extracting("affine", affine, true),
                              of("ssc", "ssc", true),
                              of("ransac", "ransac", false),
                              of("ransac", "ransac", true),
@@ -342,7 +346,7 @@ void add_hopkins_command(CLI::App& app) {
   cmd->add_option("-o,--output", args->output, "Markdown table to write")->capture_default_str();
   add_threads_flag(cmd, &args->threads, "each extraction");
   cmd->add_option("--only", args->only,
-                  "Run only these of the table's own columns, comma-separated: paper, default, default-told, "
+                  "Run only these of the table's own columns, comma-separated: paper, default, default-told, affine-told, "
                   "ssc-told, ransac, ransac-told, baseline-threshold, baseline-triangles (default: all)")
       ->delimiter(',');
   cmd->add_option("--method", args->methods,

@@ -4,6 +4,7 @@
 #include "armature/disjoint_sets.h"
 #include "decision_frames.h"
 #include "median.h"
+#include "ordered_residuals.h"
 
 #include <Eigen/Eigenvalues>
 
@@ -1119,6 +1120,49 @@ void join_by_subspace(const Trajectories& tracks, const SubspaceSetting& c, doub
   list_unassigned(result);
 }
 
+// 2c under the affine model, told K: the ordered residual kernel's grouping
+// (ordered_residuals.h), global, where merging pieces greedily cannot undo an early merge
+// across two bodies, and refined by k-subspaces over every part, not only the nearby ones (step
+// 2e). Its hypotheses are affine subspaces of a few neighbouring points, of dimension
+// kRankedDim: under an affine camera (the model asked for) a rigid body spans three and a hinged
+// pair of them five or six, but two hinged planar links span four, and the planar model (the
+// default) keeps step 2c's merging. Hopkins told: 1.7 / 1.6 % and 2.3 / 3.9 % (articulated and
+// checkerboard, two / three groups) against the planar default's 5.7 / 5.3 and 2.7 / 9.4 %
+// (ssc 2.1 / 2.1 and 2.3 / 5.8 %); results/methods' planar scenes: 11.7 % against 0.1 %.
+// False, leaving `result` as it was, when a group ends with fewer points than an affine fit
+// needs. Every point has a part.
+bool ranked_parts(const Trajectories& tracks, const Triangulation& tri, const FilterResult& filter, int told,
+                  Complex origin, PartsResult* result, int threads) {
+  const int n = tracks.num_points();
+  if (n <= kRankedNeighbours || told > kRankedPoints) return false;
+  const std::vector<int> sample = decision_frames(tracks.num_frames, kSubspaceFrames);
+  Eigen::MatrixXd y(2 * sample.size(), n);
+  std::vector<Eigen::Vector2d> at(n);
+  for (int i = 0; i < n; ++i) {
+    y.col(i) = coordinates(tracks, sample, i, origin);
+    at[i] = tracks.at(0, i);
+  }
+  PartsResult ranked;
+  ranked.part_of_point = ranked_grouping(y, at, told, threads);
+  keep_parts(least_fit<SubspaceSums>(), std::vector<Part>(told), &ranked.parts, &ranked.part_of_point);
+  if (static_cast<int>(ranked.parts.size()) < told) return false;
+  // The parts' triangles: the relevant ones whose corners are in one part; its object, theirs.
+  for (Part& part : ranked.parts) part.object = filter.num_objects;
+  for (size_t r = 0; r < tri.triangles.size(); ++r) {
+    const auto& t = tri.triangles[r];
+    const int p = ranked.part_of_point[t[0]];
+    if (filter.object[r] < 0 || p < 0 || ranked.part_of_point[t[1]] != p || ranked.part_of_point[t[2]] != p) continue;
+    ranked.parts[p].triangles.push_back(static_cast<int>(r));
+    ranked.parts[p].object = std::min(ranked.parts[p].object, filter.object[r]);
+  }
+  for (Part& part : ranked.parts) {
+    if (part.object == filter.num_objects) part.object = 0;  // none of its triangles relevant
+  }
+  list_unassigned(&ranked);
+  *result = std::move(ranked);
+  return true;
+}
+
 }  // namespace
 
 const std::vector<std::string>& motion_model_names() {
@@ -1281,6 +1325,10 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
                        threads);
       return;
     }
+    if (options.model == MotionModel::kAffine && options.rigid_frames &&
+        ranked_parts(tracks, tri, filter, told, origin, result, threads)) {
+      return;
+    }
     for (int j = 0; j <= 2 * kToldStarts; ++j) {
       const int k = j % 2 == 1 ? -(j + 1) / 2 : j / 2;  // 0, −1, 1, −2, 2, …
       *result = given;
@@ -1303,7 +1351,7 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   } else {
     stage(planar_fits());
   }
-  if (told > 0) {
+  if (!candidates.empty()) {
     size_t most = 0;
     for (const Candidate& c : candidates) most = std::max(most, c.parts.parts.size());
     int fewest = std::numeric_limits<int>::max();

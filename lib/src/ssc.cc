@@ -2,14 +2,14 @@
 #include "armature/ssc.h"
 
 #include "armature/settings.h"
+#include "spectral.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
-#include <opencv2/core.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace armature {
@@ -102,26 +102,7 @@ std::vector<int> ssc_labels(const Trajectories& tracks, int groups, const SscOpt
     const double largest = w(order[0], j);
     w.col(j) /= largest + std::numeric_limits<double>::epsilon();
   }
-  const Eigen::MatrixXd sym = w + w.transpose();
-
-  const Eigen::VectorXd d = (sym.rowwise().sum().array() + std::numeric_limits<double>::epsilon()).rsqrt();
-  Eigen::MatrixXd laplacian = -(d.asDiagonal() * sym * d.asDiagonal());
-  laplacian.diagonal().array() += 1;
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(laplacian);
-  const Eigen::MatrixXd kernel = solver.eigenvectors().leftCols(groups);  // the smallest eigenvalues
-
-  cv::Mat rows(n, groups, CV_32F);
-  for (int i = 0; i < n; ++i) {
-    const double norm = kernel.row(i).norm() + std::numeric_limits<double>::epsilon();
-    for (int k = 0; k < groups; ++k) rows.at<float>(i, k) = static_cast<float>(kernel(i, k) / norm);
-  }
-  cv::Mat labels, centers;
-  cv::theRNG().state = options.seed;
-  cv::kmeans(rows, groups, labels, cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 1000, 1e-6),
-             options.attempts, cv::KMEANS_PP_CENTERS, centers);
-  std::vector<int> out(n);
-  for (int i = 0; i < n; ++i) out[i] = labels.at<int>(i);
-  return out;
+  return spectral_labels(w + w.transpose(), groups, options.seed, options.attempts);
 }
 
 }  // namespace armature
