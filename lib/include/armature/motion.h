@@ -88,6 +88,13 @@
 //    dimension takes from noise alone), else the least total residual under the planar model.
 //    Charging each dimension keeps a group that spans fewer than 3 (a translating or planar
 //    body) from soaking up another body's points in its spare one.
+//    Under the affine model (`model` kAffine, with rigid_frames), told K needs none of that:
+//    the grouping is the ordered residual kernel's (Chin, Wang & Suter 2009; lib/src/
+//    ordered_residuals.h), global: each point's nearest neighbours in the image fit an affine
+//    subspace of dimension 4, points are alike as the share of their best-ranked such
+//    hypotheses they have in common, spectral clustering gives K groups and k-subspaces refine
+//    them; then step 3. Not under the planar model: two hinged planar links span one subspace
+//    of dimension 4.
 // 2d. Not told, once the rounds end. First, each of the pyramid's parts whose points the rounds
 //    left mostly (more than half) without a body, unassigned or in parts of fewer than five
 //    points, is restored with those points, wherever they are enough that a subspace fitted to
