@@ -330,33 +330,29 @@ TEST_F(Cli, TheHopkinsTableRunsEveryMethodOnEachSequence) {
   };
   const std::vector<std::string> heading = cells_of("| sequence |"), row = cells_of("| arm |");
   ASSERT_EQ(heading.size(), row.size());
-  for (const std::string method : {"baseline-threshold", "baseline-triangles"}) {
+  // Each column against the model `extract` writes with its flags, scored.
+  const std::pair<std::string, std::string> columns[] = {
+      {"baseline-threshold", "--paper --method baseline-threshold"},
+      {"baseline-triangles", "--paper --method baseline-triangles"},
+      {"affine told", "--motion-model affine --groups 2"}};
+  for (const auto& [method, flags] : columns) {
     const auto column = std::find(heading.begin(), heading.end(), method + ": parts");
     ASSERT_NE(column, heading.end()) << method;
     const size_t k = column - heading.begin();
-    ASSERT_EQ(run("extract " + mat + " --paper --method " + method + " -o " + path(method + ".json")).status, 0);
-    const CliRun scored = run("score " + mat + " " + path(method + ".json"));
+    std::string file = method;
+    std::replace(file.begin(), file.end(), ' ', '-');  // run() splits at spaces
+    const std::string json = path(file + ".json");
+    ASSERT_EQ(run("extract " + mat + " " + flags + " -o " + json).status, 0) << method;
+    const CliRun scored = run("score " + mat + " " + json);
     ASSERT_EQ(scored.status, 0) << scored.output;
-    const auto model = nlohmann::json::parse(read_text_file(path(method + ".json")));
+    const auto model = nlohmann::json::parse(read_text_file(json));
     const auto score = nlohmann::json::parse(scored.output);
     EXPECT_EQ(row[k], std::to_string(model["parts"].size())) << method;
     char percent[16];
     std::snprintf(percent, sizeof percent, "%.1f", 100 * score["grouping"]["misclassification"].get<double>());
     EXPECT_EQ(row[k + 1], percent) << method;
   }
-  {  // told under the affine model: extract --motion-model affine --groups K
-    const auto column = std::find(heading.begin(), heading.end(), "affine told: parts");
-    ASSERT_NE(column, heading.end());
-    const size_t k = column - heading.begin();
-    ASSERT_EQ(run("extract " + mat + " --motion-model affine --groups 2 -o " + path("affine.json")).status, 0);
-    const CliRun scored = run("score " + mat + " " + path("affine.json"));
-    ASSERT_EQ(scored.status, 0) << scored.output;
-    const auto score = nlohmann::json::parse(scored.output);
-    char percent[16];
-    std::snprintf(percent, sizeof percent, "%.1f", 100 * score["grouping"]["misclassification"].get<double>());
-    EXPECT_EQ(row[k], "2");
-    EXPECT_EQ(row[k + 1], percent);
-  }
+  EXPECT_EQ(row[std::find(heading.begin(), heading.end(), "affine told: parts") - heading.begin()], "2");
   for (const std::string method :
        {"paper", "default", "default told", "affine told", "ssc told", "ransac", "ransac told"}) {
     EXPECT_NE(std::find(heading.begin(), heading.end(), method + ": parts"), heading.end()) << method;

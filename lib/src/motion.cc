@@ -5,6 +5,7 @@
 #include "decision_frames.h"
 #include "median.h"
 #include "ordered_residuals.h"
+#include "subspace.h"
 
 #include <Eigen/Eigenvalues>
 
@@ -241,11 +242,6 @@ double union_residual(const SubspaceSums& a, const SubspaceSums& b) {
   return u.residual();
 }
 
-struct Subspace {
-  Eigen::VectorXd mean;
-  Eigen::MatrixXd basis;  // 2F × d, orthonormal: d = kSubspaceDim but in step 2e
-};
-
 Subspace motion_of(const SubspaceSums& s) {
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(s.scatter());
   return {s.sy / s.n, solver.eigenvectors().rightCols(kSubspaceDim)};
@@ -254,9 +250,7 @@ Subspace motion_of(const SubspaceSums& s) {
 // The RMS over the frames of the distance between point i and its projection on the subspace.
 double point_residual(const Trajectories& tracks, const std::vector<int>& frames, int i, const Subspace& m,
                       Complex origin) {
-  const Eigen::VectorXd v = coordinates(tracks, frames, i, origin) - m.mean;
-  const Eigen::VectorXd r = v - m.basis * (m.basis.transpose() * v);
-  return std::sqrt(r.squaredNorm() / static_cast<double>(frames.size()));
+  return std::sqrt(squared_distance(m, coordinates(tracks, frames, i, origin)) / static_cast<double>(frames.size()));
 }
 
 // A subspace of dimension d fitted with its mean to n points in D coordinates leaves them
@@ -1146,18 +1140,17 @@ bool ranked_parts(const Trajectories& tracks, const Triangulation& tri, const Fi
   ranked.part_of_point = ranked_grouping(y, at, told, threads);
   keep_parts(least_fit<SubspaceSums>(), std::vector<Part>(told), &ranked.parts, &ranked.part_of_point);
   if (static_cast<int>(ranked.parts.size()) < told) return false;
-  // The parts' triangles: the relevant ones whose corners are in one part; its object, theirs.
-  for (Part& part : ranked.parts) part.object = filter.num_objects;
+  // The parts' triangles: the relevant ones whose corners are in one part; its object, the
+  // least of theirs (0 without any).
   for (size_t r = 0; r < tri.triangles.size(); ++r) {
     const auto& t = tri.triangles[r];
     const int p = ranked.part_of_point[t[0]];
     if (filter.object[r] < 0 || p < 0 || ranked.part_of_point[t[1]] != p || ranked.part_of_point[t[2]] != p) continue;
-    ranked.parts[p].triangles.push_back(static_cast<int>(r));
-    ranked.parts[p].object = std::min(ranked.parts[p].object, filter.object[r]);
+    Part& part = ranked.parts[p];
+    if (part.triangles.empty() || filter.object[r] < part.object) part.object = filter.object[r];
+    part.triangles.push_back(static_cast<int>(r));
   }
-  for (Part& part : ranked.parts) {
-    if (part.object == filter.num_objects) part.object = 0;  // none of its triangles relevant
-  }
+  for (Part& part : ranked.parts) part.object = std::max(part.object, 0);
   list_unassigned(&ranked);
   *result = std::move(ranked);
   return true;

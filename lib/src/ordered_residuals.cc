@@ -2,6 +2,7 @@
 
 #include "parallel.h"
 #include "spectral.h"
+#include "subspace.h"
 
 #include <Eigen/Eigenvalues>
 
@@ -12,26 +13,14 @@
 namespace armature {
 namespace {
 
-// An affine subspace: its mean and orthonormal directions (columns).
-struct Affine {
-  Eigen::VectorXd mean;
-  Eigen::MatrixXd basis;
-};
-
-// The squared distance of y from the subspace.
-double residual(const Affine& a, const Eigen::Ref<const Eigen::VectorXd>& y) {
-  const Eigen::VectorXd z = y - a.mean;
-  return std::max(0.0, z.squaredNorm() - (a.basis.transpose() * z).squaredNorm());
-}
-
 // The least-squares affine subspace of dimension ≤ `dim` of the columns `points` of y, from the
 // eigendecomposition of their k × k Gram matrix (k points, far fewer than coordinates) or of
 // their scatter (more).
-Affine fit(const Eigen::MatrixXd& y, const std::vector<int>& points, int dim) {
+Subspace fit(const Eigen::MatrixXd& y, const std::vector<int>& points, int dim) {
   const Eigen::Index k = static_cast<Eigen::Index>(points.size()), d = y.rows();
   Eigen::MatrixXd x(d, k);
   for (Eigen::Index c = 0; c < k; ++c) x.col(c) = y.col(points[c]);
-  Affine a;
+  Subspace a;
   a.mean = x.rowwise().mean();
   x.colwise() -= a.mean;
   const bool gram = k <= d;
@@ -84,7 +73,7 @@ void refine(const Eigen::MatrixXd& y, int groups, std::vector<int>* labels, int 
     for (int i = 0; i < n; ++i) {
       if ((*labels)[i] >= 0) members[(*labels)[i]].push_back(i);
     }
-    std::vector<Affine> spaces(groups);
+    std::vector<Subspace> spaces(groups);
     std::vector<char> fitted(groups, 0);
     for (int g = 0; g < groups; ++g) {
       fitted[g] = members[g].size() > static_cast<size_t>(kRankedDim + 1);
@@ -96,7 +85,7 @@ void refine(const Eigen::MatrixXd& y, int groups, std::vector<int>* labels, int 
       double least = std::numeric_limits<double>::infinity();
       for (int g = 0; g < groups; ++g) {
         if (!fitted[g]) continue;
-        const double e = residual(spaces[g], y.col(i));
+        const double e = squared_distance(spaces[g], y.col(i));
         if (e < least) {
           least = e;
           next[i] = g;
@@ -136,7 +125,7 @@ std::vector<int> ranked_grouping(const Eigen::MatrixXd& y, const std::vector<Eig
     std::partial_sort(order.begin(), order.begin() + neighbours, order.end(), nearer);
     std::vector<int> points(neighbours);
     for (int k = 0; k < neighbours; ++k) points[k] = chosen[order[k]];
-    const Affine space = fit(y, points, kRankedDim);
+    const Subspace space = fit(y, points, kRankedDim);
     bases.col(static_cast<Eigen::Index>(width) * h) = space.mean;
     bases.middleCols(static_cast<Eigen::Index>(width) * h + 1, space.basis.cols()) = space.basis;
   }
