@@ -367,6 +367,18 @@ TEST(Extract, ToldTheNumberOfGroupsTheGroupingThatExplainsThePointsBestStands) {
   expect_told("hopkins155", "two_cranes", 3, 0.20);
 }
 
+// The model extract() gives a sequence of tests/data told its number of groups under the affine
+// model, on `threads` threads, and its score.
+eval::Metrics affine_told(const std::string& folder, const std::string& name, int groups, int threads, Model* model) {
+  const HopkinsMat mat =
+      read_hopkins_mat(ARMATURE_SOURCE_DIR "/tests/data/" + folder + "/" + name + "/" + name + "_truth.mat");
+  ExtractOptions affine;
+  affine.motion.model = MotionModel::kAffine;
+  affine.num_threads = threads;
+  *model = extract(mat.tracks, affine, groups);
+  return eval::score(eval::hopkins_truth(mat, name), *model);
+}
+
 TEST(Extract, ToldUnderTheAffineModelTheOrderedResidualKernelGroupsThePoints) {
   // Told K under the affine model, stage 5b's grouping is the ordered residual kernel's
   // (ordered_residuals.h), not merged pieces. On Hopkins' two_cranes_g13 the default (planar)
@@ -375,20 +387,60 @@ TEST(Extract, ToldUnderTheAffineModelTheOrderedResidualKernelGroupsThePoints) {
   for (const auto& [name, groups, most] : {std::tuple<const char*, int, double>{"two_cranes_g13", 2, 0.01},
                                            {"two_cranes", 3, 0.05}}) {
     SCOPED_TRACE(name);
-    const HopkinsMat mat = read_hopkins_mat(ARMATURE_SOURCE_DIR "/tests/data/hopkins155/" + std::string(name) + "/" +
-                                            name + "_truth.mat");
-    ExtractOptions affine;
-    affine.motion.model = MotionModel::kAffine;
-    affine.num_threads = 1;
-    const Model model = extract(mat.tracks, affine, groups);
+    Model model, on_two;
+    const eval::Metrics m = affine_told("hopkins155", name, groups, 1, &model);
     EXPECT_EQ(model.parts.size(), static_cast<size_t>(groups));
-    const eval::Metrics m = eval::score(eval::hopkins_truth(mat, name), model);
     EXPECT_LE(m.grouping.misclassification, most);
     EXPECT_EQ(m.grouping.unassigned, 0);
     EXPECT_GT(hopkins_default("hopkins155", name, groups, true, nullptr).grouping.misclassification, 0.1);
-    affine.num_threads = 2;
-    EXPECT_EQ(model_to_json(extract(mat.tracks, affine, groups), false), model_to_json(model, false));
+    affine_told("hopkins155", name, groups, 2, &on_two);
+    EXPECT_EQ(model_to_json(on_two, false), model_to_json(model, false));
   }
+}
+
+TEST(Extract, TheKernelsRefinementStandsWhereItsGroupsLieCloserToRigidBodies) {
+  // Hopkins' 2R3RTC_g13 told two under the affine model: the kernel's spectral labels misclassify
+  // 0.3 % of the points, and k-subspaces at dimension 4 from them 42.3 %: one group's fourth
+  // dimension takes in the other body's points. About subspaces of dimension 3, a rigid body's,
+  // the spectral labels' groups lie closer, and they stand.
+  Model model;
+  const eval::Metrics m = affine_told("hopkins155-checkerboard", "2R3RTC_g13", 2, 2, &model);
+  EXPECT_EQ(model.parts.size(), 2u);
+  EXPECT_LE(m.grouping.misclassification, 0.01);
+  EXPECT_EQ(m.grouping.unassigned, 0);
+}
+
+TEST(Extract, ToldMoreGroupsThanTheKernelCanFitTheMergingGroupsThePoints) {
+  // A random tree of five links at density 2 (20 points, a sweep of results/methods) told its 5
+  // groups under the affine model: the kernel's groups have about four points each, no more than
+  // an affine subspace of dimension 4 holds exactly, so its refinement leaves every point without
+  // a group (once read out of bounds), and stage 5b groups by merging pieces instead. Every
+  // point of the model is one of the scene's, in one part; the same on 1 and 2 threads.
+  synth::SynthOptions o;
+  o.scene = "random";
+  o.seed = 3;
+  o.features.density = 2;
+  o.features.spacing = 1.5;
+  o.features.sigma = 0.5;
+  o.features.elastic = 1;
+  const synth::SynthOutput data = synth::generate(o);
+  const int n = data.tracks.num_points();
+  ASSERT_EQ(n, 20);
+  ExtractOptions affine;
+  affine.motion.model = MotionModel::kAffine;
+  affine.num_threads = 1;
+  const Model model = extract(data.tracks, affine, 5);
+  EXPECT_GE(model.parts.size(), 1u);
+  EXPECT_LE(model.parts.size(), 5u);
+  std::set<int> seen;
+  for (const ModelPart& part : model.parts) {
+    for (int id : part.points) {
+      EXPECT_TRUE(id >= 0 && id < n) << id;
+      EXPECT_TRUE(seen.insert(id).second) << id;
+    }
+  }
+  affine.num_threads = 2;
+  EXPECT_EQ(model_to_json(extract(data.tracks, affine, 5), false), model_to_json(model, false));
 }
 
 TEST(Extract, ToldTheNumberOfGroupsEachGroupIsChargedForTheDimensionsItsFitTakes) {

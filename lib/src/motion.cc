@@ -1120,9 +1120,9 @@ void join_by_subspace(const Trajectories& tracks, const SubspaceSetting& c, doub
 // 2e). Its hypotheses are affine subspaces of a few neighbouring points, of dimension
 // kRankedDim: under an affine camera (the model asked for) a rigid body spans three and a hinged
 // pair of them five or six, but two hinged planar links span four, and the planar model (the
-// default) keeps step 2c's merging. Hopkins told: 1.7 / 1.6 % and 2.3 / 3.9 % (articulated and
+// default) keeps step 2c's merging. Hopkins told: 1.7 / 1.6 % and 1.6 / 2.8 % (articulated and
 // checkerboard, two / three groups) against the planar default's 5.7 / 5.3 and 2.7 / 9.4 %
-// (ssc 2.1 / 2.1 and 2.3 / 5.8 %); results/methods' planar scenes: 11.7 % against 0.1 %.
+// (ssc 2.1 / 2.1 and 2.3 / 5.8 %); results/methods' planar scenes: 11.9 % against 0.1 %.
 // False, leaving `result` as it was, when a group ends with fewer points than an affine fit
 // needs. Every point has a part.
 bool ranked_parts(const Trajectories& tracks, const Triangulation& tri, const FilterResult& filter, int told,

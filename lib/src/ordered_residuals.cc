@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <limits>
 #include <numeric>
+#include <optional>
 
 namespace armature {
 namespace {
@@ -61,40 +62,71 @@ void rank(const Eigen::MatrixXd& residuals, int top, std::vector<std::vector<int
   }
 }
 
-// Refines `labels` (per column of y; −1 none yet) by k-subspaces at kRankedDim: each group's
-// subspace refitted, each point to the one that explains it best (ties: the lower group), until
-// no point moves (at most a bound of rounds). A group of no more points than a subspace holds
-// exactly has none to offer and loses its points.
-void refine(const Eigen::MatrixXd& y, int groups, std::vector<int>* labels, int threads) {
-  constexpr int kRefineRounds = 30;
-  const int n = static_cast<int>(y.cols());
-  for (int round = 0; round < kRefineRounds; ++round) {
-    std::vector<std::vector<int>> members(groups);
-    for (int i = 0; i < n; ++i) {
-      if ((*labels)[i] >= 0) members[(*labels)[i]].push_back(i);
-    }
-    std::vector<Subspace> spaces(groups);
-    std::vector<char> fitted(groups, 0);
-    for (int g = 0; g < groups; ++g) {
-      fitted[g] = members[g].size() > static_cast<size_t>(kRankedDim + 1);
-      if (fitted[g]) spaces[g] = fit(y, members[g], kRankedDim);
-    }
-    std::vector<int> next(n, -1);
+// Each group's least-squares affine subspace of dimension `dim` (its points: labels ≥ 0), or none
+// where the group has no more points than such a subspace holds exactly (it has nothing to offer).
+std::vector<std::optional<Subspace>> group_subspaces(const Eigen::MatrixXd& y, int groups,
+                                                     const std::vector<int>& labels, int dim) {
+  std::vector<std::vector<int>> members(groups);
+  for (size_t i = 0; i < labels.size(); ++i) {
+    if (labels[i] >= 0) members[labels[i]].push_back(static_cast<int>(i));
+  }
+  std::vector<std::optional<Subspace>> spaces(groups);
+  for (int g = 0; g < groups; ++g) {
+    if (members[g].size() > static_cast<size_t>(dim + 1)) spaces[g] = fit(y, members[g], dim);
+  }
+  return spaces;
+}
+
+// The labels that put each point (of those `which` selects) in the group whose subspace explains
+// it best (ties: the lower group); the others keep theirs.
+template <typename Which>
+std::vector<int> assign(const Eigen::MatrixXd& y, const std::vector<std::optional<Subspace>>& spaces,
+                        const std::vector<int>& labels, Which which, int threads) {
+  const int n = static_cast<int>(y.cols()), groups = static_cast<int>(spaces.size());
+  std::vector<int> next = labels;
 #pragma omp parallel for num_threads(threads_for(int64_t{n} * groups * y.rows(), threads)) schedule(static)
-    for (int i = 0; i < n; ++i) {
-      double least = std::numeric_limits<double>::infinity();
-      for (int g = 0; g < groups; ++g) {
-        if (!fitted[g]) continue;
-        const double e = squared_distance(spaces[g], y.col(i));
-        if (e < least) {
-          least = e;
-          next[i] = g;
-        }
+  for (int i = 0; i < n; ++i) {
+    if (!which(i)) continue;
+    double least = std::numeric_limits<double>::infinity();
+    next[i] = -1;
+    for (int g = 0; g < groups; ++g) {
+      if (!spaces[g]) continue;
+      const double e = squared_distance(*spaces[g], y.col(i));
+      if (e < least) {
+        least = e;
+        next[i] = g;
       }
     }
-    if (next == *labels) break;
-    labels->swap(next);
   }
+  return next;
+}
+
+// Refines `labels` (per column of y) by k-subspaces at kRankedDim: each group's subspace refitted,
+// each point to the one that explains it best, until no point moves (at most a bound of rounds).
+std::vector<int> refine(const Eigen::MatrixXd& y, int groups, std::vector<int> labels, int threads) {
+  constexpr int kRefineRounds = 30;
+  for (int round = 0; round < kRefineRounds; ++round) {
+    std::vector<int> next =
+        assign(y, group_subspaces(y, groups, labels, kRankedDim), labels, [](int) { return true; }, threads);
+    if (next == labels) break;
+    labels.swap(next);
+  }
+  return labels;
+}
+
+// How far the groups of `labels` are from rigid bodies: the sum of their points' squared distances
+// from their group's least-squares affine subspace of dimension 3 (a rigid body's under an affine
+// camera); infinite where a point has no group or a group no more points than that subspace
+// holds exactly.
+double spread_beyond_rigid(const Eigen::MatrixXd& y, int groups, const std::vector<int>& labels) {
+  constexpr int kRigidDim = 3;
+  const std::vector<std::optional<Subspace>> spaces = group_subspaces(y, groups, labels, kRigidDim);
+  double sum = 0;
+  for (size_t i = 0; i < labels.size(); ++i) {
+    if (labels[i] < 0 || !spaces[labels[i]]) return std::numeric_limits<double>::infinity();
+    sum += squared_distance(*spaces[labels[i]], y.col(static_cast<Eigen::Index>(i)));
+  }
+  return sum;
 }
 
 }  // namespace
@@ -168,10 +200,21 @@ std::vector<int> ranked_grouping(const Eigen::MatrixXd& y, const std::vector<Eig
   affinity.array() += 1e-9;
   const std::vector<int> seeded = spectral_labels(affinity, groups, 1, 10);
 
+  // The spectral labels, the points outside the subset put where their subspaces explain them
+  // best; and their refinement. k-subspaces at kRankedDim lower their own objective also where
+  // one group's spare dimension takes in points of another body (on Hopkins' 2R3RTC_g13 the
+  // spectral labels misclassify 0.3 %, their refinement 42 %, even started from the truth), so
+  // the grouping that stands is the one whose groups lie closer to rigid bodies' subspaces, a
+  // dimension below the one both were fitted at: the refinement where it corrected the spectral
+  // labels, these where it drifted.
   std::vector<int> labels(n, -1);
   for (int k = 0; k < m; ++k) labels[chosen[k]] = seeded[k];
-  refine(y, groups, &labels, threads);
-  return labels;
+  const std::vector<int> refined = refine(y, groups, labels, threads);
+  if (m < n) {
+    labels = assign(y, group_subspaces(y, groups, labels, kRankedDim), labels, [&](int i) { return labels[i] < 0; },
+                    threads);
+  }
+  return spread_beyond_rigid(y, groups, labels) < spread_beyond_rigid(y, groups, refined) ? labels : refined;
 }
 
 }  // namespace armature

@@ -30,10 +30,13 @@ constexpr int kRankedPoints = 500;
 // point ranks the hypotheses by its residual, and two points are as similar as the share of
 // their best-ranked hypotheses (a tenth of them, as the authors', but at most half a group's
 // average share) that they have in common; spectral clustering (spectral.h) divides them into
-// `groups`, and k-subspaces at kRankedDim refine that until no point moves. Ranks, not
-// residuals: no noise scale enters. Returns a label per point, 0 .. groups − 1 (a group may lose
-// all its points to the others in the refinement). Of more than kRankedPoints points, every
-// (n / kRankedPoints)-th makes the hypotheses and the kernel, and the refinement labels all.
+// `groups`, and k-subspaces at kRankedDim refine that until no point moves. Of the spectral
+// labels and their refinement, the grouping whose groups lie closer to affine subspaces of
+// dimension 3 (a rigid body's) stands: the refinement can take a body's points into another
+// group's spare dimension. Ranks, not residuals: no noise scale enters. Returns a label per
+// point, 0 .. groups − 1 (a group may lose all its points to the others in the refinement). Of
+// more than kRankedPoints points, every (n / kRankedPoints)-th makes the hypotheses and the
+// kernel; the refinement labels all, and so do the spectral labels' groups' subspaces.
 // The same for any `threads`. Needs 1 ≤ groups ≤ min(n, kRankedPoints).
 std::vector<int> ranked_grouping(const Eigen::MatrixXd& y, const std::vector<Eigen::Vector2d>& at, int groups,
                                  int threads);

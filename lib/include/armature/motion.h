@@ -93,8 +93,9 @@
 //    ordered_residuals.h), global: each point's nearest neighbours in the image fit an affine
 //    subspace of dimension 4, points are alike as the share of their best-ranked such
 //    hypotheses they have in common, spectral clustering gives K groups and k-subspaces refine
-//    them; then step 3. Not under the planar model: two hinged planar links span one subspace
-//    of dimension 4.
+//    them; the refinement stands unless the spectral groups lie closer to subspaces of
+//    dimension 3 (a rigid body's); then step 3. Not under the planar model: two hinged planar
+//    links span one subspace of dimension 4.
 // 2d. Not told, once the rounds end. First, each of the pyramid's parts whose points the rounds
 //    left mostly (more than half) without a body, unassigned or in parts of fewer than five
 //    points, is restored with those points, wherever they are enough that a subspace fitted to
