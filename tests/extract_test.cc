@@ -381,9 +381,9 @@ eval::Metrics affine_told(const std::string& folder, const std::string& name, in
 
 TEST(Extract, ToldUnderTheAffineModelTheOrderedResidualKernelGroupsThePoints) {
   // Told K under the affine model, stage 5b's grouping is the ordered residual kernel's
-  // (ordered_residuals.h), not merged pieces. On Hopkins' two_cranes_g13 the default (planar)
-  // told two groups mixes the two cranes, 42.9 % misclassified; the kernel's grouping 0.0 %. On
-  // two_cranes, three groups: 10.6 % and 3.2 %. The model does not depend on the thread count.
+  // (ordered_residuals.h), not merged pieces: on Hopkins' two_cranes_g13, 0.0 % misclassified; on
+  // two_cranes, three groups, 3.2 %, where the default (planar) told keeps a merged grouping,
+  // 10.6 %. The model does not depend on the thread count.
   for (const auto& [name, groups, most] : {std::tuple<const char*, int, double>{"two_cranes_g13", 2, 0.01},
                                            {"two_cranes", 3, 0.05}}) {
     SCOPED_TRACE(name);
@@ -392,7 +392,6 @@ TEST(Extract, ToldUnderTheAffineModelTheOrderedResidualKernelGroupsThePoints) {
     EXPECT_EQ(model.parts.size(), static_cast<size_t>(groups));
     EXPECT_LE(m.grouping.misclassification, most);
     EXPECT_EQ(m.grouping.unassigned, 0);
-    EXPECT_GT(hopkins_default("hopkins155", name, groups, true, nullptr).grouping.misclassification, 0.1);
     affine_told("hopkins155", name, groups, 2, &on_two);
     EXPECT_EQ(model_to_json(on_two, false), model_to_json(model, false));
   }
@@ -453,11 +452,19 @@ TEST(Extract, ToldTheNumberOfGroupsEachGroupIsChargedForTheDimensionsItsFitTakes
 }
 
 TEST(Extract, ToldTheNumberOfGroupsPointsGoToTheSubspaceThatExplainsThem) {
-  // Hopkins' head told two groups: step 2c assigns each point once, to the group whose fit to
-  // the points of its merged parts explains it best, and in the grouping kept 5 of the 99 points
-  // are in the other group's part. Step 2e, refitting each part's subspace to the points it
-  // gains and loses until none moves, takes 4 of them back.
-  expect_told("hopkins155", "head", 2, 1.5 / 99);
+  // Hopkins' two_cranes told three groups: step 2c assigns each point once, to the group whose
+  // fit to the points of its merged parts explains it best, and in the grouping kept 16 of the
+  // 94 points are in another group's part. Step 2e, refitting each part's subspace to the points
+  // it gains and loses until none moves, takes 6 of them back.
+  expect_told("hopkins155", "two_cranes", 3, 11.0 / 94);
+}
+
+TEST(Extract, ToldTheKernelsGroupingIsOneMoreCandidate) {
+  // Hopkins' two_cranes_g13 told two groups: every grouping the nine merging starts reach mixes
+  // the two cranes (the one kept misclassifies 42.9 % of the points). The ordered residual
+  // kernel's grouping, one more candidate, explains the points better under the same charged
+  // cost, and it stands.
+  expect_told("hopkins155", "two_cranes_g13", 2, 0.01);
 }
 
 TEST(Extract, PiecesOfABodyTurningInDepthAreOnePart) {

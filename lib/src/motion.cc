@@ -1114,15 +1114,13 @@ void join_by_subspace(const Trajectories& tracks, const SubspaceSetting& c, doub
   list_unassigned(result);
 }
 
-// 2c under the affine model, told K: the ordered residual kernel's grouping
-// (ordered_residuals.h), global, where merging pieces greedily cannot undo an early merge
-// across two bodies, and refined by k-subspaces over every part, not only the nearby ones (step
-// 2e). Its hypotheses are affine subspaces of a few neighbouring points, of dimension
-// kRankedDim: under an affine camera (the model asked for) a rigid body spans three and a hinged
-// pair of them five or six, but two hinged planar links span four, and the planar model (the
-// default) keeps step 2c's merging. Hopkins told: 1.7 / 1.6 % and 1.6 / 2.8 % (articulated and
-// checkerboard, two / three groups) against the planar default's 5.7 / 5.3 and 2.7 / 9.4 %
-// (ssc 2.1 / 2.1 and 2.3 / 5.8 %); results/methods' planar scenes: 11.9 % against 0.1 %.
+// Told K, the ordered residual kernel's grouping (ordered_residuals.h), global, where merging
+// pieces greedily cannot undo an early merge across two bodies, and refined by k-subspaces over
+// every part, not only the nearby ones (step 2e): the grouping under the affine model, a
+// candidate beside the merged ones under the planar model. Its hypotheses are affine subspaces
+// of a few neighbouring points, of dimension kRankedDim: under an affine camera a rigid body
+// spans three and a hinged pair of them five or six, but two hinged planar links span four, so
+// under the planar model it has to explain the points better than the merged groupings do.
 // False, leaving `result` as it was, when a group ends with fewer points than an affine fit
 // needs. Every point has a part.
 bool ranked_parts(const Trajectories& tracks, const Triangulation& tri, const FilterResult& filter, int told,
@@ -1281,8 +1279,18 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   // points left out, the least penalised residual under the affine model (penalised_residual),
   // among those whose every part it can fit, else the least total residual under the planar one
   // (sparse parts). The default scale goes first and keeps ties. s and the pyramid's parts' fits
-  // are the same for every start.
+  // are the same for every start. With rigid_frames, the ordered residual kernel's grouping
+  // (global, ranked_parts) is one more candidate, judged as they are, but held to what the
+  // merged ones reach: it has K parts and leaves no point out, which the merging of a sparse
+  // scene may not (a link too sparse for a part is no reason to take another grouping), and it
+  // stands only where the merged ones are judged under the affine model (it is an affine
+  // grouping; where a part is too sparse for an affine fit, the planar residual decides among
+  // the merged ones). Under the planar model two hinged planar links span one subspace of
+  // dimension 4 and the kernel's grouping can mix them, but then a merged grouping explains the
+  // points better; where bodies turn in depth the merging can mix them, and the kernel's
+  // grouping, explaining the points better, stands.
   constexpr int kToldStarts = 4;
+  constexpr size_t kMergedCandidates = 2 * kToldStarts + 1;
   struct Candidate {
     PartsResult parts;
     MotionResult out;
@@ -1338,6 +1346,15 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
       c.out = out;
       candidates.push_back(std::move(c));
     }
+    if (options.rigid_frames && ranked_parts(tracks, tri, filter, told, origin, result, threads)) {
+      Candidate c;
+      c.affine = affine_able(*result);
+      c.planar = planar_total();
+      if (c.affine) c.affine_residual = affine_total();
+      c.parts = std::move(*result);
+      c.out = out;
+      candidates.push_back(std::move(c));
+    }
   };
   if (options.model == MotionModel::kAffine) {
     stage(affine_fits());
@@ -1345,15 +1362,21 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     stage(planar_fits());
   }
   if (!candidates.empty()) {
+    // The most parts and fewest points left out, and whether the affine model judges: of the
+    // merged candidates.
+    const size_t merged = std::min(candidates.size(), kMergedCandidates);
     size_t most = 0;
-    for (const Candidate& c : candidates) most = std::max(most, c.parts.parts.size());
+    for (size_t j = 0; j < merged; ++j) most = std::max(most, candidates[j].parts.parts.size());
     int fewest = std::numeric_limits<int>::max();
-    for (const Candidate& c : candidates) {
-      if (c.parts.parts.size() == most) fewest = std::min(fewest, c.unassigned);
+    for (size_t j = 0; j < merged; ++j) {
+      if (candidates[j].parts.parts.size() == most) fewest = std::min(fewest, candidates[j].unassigned);
     }
-    auto eligible = [&](const Candidate& c) { return c.parts.parts.size() == most && c.unassigned == fewest; };
+    auto reaches = [&](const Candidate& c) { return c.parts.parts.size() == most && c.unassigned == fewest; };
     bool affine = false;
-    for (const Candidate& c : candidates) affine = affine || (eligible(c) && c.affine);
+    for (size_t j = 0; j < merged; ++j) affine = affine || (reaches(candidates[j]) && candidates[j].affine);
+    auto eligible = [&](const Candidate& c) {
+      return reaches(c) && (&c - candidates.data() < static_cast<std::ptrdiff_t>(merged) || (affine && c.affine));
+    };
     auto cost = [affine](const Candidate& c) { return affine ? c.affine_residual : c.planar; };
     Candidate* best = nullptr;
     for (Candidate& c : candidates) {

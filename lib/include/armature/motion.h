@@ -88,14 +88,23 @@
 //    dimension takes from noise alone), else the least total residual under the planar model.
 //    Charging each dimension keeps a group that spans fewer than 3 (a translating or planar
 //    body) from soaking up another body's points in its spare one.
-//    Under the affine model (`model` kAffine, with rigid_frames), told K needs none of that:
-//    the grouping is the ordered residual kernel's (Chin, Wang & Suter 2009; lib/src/
-//    ordered_residuals.h), global: each point's nearest neighbours in the image fit an affine
-//    subspace of dimension 4, points are alike as the share of their best-ranked such
-//    hypotheses they have in common, spectral clustering gives K groups and k-subspaces refine
-//    them; the refinement stands unless the spectral groups lie closer to subspaces of
-//    dimension 3 (a rigid body's); then step 3. Not under the planar model: two hinged planar
-//    links span one subspace of dimension 4.
+//    The ordered residual kernel's grouping (Chin, Wang & Suter 2009; lib/src/
+//    ordered_residuals.h), global where the merging is greedy, is a tenth candidate (with
+//    rigid_frames): each point's nearest neighbours in the image fit an affine subspace of
+//    dimension 4, points are alike as the share of their best-ranked such hypotheses they have
+//    in common, spectral clustering gives K groups and k-subspaces refine them; the refinement
+//    stands unless the spectral groups lie closer to subspaces of dimension 3 (a rigid body's).
+//    It is judged by the same sum, but held to the merged candidates: it stands only where
+//    those with the most parts and fewest points unassigned among the nine have K parts, none
+//    unassigned, and the affine model judges them (where the merging of a sparse scene leaves
+//    fewer parts, or a part too sparse for an affine fit, a missing link is no reason to take
+//    another grouping). Two hinged planar links span one subspace of dimension 4, and the
+//    kernel's grouping of a planar chain can mix them; a merged grouping then costs less. The
+//    sum is of squares: on a three-link chain told two with one point wandering 20 px a frame,
+//    where that point lands makes the kernel's grouping (merging the hinged pair that moves
+//    apart more) the cheaper.
+//    Under the affine model (`model` kAffine, with rigid_frames), told K, the kernel's grouping
+//    is the grouping, without the merging; then step 3.
 // 2d. Not told, once the rounds end. First, each of the pyramid's parts whose points the rounds
 //    left mostly (more than half) without a body, unassigned or in parts of fewer than five
 //    points, is restored with those points, wherever they are enough that a subspace fitted to
