@@ -460,9 +460,9 @@ TEST(Extract, ToldTheNumberOfGroupsPointsGoToTheSubspaceThatExplainsThem) {
 }
 
 TEST(Extract, ToldTheKernelsGroupingIsOneMoreCandidate) {
-  // Hopkins' two_cranes_g13 told two groups: every grouping the nine merging starts reach mixes
-  // the two cranes (the one kept misclassifies 42.9 % of the points). The ordered residual
-  // kernel's grouping, one more candidate, explains the points better under the same charged
+  // Hopkins' two_cranes_g13 told two groups: of the nine merging starts' groupings, the one the
+  // charged cost keeps mixes the two cranes (42.9 % of the points misclassified). The ordered
+  // residual kernel's grouping, one more candidate, explains the points better under the same
   // cost, and it stands.
   expect_told("hopkins155", "two_cranes_g13", 2, 0.01);
 }
