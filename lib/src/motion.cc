@@ -1290,7 +1290,6 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   // points better; where bodies turn in depth the merging can mix them, and the kernel's
   // grouping, explaining the points better, stands.
   constexpr int kToldStarts = 4;
-  constexpr size_t kMergedCandidates = 2 * kToldStarts + 1;
   struct Candidate {
     PartsResult parts;
     MotionResult out;
@@ -1346,15 +1345,6 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
       c.out = out;
       candidates.push_back(std::move(c));
     }
-    if (options.rigid_frames && ranked_parts(tracks, tri, filter, told, origin, result, threads)) {
-      Candidate c;
-      c.affine = affine_able(*result);
-      c.planar = planar_total();
-      if (c.affine) c.affine_residual = affine_total();
-      c.parts = std::move(*result);
-      c.out = out;
-      candidates.push_back(std::move(c));
-    }
   };
   if (options.model == MotionModel::kAffine) {
     stage(affine_fits());
@@ -1362,28 +1352,31 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     stage(planar_fits());
   }
   if (!candidates.empty()) {
-    // The most parts and fewest points left out, and whether the affine model judges: of the
-    // merged candidates.
-    const size_t merged = std::min(candidates.size(), kMergedCandidates);
     size_t most = 0;
-    for (size_t j = 0; j < merged; ++j) most = std::max(most, candidates[j].parts.parts.size());
+    for (const Candidate& c : candidates) most = std::max(most, c.parts.parts.size());
     int fewest = std::numeric_limits<int>::max();
-    for (size_t j = 0; j < merged; ++j) {
-      if (candidates[j].parts.parts.size() == most) fewest = std::min(fewest, candidates[j].unassigned);
+    for (const Candidate& c : candidates) {
+      if (c.parts.parts.size() == most) fewest = std::min(fewest, c.unassigned);
     }
-    auto reaches = [&](const Candidate& c) { return c.parts.parts.size() == most && c.unassigned == fewest; };
+    auto eligible = [&](const Candidate& c) { return c.parts.parts.size() == most && c.unassigned == fewest; };
     bool affine = false;
-    for (size_t j = 0; j < merged; ++j) affine = affine || (reaches(candidates[j]) && candidates[j].affine);
-    auto eligible = [&](const Candidate& c) {
-      return reaches(c) && (&c - candidates.data() < static_cast<std::ptrdiff_t>(merged) || (affine && c.affine));
-    };
+    for (const Candidate& c : candidates) affine = affine || (eligible(c) && c.affine);
     auto cost = [affine](const Candidate& c) { return affine ? c.affine_residual : c.planar; };
     Candidate* best = nullptr;
     for (Candidate& c : candidates) {
       if (eligible(c) && (c.affine || !affine) && (!best || cost(c) < cost(*best))) best = &c;
     }
-    *result = std::move(best->parts);
-    out = best->out;
+    // The kernel's grouping (K parts, no point left out) where the merged ones reach as much
+    // and are judged under the affine model, when it costs less. (Under the affine model it was
+    // tried first, and failed.)
+    const bool kernel = options.model == MotionModel::kPlanar && options.rigid_frames && affine &&
+                        most == static_cast<size_t>(told) && fewest == 0 &&
+                        ranked_parts(tracks, tri, filter, told, origin, result, threads) && affine_able(*result) &&
+                        affine_total() < best->affine_residual;
+    if (!kernel) {
+      *result = std::move(best->parts);
+      out = best->out;
+    }
     // 2e on the chosen grouping: the told number of parts stands, so a reassignment that would
     // leave one of them too few points is not taken.
     PartsResult chosen = *result;

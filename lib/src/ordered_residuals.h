@@ -34,7 +34,8 @@ constexpr int kRankedPoints = 500;
 // labels and their refinement, the grouping whose groups lie closer to affine subspaces of
 // dimension 3 (a rigid body's) stands: the refinement can take a body's points into another
 // group's spare dimension. Ranks, not residuals: no noise scale enters. Returns a label per
-// point, 0 .. groups − 1 (a group may lose all its points to the others in the refinement). Of
+// point, 0 .. groups − 1 (a group may lose all its points to the others in the refinement), or
+// −1 for every point when no group has more points than a subspace of kRankedDim holds. Of
 // more than kRankedPoints points, every (n / kRankedPoints)-th makes the hypotheses and the
 // kernel; the refinement labels all, and so do the spectral labels' groups' subspaces.
 // The same for any `threads`. Needs 1 ≤ groups ≤ min(n, kRankedPoints).
