@@ -336,16 +336,24 @@ TEST(Extract, APartIsSeenWhereItHasAFrameNotWhereItsLabelledPointsAre) {
   EXPECT_EQ(model_to_json(parse_model_json(j.dump(), "m"), false), j);
 }
 
-// The default's model of a shipped Hopkins sequence (tests/data/FOLDER/NAME) of `groups` motion
-// groups, told them or not, scored against its labels; `parts` (if not null) its number of parts.
-eval::Metrics hopkins_default(const std::string& folder, const std::string& name, int groups, bool told,
-                              size_t* parts) {
+// The model of a shipped Hopkins sequence (tests/data/FOLDER/NAME) of `groups` motion groups
+// with `options`, told them when `told` > 0, into `model`, scored against its labels.
+eval::Metrics hopkins_model(const std::string& folder, const std::string& name, int groups,
+                            const ExtractOptions& options, int told, Model* model) {
   const HopkinsMat mat =
       read_hopkins_mat(ARMATURE_SOURCE_DIR "/tests/data/" + folder + "/" + name + "/" + name + "_truth.mat");
   EXPECT_EQ(mat.groups, groups);
-  const Model model = extract(mat.tracks, {}, told ? groups : 0);
+  *model = extract(mat.tracks, options, told);
+  return eval::score(eval::hopkins_truth(mat, name), *model);
+}
+
+// The default's model so, told its groups or not; `parts` (if not null) its number of parts.
+eval::Metrics hopkins_default(const std::string& folder, const std::string& name, int groups, bool told,
+                              size_t* parts) {
+  Model model;
+  const eval::Metrics m = hopkins_model(folder, name, groups, {}, told ? groups : 0, &model);
   if (parts) *parts = model.parts.size();
-  return eval::score(eval::hopkins_truth(mat, name), model);
+  return m;
 }
 
 // Told its number of groups, the default labels every point, into that many parts, at most
@@ -367,16 +375,12 @@ TEST(Extract, ToldTheNumberOfGroupsTheGroupingThatExplainsThePointsBestStands) {
   expect_told("hopkins155", "two_cranes", 3, 0.20);
 }
 
-// The model extract() gives a sequence of tests/data told its number of groups under the affine
-// model, on `threads` threads, and its score.
+// hopkins_model told its number of groups under the affine model, on `threads` threads.
 eval::Metrics affine_told(const std::string& folder, const std::string& name, int groups, int threads, Model* model) {
-  const HopkinsMat mat =
-      read_hopkins_mat(ARMATURE_SOURCE_DIR "/tests/data/" + folder + "/" + name + "/" + name + "_truth.mat");
   ExtractOptions affine;
   affine.motion.model = MotionModel::kAffine;
   affine.num_threads = threads;
-  *model = extract(mat.tracks, affine, groups);
-  return eval::score(eval::hopkins_truth(mat, name), *model);
+  return hopkins_model(folder, name, groups, affine, groups, model);
 }
 
 TEST(Extract, ToldUnderTheAffineModelTheOrderedResidualKernelGroupsThePoints) {
