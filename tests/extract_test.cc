@@ -463,11 +463,36 @@ TEST(Extract, ToldTheNumberOfGroupsPointsGoToTheSubspaceThatExplainsThem) {
   expect_told("hopkins155", "two_cranes", 3, 11.0 / 94);
 }
 
+TEST(Extract, APyramidPartAcrossHingesIsSplitWhereTwoRigidMotionsExplainIt) {
+  // A four-link chain of rigid links (no elastic field) whose joints swing a quarter of their
+  // usual amplitude: the hinged links move apart by about six times the tracker's noise, but
+  // the pyramid takes the whole chain as one part, whose fit measures s at several times that
+  // noise, and the rounds kept it whole (75 % of the points misclassified, 1 part). Step 0b
+  // splits it where two rigid motions explain its halves within the local noise of the
+  // triangles, and again, before s is measured: every link is a part of its own.
+  synth::SynthOptions o;
+  o.scene = "chain";
+  o.params = {{"links", 4}};
+  o.seed = 2;
+  o.simulation.amplitude = 0.25;
+  o.features.spacing = 1.5;
+  o.features.sigma = 0.5;
+  o.features.elastic = 0;
+  const synth::SynthOutput data = synth::generate(o);
+  const Model model = extract(data.tracks, ExtractOptions{});
+  const eval::Metrics m = eval::score(data.truth, model);
+  EXPECT_EQ(model.parts.size(), 4u);
+  EXPECT_LE(m.grouping.misclassification, 0.01);
+  EXPECT_EQ(m.joints.matched, 3);
+}
+
 TEST(Extract, ToldTheKernelsGroupingIsOneMoreCandidate) {
   // Hopkins' two_cranes_g13 told two groups: of the nine merging starts' groupings, the one the
   // charged cost keeps mixes the two cranes (42.9 % of the points misclassified). The ordered
   // residual kernel's grouping, one more candidate, explains the points better under the same
-  // cost, and it stands.
+  // cost, and it stands. Step 0b keeps it so: two planar rigid motions would divide one of the
+  // pyramid's parts of a crane turning in depth (35.1 % misclassified told, when split), but one
+  // affine subspace explains that part within a quarter of the local noise: it is not split.
   expect_told("hopkins155", "two_cranes_g13", 2, 0.01);
 }
 

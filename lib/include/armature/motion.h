@@ -38,6 +38,24 @@
 //    edges (Δ(e) below the filter's threshold) join make new parts of no triangles and at least
 //    as many points as the model can fit with some freedom left (two planar, five affine): a
 //    thin or sparsely tracked link whose triangles all reach across to another body gets a part.
+// 0b. Splitting (the planar model, with rigid_frames), before s is measured. Where hinged links
+//    move apart by less than the filter's ε_r the pyramid takes them as one part, whose fit then
+//    measures the hinge's turn as s, and merging at a multiple of that keeps them one (a rigid
+//    chain at a quarter of the joints' usual swing: one part for four links). So each of the
+//    pyramid's parts of at least 8 points is divided between two rigid motions (from the cuts
+//    of its frame-0 positions across its principal axis at the quartiles and the median, each
+//    point to the motion that explains it better until none moves; the division of least
+//    residual) and split in two where each half's median residual under its own motion is
+//    within merge_scale times the local noise — the median over the triangles of the residual
+//    of their three points under their own rigid fit, which few hinges inflate — and the two
+//    motions' excess d (step 1) is more than merge_scale times that median: the halves would not
+//    merge. The halves are offered again. Not where one affine subspace of dimension 3 explains
+//    the part's points within half the local noise: planar tracker noise leaves an affine fit
+//    about 1/√2 of the triangles' residual (the rigid fit carries the frame-0 noise too), so a
+//    part that the subspace explains much better than that is a body turning in depth, whose
+//    planar misfit is not noise and whose halves a planar motion each would part (Hopkins:
+//    0.03–0.5 there; 0.69–1.1 on the simulator's chains). A half keeps the part's object and the
+//    triangles whose corners are all its own.
 // 1. Merging. Two nearby parts are one rigid body when one motion explains both nearly as well
 //    as two: their excess
 //        d(A, B) = sqrt(Σ_t [SSR_t(A ∪ B) − SSR_t(A) − SSR_t(B)] / (F · n_A n_B / (n_A + n_B)))
