@@ -53,9 +53,9 @@
 //    the part's points within half the local noise: planar tracker noise leaves an affine fit
 //    about 1/√2 of the triangles' residual (the rigid fit carries the frame-0 noise too), so a
 //    part that the subspace explains much better than that is a body turning in depth, whose
-//    planar misfit is not noise and whose halves a planar motion each would part (Hopkins:
-//    0.03–0.5 there; 0.69–1.1 on the simulator's chains). A half keeps the part's object and the
-//    triangles whose corners are all its own.
+//    planar misfit is not noise and whose halves a planar motion each would part (of Hopkins'
+//    92 candidates 89 are below 0.5; the simulator's scenes 0.69–1.08). A half keeps the part's
+//    object and the triangles whose corners are all its own.
 // 1. Merging. Two nearby parts are one rigid body when one motion explains both nearly as well
 //    as two: their excess
 //        d(A, B) = sqrt(Σ_t [SSR_t(A ∪ B) − SSR_t(A) − SSR_t(B)] / (F · n_A n_B / (n_A + n_B)))
