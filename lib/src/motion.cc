@@ -453,7 +453,6 @@ void add_seeds(DisjointSets sets, int frames, int num_objects, int least, std::v
   }
 }
 
-// Each point's Delaunay neighbours (with repeats).
 // The local noise: the median over the triangles of the residual of their three points under
 // their own rigid fit at the frames `sample` (RMS per point and frame, corrected for the fit's
 // freedom), pixels. The smallest rigid pieces see the tracker's noise whatever the bodies'
@@ -636,6 +635,7 @@ int split_parts(const Trajectories& tracks, const Triangulation& tri, double mer
   return splits;
 }
 
+// Each point's Delaunay neighbours (with repeats).
 std::vector<std::vector<int>> point_neighbours(const Triangulation& tri, int n) {
   std::vector<std::vector<int>> neighbours(n);
   for (const auto& t : tri.triangles) {
