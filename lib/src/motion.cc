@@ -260,6 +260,16 @@ double freedom(const SubspaceSums& s) {
   return s.n > d + 1 ? std::sqrt(s.n * dims / ((s.n - 1 - d) * (dims - d))) : 0;
 }
 
+// The median over `points` of their residual under `fit` (a Motion or a Subspace) at `frames`.
+template <class Fit>
+double median_residual(const Trajectories& tracks, const std::vector<int>& frames, const std::vector<int>& points,
+                       const Fit& fit, Complex origin) {
+  std::vector<double> e;
+  e.reserve(points.size());
+  for (int i : points) e.push_back(point_residual(tracks, frames, i, fit, origin));
+  return upper_median(std::move(e));
+}
+
 template <class Sums>
 double excess(const Sums& a, const Sums& b, double ra, double rb) {
   if (a.n == 0 || b.n == 0) return std::numeric_limits<double>::infinity();  // no motion to compare
@@ -530,18 +540,12 @@ Division divide_in_two(const Trajectories& tracks, const std::vector<int>& searc
     const double ra = a.residual(), rb = b.residual();
     if (ra + rb >= least) continue;
     least = ra + rb;
-    const Motion ma = motion_of(a), mb = motion_of(b);
-    std::vector<double> ea, eb;
-    for (size_t k = 0; k < n; ++k) {
-      if (side[k]) {
-        eb.push_back(point_residual(tracks, sample, points[k], mb, origin) * freedom(b));
-      } else {
-        ea.push_back(point_residual(tracks, sample, points[k], ma, origin) * freedom(a));
-      }
-    }
+    std::vector<int> in_a, in_b;
+    for (size_t k = 0; k < n; ++k) (side[k] ? in_b : in_a).push_back(points[k]);
     best.side = std::move(side);
     best.d = excess(a, b, ra, rb);
-    best.spread = std::max(upper_median(std::move(ea)), upper_median(std::move(eb)));
+    best.spread = std::max(median_residual(tracks, sample, in_a, motion_of(a), origin) * freedom(a),
+                           median_residual(tracks, sample, in_b, motion_of(b), origin) * freedom(b));
   }
   return best;
 }
@@ -553,10 +557,7 @@ double affine_spread(const Trajectories& tracks, const std::vector<int>& points,
   SubspaceSums sums(sample.size());
   for (int i : points) sums.add_point(tracks, sample, i, origin);
   if (freedom(sums) == 0) return std::numeric_limits<double>::infinity();
-  const Subspace subspace = motion_of(sums);
-  std::vector<double> e;
-  for (int i : points) e.push_back(point_residual(tracks, sample, i, subspace, origin) * freedom(sums));
-  return upper_median(std::move(e));
+  return median_residual(tracks, sample, points, motion_of(sums), origin) * freedom(sums);
 }
 
 // 0b. The pyramid's parts split in two, and their halves again, wherever two rigid motions each
@@ -1235,9 +1236,7 @@ void join_by_subspace(const Trajectories& tracks, const SubspaceSetting& c, doub
       if (!stale[p] || parts[p].points.size() < c.fitted_least) continue;
       SubspaceSums sums;
       spaces[p] = fit_subspace(tracks, c.sample, parts[p].points, c.variance, origin, &sums);
-      std::vector<double> own;
-      for (int i : parts[p].points) own.push_back(point_residual(tracks, c.sample, i, spaces[p], origin));
-      limit[p] = scale * upper_median(std::move(own)) * freedom(sums);
+      limit[p] = scale * median_residual(tracks, c.sample, parts[p].points, spaces[p], origin) * freedom(sums);
     }
     // The units offered: each small part's points, each unassigned point.
     std::vector<std::vector<int>> units;
