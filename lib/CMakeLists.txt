@@ -10,6 +10,7 @@ set(ARMATURE_CORE_SOURCES
   src/ordered_residuals.cc
   src/orientation.cc
   src/motion.cc
+  src/motion_split.cc
   src/parts.cc
   src/pyramid.cc
   src/ransac.cc

@@ -1,5 +1,5 @@
 // An affine subspace of trajectory space, the affine model's description of one body's motion
-// (motion.cc) and of the ordered residual kernel's hypotheses (ordered_residuals.cc).
+// (motion_fits.h) and of the ordered residual kernel's hypotheses (ordered_residuals.cc).
 #pragma once
 
 #include <Eigen/Core>

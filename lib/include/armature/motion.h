@@ -180,7 +180,7 @@
 
 namespace armature {
 
-// What one rigid body's motion is in the image (see motion.cc's models).
+// What one rigid body's motion is in the image (see motion_fits.h's models).
 enum class MotionModel { kPlanar, kAffine };
 
 struct MotionOptions {

@@ -1,0 +1,21 @@
+// Stage 5b, step 0b (motion.h): splitting the pyramid's parts where two rigid motions explain
+// them apart (motion_split.cc).
+#pragma once
+
+#include "armature/parts.h"
+#include "armature/triangulate.h"
+#include "armature/types.h"
+#include "motion_fits.h"
+
+namespace armature::motion_fits {
+
+// The pyramid's parts split in two, and their halves again, wherever two rigid motions each
+// explain their half within merge_scale times the local noise (the median over the
+// triangles of their own rigid fit's residual) and move apart by more than merge_scale times
+// that, unless one affine subspace explains the part within half the local noise (a body
+// turning in depth). A half keeps the part's object and the triangles whose corners are all
+// its own, and takes the next part id. Returns the number of splits; the same at any `threads`.
+int split_parts(const Trajectories& tracks, const Triangulation& tri, double merge_scale, Complex origin,
+                PartsResult* result, int threads);
+
+}  // namespace armature::motion_fits
