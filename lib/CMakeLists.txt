@@ -11,6 +11,7 @@ set(ARMATURE_CORE_SOURCES
   src/orientation.cc
   src/motion.cc
   src/motion_split.cc
+  src/motion_subspace.cc
   src/parts.cc
   src/pyramid.cc
   src/ransac.cc

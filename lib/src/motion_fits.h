@@ -1,7 +1,7 @@
 // Stage 5b's fits (motion.h): the least-squares planar rigid motion of a set of points and the
 // least-squares affine subspace of their trajectories, from sums additive over points, with the
-// residuals, freedoms and robust refits that every step of the stage reads. Shared by its
-// merging and assignment (motion.cc) and its splitting (motion_split.cc).
+// residuals, freedoms and robust refits that every step of the stage reads: its rounds
+// (motion.cc), its splitting (motion_split.cc) and its subspace steps (motion_subspace.cc).
 #pragma once
 
 #include "armature/parts.h"
@@ -16,7 +16,7 @@
 #include <limits>
 #include <vector>
 
-namespace armature::motion_fits {
+namespace armature::stage5b {
 
 // Plane vectors as complex numbers, with the arithmetic written out: std::complex's operators
 // guard against infinities through library calls (__muldc3, hypot) that cost more than the
@@ -373,4 +373,4 @@ int least_fit() {
   return static_cast<int>(probe.n);
 }
 
-}  // namespace armature::motion_fits
+}  // namespace armature::stage5b

@@ -13,7 +13,7 @@
 #include <numeric>
 #include <vector>
 
-namespace armature::motion_fits {
+namespace armature::stage5b {
 namespace {
 
 // The local noise: the median over the triangles of the residual of their three points under
@@ -187,4 +187,4 @@ int split_parts(const Trajectories& tracks, const Triangulation& tri, double mer
   return splits;
 }
 
-}  // namespace armature::motion_fits
+}  // namespace armature::stage5b

@@ -7,7 +7,7 @@
 #include "armature/types.h"
 #include "motion_fits.h"
 
-namespace armature::motion_fits {
+namespace armature::stage5b {
 
 // The pyramid's parts split in two, and their halves again, wherever two rigid motions each
 // explain their half within merge_scale times the local noise (the median over the
@@ -18,4 +18,4 @@ namespace armature::motion_fits {
 int split_parts(const Trajectories& tracks, const Triangulation& tri, double merge_scale, Complex origin,
                 PartsResult* result, int threads);
 
-}  // namespace armature::motion_fits
+}  // namespace armature::stage5b
