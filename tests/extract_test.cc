@@ -486,6 +486,24 @@ TEST(Extract, APyramidPartAcrossHingesIsSplitWhereTwoRigidMotionsExplainIt) {
   EXPECT_EQ(m.joints.matched, 3);
 }
 
+TEST(Extract, UnderWhiteTrackerNoisePiecesOfOneBodyAreJudgedAtTheirSize) {
+  // The human at σ 2 px (elastic 1, seed 1): tracker noise is most of s (3.4 px), and the test
+  // d ≤ merge_scale · s merged links whose hinges turn by less than that (23.9 % misclassified,
+  // 8 parts for 10: checked). Under white noise two pieces of one body move apart by about
+  // √(1.5 / h) w, and step 1b's rounds test each pair at that scale (with the elastic part of s
+  // added): every link a part (6.5 %).
+  synth::SynthOptions o;
+  o.scene = "human";
+  o.seed = 1;
+  o.features.sigma = 2;
+  o.features.elastic = 1;
+  const synth::SynthOutput data = synth::generate(o);
+  const Model model = extract(data.tracks, ExtractOptions{});
+  const eval::Metrics m = eval::score(data.truth, model);
+  EXPECT_EQ(model.parts.size(), 10u);
+  EXPECT_LE(m.grouping.misclassification, 0.08);
+}
+
 TEST(Extract, ToldTheKernelsGroupingIsOneMoreCandidate) {
   // Hopkins' two_cranes_g13 told two groups: of the nine merging starts' groupings, the one the
   // charged cost keeps mixes the two cranes (42.9 % of the points misclassified). The ordered

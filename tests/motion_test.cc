@@ -94,6 +94,17 @@ TEST(Motion, NoiseScaleIsTheResidualOfIndependentTrackerNoise) {
   }
 }
 
+TEST(Motion, WhiteTrackerNoiseIsMeasuredWhateverTheMotion) {
+  // A turning three-link chain with noise σ per coordinate: the third differences of its edges
+  // leave the motion out and the white noise in; w is the residual it leaves a point, 2σ.
+  for (double sigma : {0.25, 1.0, 3.0}) {
+    const Case c = chain_case(3, sigma);
+    PartsResult r = given_parts(c.scene.tracks, c.tri, c.scene.part_of_point);
+    const MotionResult m = group_by_motion(c.scene.tracks, c.tri, c.filter, MotionOptions{}, 1, &r);
+    EXPECT_NEAR(m.white, 2 * sigma, 0.03 * 2 * sigma) << sigma;
+  }
+}
+
 TEST(Motion, NoiseScaleOfAPartAcrossAHingeIsItsMainLinksNoise) {
   // One part over a link and a third of the next one's points (the rest in no part): its
   // least-squares fit follows neither, and the median residual under it measures the hinge's

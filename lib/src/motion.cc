@@ -110,21 +110,67 @@ void add_seeds(DisjointSets sets, int frames, int num_objects, int least, std::v
   }
 }
 
+// The scale of step 1's test for a pair of parts (motion.h, step 1b). The first rounds test
+// d ≤ merge_scale · s. Under white tracker noise alone (independent over points and frames) two
+// pieces of one body move apart by an excess of about √(1.5 / h) · w, h = n_A n_B / (n_A + n_B)
+// and w the residual such noise leaves a point under a rigid fit from frame 0 (2σ, σ per
+// coordinate): the union's fit has 3 freedoms a frame fewer, each taking 2σ² (the noise of
+// frame 0 and of frame t), spread over h points. An elastic field, smooth across a body, does not
+// average out so, and its part e of the residual stays. The second rounds test
+// d ≤ merge_scale · min(s, √(e² + 1.5 w² / h)): never merging what the first test parts, but
+// parting what white noise, however much of s it is, could not have moved apart so far.
+struct MergeScale {
+  double s = 0;
+  double elastic2 = -1;  // e², px²; negative: the first rounds' test, d ≤ merge_scale · s
+  double white2 = 0;     // w², px²
+  bool paired() const { return elastic2 >= 0; }
+  double at(double h) const { return std::min(s, std::sqrt(elastic2 + 1.5 * white2 / h)); }
+};
+
 // The merging of step 1 (and 2c) over the candidate pairs `adjacent`. Not told, whether two
-// parts are one body is the question: the excess d, a displacement per point, at most `limit`.
-// Told the number of parts (`keep` > 0), the K parts that explain the points best are: the
-// merge that adds the least to the total residual, d² · n_A n_B / (n_A + n_B) per frame (Ward's
-// criterion), so that a few stray points do not outweigh a body.
+// parts are one body is the question: the excess d, a displacement per point, at most `limit`
+// (merge_scale · s; with a paired `scale`, d / scale.at(h) at most merge_scale). Told the number
+// of parts (`keep` > 0), the K parts that explain the points best are: the merge that adds the
+// least to the total residual, d² · n_A n_B / (n_A + n_B) per frame (Ward's criterion), so that
+// a few stray points do not outweigh a body.
 template <class Sums>
 int merge_parts(const std::set<std::pair<int, int>>& adjacent, double limit, int keep, std::vector<Sums>* sums,
-                std::vector<double>* residual, DisjointSets* merged_into, int threads) {
-  auto cost = [keep](const Sums& a, const Sums& b, double ra, double rb) {
+                std::vector<double>* residual, DisjointSets* merged_into, int threads,
+                const MergeScale& scale = MergeScale()) {
+  const bool paired = keep == 0 && scale.paired();
+  if (paired) limit /= scale.s;
+  auto cost = [keep, paired, &scale](const Sums& a, const Sums& b, double ra, double rb) {
     const double d = excess(a, b, ra, rb);
+    if (paired) return d / scale.at(a.n * b.n / (a.n + b.n));
     if (keep == 0) return d;
     return d * d * a.n * b.n / (a.n + b.n);
   };
   return merge_greedily(adjacent, limit, keep, sums, residual, merged_into, threads, cost,
                         [](const Sums* s) { return s->residual(); });
+}
+
+// w², the squared residual that white tracker noise leaves a point under a rigid fit from frame
+// 0 (4σ², σ per coordinate), from the third differences in time of the Delaunay edges' vectors:
+// a body's translation drops out of an edge, its rotation nearly (|edge| ω³ per frame), and an
+// elastic field smooth in time too, while white noise gives each coordinate of an edge's third
+// difference the variance 2 · 20 σ², so that the median of its squared length is 80 ln 2 · σ².
+// At most 64 differences an edge, evenly spaced; those of frames where both ends are seen.
+// 0 with fewer than four frames.
+double white_noise2(const Trajectories& tracks, const Triangulation& tri) {
+  const int frames = tracks.num_frames;
+  if (frames < 4) return 0;
+  const int step = std::max(1, (frames - 3) / 64);
+  std::vector<double> q;
+  for (const auto& [a, b] : tri.edges) {
+    for (int t = 1; t + 2 < frames; t += step) {
+      bool seen = true;
+      for (int k = t - 1; k <= t + 2; ++k) seen = seen && tracks.visible(k, a) && tracks.visible(k, b);
+      if (!seen) continue;
+      auto edge = [&](int k) -> Eigen::Vector2d { return tracks.at(k, b) - tracks.at(k, a); };
+      q.push_back((edge(t + 2) - 3 * edge(t + 1) + 3 * edge(t) - edge(t - 1)).squaredNorm());
+    }
+  }
+  return q.empty() ? 0 : 4 * upper_median(std::move(q)) / (80 * std::log(2.0));
 }
 
 // The points in no part (label −1) grouped as step 1 merges parts, from one point each: two
@@ -133,7 +179,7 @@ int merge_parts(const std::set<std::pair<int, int>>& adjacent, double limit, int
 // edges' components, a chain of near-rigid edges across a hinge does not join two links: each
 // merge must fit the whole group.
 DisjointSets motion_sets(const Trajectories& tracks, const Triangulation& tri, const std::vector<int>& sample,
-                         Complex origin, double limit, const std::vector<int>& label) {
+                         Complex origin, double limit, const MergeScale& scale, const std::vector<int>& label) {
   const int n = static_cast<int>(label.size());
   std::vector<int> loose, index(n, -1);
   for (int i = 0; i < n; ++i) {
@@ -150,19 +196,19 @@ DisjointSets motion_sets(const Trajectories& tracks, const Triangulation& tri, c
     if (index[a] >= 0 && index[b] >= 0) pairs.insert({index[a], index[b]});
   }
   DisjointSets merged(static_cast<int>(loose.size()));
-  merge_parts(pairs, limit, 0, &sums, &residual, &merged, 1);
+  merge_parts(pairs, limit, 0, &sums, &residual, &merged, 1, scale);
   DisjointSets sets(n);
   for (size_t k = 0; k < loose.size(); ++k) sets.unite(loose[merged.find(static_cast<int>(k))], loose[k]);
   return sets;
 }
 
-// Rounds of steps 1, 2 and 2b under one model; returns the number of merges. The rounds end
-// when one leaves the parts as it found them, or after kRounds, a bound. Told the number of
-// parts (`told` > 0), one round of step 2c instead.
+// Rounds of steps 1, 2 and 2b under one model, step 1 at `scale` (and 2b's grouping); returns
+// the number of merges. The rounds end when one leaves the parts as it found them, or after
+// kRounds, a bound. Told the number of parts (`told` > 0), one round of step 2c instead.
 template <class Sums>
 int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const FilterResult& filter,
                      const MotionOptions& options, int min_triangles, int told, Fits<Sums> fits, double noise,
-                     Complex origin, PartsResult* result, int threads) {
+                     Complex origin, PartsResult* result, int threads, const MergeScale& scale = MergeScale()) {
   std::vector<Part>& parts = result->parts;
   const int n = tracks.num_points();
   const std::vector<int>& sample = fits.sample;
@@ -178,7 +224,7 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
     const int num_parts = static_cast<int>(parts.size());
     DisjointSets merged_into(num_parts);  // a set's representative is its lowest id, the survivor
     merges += merge_parts(candidate_pairs(tri, label, num_parts, telling), options.merge_scale * noise,
-                          telling ? told : 0, &sums, &residual, &merged_into, threads);
+                          telling ? told : 0, &sums, &residual, &merged_into, threads, scale);
 
     std::vector<Part> merged;
     std::vector<Sums> merged_sums;
@@ -279,7 +325,8 @@ int merge_and_assign(const Trajectories& tracks, const Triangulation& tri, const
     if (options.rigid_frames) {  // which gives seeds their frames, as in step 0
       DisjointSets sets = options.model == MotionModel::kAffine
                                     ? rigid_edge_sets(tri, filter, label)
-                                    : motion_sets(tracks, tri, sample, origin, options.merge_scale * noise, label);
+                                    : motion_sets(tracks, tri, sample, origin, options.merge_scale * noise, scale,
+                                                  label);
       add_seeds(std::move(sets), tracks.num_frames, filter.num_objects, least_fit<Sums>(), &label, &parts);
     }
     sum_parts(tracks, parts, sample, origin, threads, &sums, &residual);  // the refit
@@ -400,6 +447,7 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   constexpr int kFinerScales = 12;
   const PartsResult given = told > 0 ? *result : PartsResult();
   MotionOptions scaled = options;  // at the scale that found the parts, which step 2c keeps
+  MergeScale merging;               // step 1's test: the first rounds', or step 1b's
   // The rounds from the pyramid's parts and their fits, at out.noise.
   auto rounds = [&](auto fits) {
     PartsResult best;
@@ -408,7 +456,7 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     for (int finer = 0;; ++finer) {
       const bool last = told == 0 || finer == kFinerScales;
       out.merges = merge_and_assign(tracks, tri, filter, scaled, min_triangles, 0, last ? std::move(fits) : fits,
-                                    out.noise, origin, result, threads);
+                                    out.noise, origin, result, threads, merging);
       const int found = static_cast<int>(result->parts.size());
       if (told == 0 || found >= told) break;
       if (found > best_found) {
@@ -499,7 +547,27 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     out.noise = std::max(object_noise(*result, trimmed_own(tracks, *result, fits, origin, threads), filter.num_objects, min_triangles), floor);
     if (told == 0) {
       const std::vector<Part> pyramid = result->parts;
+      const PartsResult start = options.model == MotionModel::kPlanar ? *result : PartsResult();
+      merging = MergeScale{out.noise};
       find(std::move(fits));
+      // 1b. The rounds again from the pyramid's parts, step 1 at each pair's scale, with e
+      // measured on the parts they found (the links' scale: the pyramid's patches of dense
+      // tracks fit away part of an elastic field) and, where the first s was the larger, on that.
+      if (options.model == MotionModel::kPlanar) {
+        const double found = object_noise(*result, trimmed_own(tracks, *result, planar_fits(), origin, threads),
+                                          filter.num_objects, min_triangles);
+        const double top = std::max(out.noise, found);
+        const double measured = white_noise2(tracks, tri);
+        out.white = std::sqrt(measured);
+        const double white2 = std::min(measured, top * top);
+        merging = MergeScale{out.noise, top * top - white2, white2};
+        // The same test as the first at every pair (h ≤ n / 4): nothing would change.
+        const double most_h = tracks.num_points() / 4.0;
+        if (merging.at(most_h) < out.noise) {
+          *result = start;
+          find(planar_fits());
+        }
+      }
       const SubspaceSetting subspaces(tracks, tri, out.noise);
       restore_parts(pyramid, subspaces, options.rigid_frames, result);
       out.merges += merge_by_subspace(tracks, tri, out.noise, origin, result, threads);

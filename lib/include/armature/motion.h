@@ -86,6 +86,21 @@
 //    keeps step 0's rigid edges. Then every part's motion is
 //    refitted to its points and steps 1, 2 and 2b run again, until a round leaves the parts as it
 //    found them (at most 8 rounds). s is not re-measured.
+// 1b. Not told, under the planar model, once the rounds end: they run again from the pyramid's
+//    parts with step 1's test (and 2b's grouping) at each pair's size,
+//        d ≤ merge_scale · min(s, √(e² + 1.5 w² / h)),   h = n_A n_B / (n_A + n_B).
+//    w is the residual that white tracker noise leaves a point under a rigid fit from frame 0
+//    (2σ, σ per coordinate), measured from the third differences in time of the Delaunay edges'
+//    vectors (a body's translation, nearly all its rotation and an elastic field smooth in time
+//    drop out of them); e² = max(s, s′)² − w² is the rest, s′ the scale measured on the parts the
+//    first rounds found (the links' scale: the pyramid's small patches of dense tracks fit away
+//    part of an elastic field, and e must be the field between pieces of a link). Under white
+//    noise alone two pieces of one body move apart by about √(1.5 / h) · w (the union's fit has
+//    three freedoms a frame fewer, each taking 2σ², over h points), and d ≤ merge_scale · s does
+//    not see their size: where tracker noise is most of s it merged links whose hinges turn by
+//    less (the human at σ 2 px: 23.9 % misclassified; 6.5 % after 1b). The test never merges what
+//    the first one parts; it is skipped where it is the first one at every pair (h ≤ n / 4), as
+//    where tracker noise is far below s (Hopkins).
 // 2c. Told the number of parts K (extract's `groups`), once the rounds end: while there are more
 //    than K parts, the pair whose merge adds least to the total residual (d² n_A n_B / (n_A + n_B),
 //    Ward's criterion) merges, adjacent or not and whatever d; then every
@@ -205,6 +220,7 @@ const SettingsTable<MotionOptions>& motion_settings();
 
 struct MotionResult {
   double noise = 0;  // s, pixels
+  double white = 0;  // w, pixels: the residual white tracker noise leaves a point (step 1b; not told, planar)
   int merges = 0;
 };
 
