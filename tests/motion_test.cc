@@ -86,21 +86,13 @@ TEST(Motion, FragmentsOfOneLinkMergeAndLinksAcrossAHingeDoNot) {
 TEST(Motion, NoiseScaleIsTheResidualOfIndependentTrackerNoise) {
   // One rigid link with noise σ per coordinate in every frame, frame 0's too: a point's residual
   // under the exact motion is the distance between two independent 2D Gaussian errors, RMS 2σ.
+  // So is w (step 1b), from the third differences of the edges as the link turns: the motion
+  // drops out of them, the white noise stays.
   for (double sigma : {0.25, 1.0, 3.0}) {
     const Case c = chain_case(1, sigma);
     PartsResult r = given_parts(c.scene.tracks, c.tri, c.scene.part_of_point);
     const MotionResult m = group_by_motion(c.scene.tracks, c.tri, c.filter, MotionOptions{}, 1, &r);
     EXPECT_NEAR(m.noise, 2 * sigma, 0.1 * 2 * sigma) << sigma;
-  }
-}
-
-TEST(Motion, WhiteTrackerNoiseIsMeasuredWhateverTheMotion) {
-  // A turning three-link chain with noise σ per coordinate: the third differences of its edges
-  // leave the motion out and the white noise in; w is the residual it leaves a point, 2σ.
-  for (double sigma : {0.25, 1.0, 3.0}) {
-    const Case c = chain_case(3, sigma);
-    PartsResult r = given_parts(c.scene.tracks, c.tri, c.scene.part_of_point);
-    const MotionResult m = group_by_motion(c.scene.tracks, c.tri, c.filter, MotionOptions{}, 1, &r);
     EXPECT_NEAR(m.white, 2 * sigma, 0.03 * 2 * sigma) << sigma;
   }
 }

@@ -100,7 +100,7 @@
 //    not see their size: where tracker noise is most of s it merged links whose hinges turn by
 //    less (the human at σ 2 px: 23.9 % misclassified; 6.5 % after 1b). The test never merges what
 //    the first one parts; it is skipped where it is the first one at every pair (h ≤ n / 4), as
-//    where tracker noise is far below s (Hopkins).
+//    where tracker noise is far below s (on Hopkins it changes no grouping).
 // 2c. Told the number of parts K (extract's `groups`), once the rounds end: while there are more
 //    than K parts, the pair whose merge adds least to the total residual (d² n_A n_B / (n_A + n_B),
 //    Ward's criterion) merges, adjacent or not and whatever d; then every
