@@ -543,19 +543,21 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   };
   std::vector<Candidate> candidates;
   std::vector<char> joined;  // the points step 2f joined (not told)
+  // The noise of the parts as they stand, each under its own fit (`fits`, of *result).
+  auto parts_noise = [&](const auto& fits) {
+    return object_noise(*result, trimmed_own(tracks, *result, fits, origin, threads), filter.num_objects,
+                        min_triangles);
+  };
   auto stage = [&](auto fits) {  // of the pyramid's parts
-    out.noise = std::max(object_noise(*result, trimmed_own(tracks, *result, fits, origin, threads), filter.num_objects, min_triangles), floor);
+    out.noise = std::max(parts_noise(fits), floor);
     if (told == 0) {
-      const std::vector<Part> pyramid = result->parts;
-      const PartsResult start = options.model == MotionModel::kPlanar ? *result : PartsResult();
-      merging = MergeScale{out.noise};
+      const PartsResult pyramid = *result;
       find(std::move(fits));
       // 1b. The rounds again from the pyramid's parts, step 1 at each pair's scale, with e
       // measured on the parts they found (the links' scale: the pyramid's patches of dense
       // tracks fit away part of an elastic field) and, where the first s was the larger, on that.
       if (options.model == MotionModel::kPlanar) {
-        const double found = object_noise(*result, trimmed_own(tracks, *result, planar_fits(), origin, threads),
-                                          filter.num_objects, min_triangles);
+        const double found = parts_noise(planar_fits());
         const double top = std::max(out.noise, found);
         const double measured = white_noise2(tracks, tri);
         out.white = std::sqrt(measured);
@@ -564,12 +566,12 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
         // The same test as the first at every pair (h ≤ n / 4): nothing would change.
         const double most_h = tracks.num_points() / 4.0;
         if (merging.at(most_h) < out.noise) {
-          *result = start;
+          *result = pyramid;
           find(planar_fits());
         }
       }
       const SubspaceSetting subspaces(tracks, tri, out.noise);
-      restore_parts(pyramid, subspaces, options.rigid_frames, result);
+      restore_parts(pyramid.parts, subspaces, options.rigid_frames, result);
       out.merges += merge_by_subspace(tracks, tri, out.noise, origin, result, threads);
       assign_by_subspace(tracks, subspaces, options.rigid_frames ? 2 : 1, origin, result, threads);
       join_by_subspace(tracks, subspaces, options.assign_scale, options.rigid_frames ? 2 : 1, origin, result, &joined,
