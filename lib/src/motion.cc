@@ -110,23 +110,6 @@ void add_seeds(DisjointSets sets, int frames, int num_objects, int least, std::v
   }
 }
 
-// The scale of step 1's test for a pair of parts (motion.h, step 1b). The first rounds test
-// d ≤ merge_scale · s. Under white tracker noise alone (independent over points and frames) two
-// pieces of one body move apart by an excess of about √(1.5 / h) · w, h = n_A n_B / (n_A + n_B)
-// and w the residual such noise leaves a point under a rigid fit from frame 0 (2σ, σ per
-// coordinate): the union's fit has 3 freedoms a frame fewer, each taking 2σ² (the noise of
-// frame 0 and of frame t), spread over h points. An elastic field, smooth across a body, does not
-// average out so, and its part e of the residual stays. The second rounds test
-// d ≤ merge_scale · min(s, √(e² + 1.5 w² / h)): never merging what the first test parts, but
-// parting what white noise, however much of s it is, could not have moved apart so far.
-struct MergeScale {
-  double s = 0;
-  double elastic2 = -1;  // e², px²; negative: the first rounds' test, d ≤ merge_scale · s
-  double white2 = 0;     // w², px²
-  bool paired() const { return elastic2 >= 0; }
-  double at(double h) const { return std::min(s, std::sqrt(elastic2 + 1.5 * white2 / h)); }
-};
-
 // The merging of step 1 (and 2c) over the candidate pairs `adjacent`. Not told, whether two
 // parts are one body is the question: the excess d, a displacement per point, at most `limit`
 // (merge_scale · s; with a paired `scale`, d / scale.at(h) at most merge_scale). Told the number
@@ -150,27 +133,59 @@ int merge_parts(const std::set<std::pair<int, int>>& adjacent, double limit, int
 }
 
 // w², the squared residual that white tracker noise leaves a point under a rigid fit from frame
-// 0 (4σ², σ per coordinate), from the third differences in time of the Delaunay edges' vectors:
-// a body's translation drops out of an edge, its rotation nearly (|edge| ω³ per frame), and an
-// elastic field smooth in time too, while white noise gives each coordinate of an edge's third
-// difference the variance 2 · 20 σ², so that the median of its squared length is 80 ln 2 · σ².
-// At most 64 differences an edge, evenly spaced; those of frames where both ends are seen.
-// 0 with fewer than four frames.
+// 0 (4σ², σ per coordinate), from the third differences in time of the Delaunay edges: a body's
+// translation drops out of them and an elastic field smooth in time too. Of an edge's vector,
+// white noise gives each coordinate of the third difference the variance 2 · 20 σ², so that the
+// median of its squared length is 80 ln 2 · σ²; but the vector keeps the body's rotation, |edge|
+// (2 sin(ω/2))³ a frame at ω rad a frame, which on a fast-turning link is more than the noise
+// (a Box2D chain's distal links: w 0.78 px without noise). Of an edge's length the rotation
+// drops out too, and white noise gives the third difference the variance 20 · 2σ² of the
+// difference of its ends' noise along it, so that the median of its square is 40 · 0.455 σ²
+// (0.455 the median of χ²₁), when the edge is long beside the noise: a length is a norm, and on
+// an edge as short as the noise it varies less (an edge of 3σ takes about 1 % off w, one of σ
+// much more). Each estimate is too high where its own cause is, never too low, so w² is the
+// smaller: of the vectors', and of the lengths' over the edges whose median length is at least
+// 3 times the vectors' w (where at least 64 differences are left). At most 64 differences an
+// edge, evenly spaced; those of frames where both ends are seen. 0 with fewer than four frames.
 double white_noise2(const Trajectories& tracks, const Triangulation& tri) {
   const int frames = tracks.num_frames;
   if (frames < 4) return 0;
   const int step = std::max(1, (frames - 3) / 64);
-  std::vector<double> q;
+  std::vector<double> by_vector, by_length, lengths;
+  std::vector<std::pair<double, size_t>> edge_ends;  // per edge: its median length, the end of its differences
   for (const auto& [a, b] : tri.edges) {
+    lengths.clear();
     for (int t = 1; t + 2 < frames; t += step) {
       bool seen = true;
       for (int k = t - 1; k <= t + 2; ++k) seen = seen && tracks.visible(k, a) && tracks.visible(k, b);
       if (!seen) continue;
-      auto edge = [&](int k) -> Eigen::Vector2d { return tracks.at(k, b) - tracks.at(k, a); };
-      q.push_back((edge(t + 2) - 3 * edge(t + 1) + 3 * edge(t) - edge(t - 1)).squaredNorm());
+      Eigen::Vector2d edge[4];
+      double length[4];
+      for (int k = 0; k < 4; ++k) {
+        edge[k] = tracks.at(t - 1 + k, b) - tracks.at(t - 1 + k, a);
+        length[k] = edge[k].norm();
+      }
+      by_vector.push_back((edge[3] - 3 * edge[2] + 3 * edge[1] - edge[0]).squaredNorm());
+      const double third = length[3] - 3 * length[2] + 3 * length[1] - length[0];
+      by_length.push_back(third * third);
+      lengths.push_back(length[1]);
     }
+    edge_ends.emplace_back(lengths.empty() ? 0 : upper_median(lengths), by_length.size());
   }
-  return q.empty() ? 0 : 4 * upper_median(std::move(q)) / (80 * std::log(2.0));
+  if (by_vector.empty()) return 0;
+  const double vectors = 4 * upper_median(std::move(by_vector)) / (80 * std::log(2.0));
+  constexpr double kLongEdge = 3;  // × w
+  constexpr double kMedianChi2 = 0.454936;
+  std::vector<double> long_edges;
+  size_t start = 0;
+  for (const auto& [length, end] : edge_ends) {
+    if (length * length >= kLongEdge * kLongEdge * vectors) {
+      long_edges.insert(long_edges.end(), by_length.begin() + start, by_length.begin() + end);
+    }
+    start = end;
+  }
+  if (long_edges.size() < 64) return vectors;
+  return std::min(vectors, 4 * upper_median(std::move(long_edges)) / (40 * kMedianChi2));
 }
 
 // The points in no part (label −1) grouped as step 1 merges parts, from one point each: two
@@ -432,9 +447,12 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
               &result->part_of_point, &parts);
   }
   if (parts.empty()) return out;
+  // w², for step 0b's test and step 1b's (both under the planar model).
+  const double white2 = options.model == MotionModel::kPlanar ? white_noise2(tracks, tri) : 0;
+  out.white = std::sqrt(white2);
   // 0b. Splitting (under the planar model, with rigid_frames), before s is measured on the parts.
   if (options.model == MotionModel::kPlanar && options.rigid_frames) {
-    split_parts(tracks, tri, options.merge_scale, origin, result, threads);
+    split_parts(tracks, tri, options.merge_scale, white2, origin, result, threads);
   }
 
   // The noise scale s: the median residual of the labelled points under their own part's fit,
@@ -559,10 +577,8 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
       if (options.model == MotionModel::kPlanar) {
         const double found = parts_noise(planar_fits());
         const double top = std::max(out.noise, found);
-        const double measured = white_noise2(tracks, tri);
-        out.white = std::sqrt(measured);
-        const double white2 = std::min(measured, top * top);
-        merging = MergeScale{out.noise, top * top - white2, white2};
+        const double w2 = std::min(white2, top * top);
+        merging = MergeScale{out.noise, top * top - w2, w2};
         // The same test as the first at every pair (h ≤ n / 4): nothing would change.
         const double most_h = tracks.num_points() / 4.0;
         if (merging.at(most_h) < out.noise) {

@@ -273,6 +273,23 @@ double excess(const Sums& a, const Sums& b, double ra, double rb) {
   return std::sqrt(std::max(0.0, union_residual(a, b) - ra - rb) / (frames * h));
 }
 
+// The scale of step 1's test for a pair of parts (motion.h, step 1b). The first rounds test
+// d ≤ merge_scale · s. Under white tracker noise alone (independent over points and frames) two
+// pieces of one body move apart by an excess of about √(1.5 / h) · w, h = n_A n_B / (n_A + n_B)
+// and w the residual such noise leaves a point under a rigid fit from frame 0 (2σ, σ per
+// coordinate): the union's fit has 3 freedoms a frame fewer, each taking 2σ² (the noise of
+// frame 0 and of frame t), spread over h points. An elastic field, smooth across a body, does not
+// average out so, and its part e of the residual stays. The second rounds test
+// d ≤ merge_scale · min(s, √(e² + 1.5 w² / h)): never merging what the first test parts, but
+// parting what white noise, however much of s it is, could not have moved apart so far.
+struct MergeScale {
+  double s = 0;
+  double elastic2 = -1;  // e², px²; negative: the first rounds' test, d ≤ merge_scale · s
+  double white2 = 0;     // w², px²
+  bool paired() const { return elastic2 >= 0; }
+  double at(double h) const { return std::min(s, std::sqrt(elastic2 + 1.5 * white2 / h)); }
+};
+
 // The parts' fits under one model, at the frames `sample`: per part its sums and residual, per
 // point its residual under its own part's fit corrected for the fit's freedom (−1 for a point in
 // no part, or in a part too small to leave any).

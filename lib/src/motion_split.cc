@@ -38,12 +38,12 @@ double local_noise(const Trajectories& tracks, const Triangulation& tri, const s
 // motion that explains it better and both are refitted, until no point moves (at most 12
 // times, at the frames `search`); of the three, the division of least total residual at the
 // frames `sample`. `side` is per point of `points` (1: the second motion), d the two motions'
-// excess (step 1) and `spread` the larger of the two halves' median residuals under their own
-// fits (corrected for the fits' freedom), both at `sample`. Empty `side` when no division
+// excess (step 1), `h` = n_A n_B / (n_A + n_B) and `spread` the larger of the two halves' median
+// residuals under their own fits (corrected for the fits' freedom), at `sample`. Empty `side` when no division
 // leaves each half kLeastHalf points.
 struct Division {
   std::vector<char> side;
-  double d = 0, spread = 0;
+  double d = 0, spread = 0, h = 0;
 };
 Division divide_in_two(const Trajectories& tracks, const std::vector<int>& search, const std::vector<int>& sample,
                        Complex origin, const std::vector<int>& points) {
@@ -97,6 +97,7 @@ Division divide_in_two(const Trajectories& tracks, const std::vector<int>& searc
     for (size_t k = 0; k < n; ++k) (side[k] ? in_b : in_a).push_back(points[k]);
     best.side = std::move(side);
     best.d = excess(a, b, ra, rb);
+    best.h = a.n * b.n / (a.n + b.n);
     best.spread = std::max(median_residual(tracks, sample, in_a, motion_of(a), origin) * freedom(a),
                            median_residual(tracks, sample, in_b, motion_of(b), origin) * freedom(b));
   }
@@ -113,11 +114,21 @@ double affine_spread(const Trajectories& tracks, const std::vector<int>& points,
   return median_residual(tracks, sample, points, motion_of(sums), origin) * freedom(sums);
 }
 
+// The scale of the split test for a division: step 1b's pair scale (motion.h), with e² and w²
+// measured on the halves (the larger half's spread² = e² + w²), so that the halves part where
+// step 1b's test would not merge them: two rigid links whose hinge turns by less than the
+// part's noise but by more than white noise moves two pieces of one body apart. At most the
+// spread, step 1's own test.
+double split_scale(const Division& v, double white2) {
+  const double w2 = std::min(white2, v.spread * v.spread);
+  return MergeScale{v.spread, v.spread * v.spread - w2, w2}.at(v.h);
+}
+
 }  // namespace
 
 // The divisions are searched at kSubspaceFrames frames, as is the local noise, and judged at
 // kDecisionFrames, as merges are.
-int split_parts(const Trajectories& tracks, const Triangulation& tri, double merge_scale, Complex origin,
+int split_parts(const Trajectories& tracks, const Triangulation& tri, double merge_scale, double white2, Complex origin,
                 PartsResult* result, int threads) {
   const std::vector<int> sample = decision_frames(tracks.num_frames, kDecisionFrames);
   const std::vector<int> search = decision_frames(tracks.num_frames, kSubspaceFrames);
@@ -143,7 +154,7 @@ int split_parts(const Trajectories& tracks, const Triangulation& tri, double mer
       if (points[w].size() < 8) continue;
       Division division = divide_in_two(tracks, search, sample, origin, points[w]);
       if (division.side.empty() || division.spread > merge_scale * local ||
-          division.d <= merge_scale * division.spread || affine_spread(tracks, points[w], origin) < local / 2) {
+          division.d <= merge_scale * split_scale(division, white2) || affine_spread(tracks, points[w], origin) < local / 2) {
         continue;
       }
       divisions[w] = std::move(division);

@@ -15,7 +15,7 @@ namespace armature::stage5b {
 // that, unless one affine subspace explains the part within half the local noise (a body
 // turning in depth). A half keeps the part's object and the triangles whose corners are all
 // its own, and takes the next part id. Returns the number of splits; the same at any `threads`.
-int split_parts(const Trajectories& tracks, const Triangulation& tri, double merge_scale, Complex origin,
+int split_parts(const Trajectories& tracks, const Triangulation& tri, double merge_scale, double white2, Complex origin,
                 PartsResult* result, int threads);
 
 }  // namespace armature::stage5b

@@ -220,7 +220,7 @@ const SettingsTable<MotionOptions>& motion_settings();
 
 struct MotionResult {
   double noise = 0;  // s, pixels
-  double white = 0;  // w, pixels: the residual white tracker noise leaves a point (step 1b; not told, planar)
+  double white = 0;  // w, pixels: the residual white tracker noise leaves a point (steps 0b and 1b; planar)
   int merges = 0;
 };
 
