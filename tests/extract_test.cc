@@ -486,6 +486,26 @@ TEST(Extract, APyramidPartAcrossHingesIsSplitWhereTwoRigidMotionsExplainIt) {
   EXPECT_EQ(m.joints.matched, 3);
 }
 
+TEST(Extract, APyramidPartAcrossAHingeTurningByLessThanTheNoiseScaleIsSplit) {
+  // The finger (seed 4) of rigid links at a quarter of the joints' usual swing: hinged links
+  // move apart by less than merge_scale times the halves' own residual, and step 0b kept the
+  // pyramid's parts across them whole (46.8 % misclassified: checked). Their pieces' excess is
+  // still far more than white noise gives two pieces of one body, √(1.5 / h) w, and step 0b
+  // splits at step 1b's pair scale: every link a part.
+  synth::SynthOptions o;
+  o.scene = "finger";
+  o.seed = 4;
+  o.simulation.amplitude = 0.25;
+  o.features.spacing = 1.5;
+  o.features.sigma = 0.5;
+  o.features.elastic = 0;
+  const synth::SynthOutput data = synth::generate(o);
+  const Model model = extract(data.tracks, ExtractOptions{});
+  const eval::Metrics m = eval::score(data.truth, model);
+  EXPECT_EQ(model.parts.size(), data.truth.parts.size());
+  EXPECT_LE(m.grouping.misclassification, 0.01);
+}
+
 TEST(Extract, UnderWhiteTrackerNoisePiecesOfOneBodyAreJudgedAtTheirSize) {
   // The human at σ 2 px (elastic 1, seed 1): tracker noise is most of s (3.4 px), and the test
   // d ≤ merge_scale · s merged links whose hinges turn by less than that (23.9 % misclassified,

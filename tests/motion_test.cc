@@ -97,6 +97,23 @@ TEST(Motion, NoiseScaleIsTheResidualOfIndependentTrackerNoise) {
   }
 }
 
+TEST(Motion, WhiteNoiseOfAFastTurningLinkIsNotItsTurn) {
+  // One rigid link spinning at 0.6 rad a frame: the third differences of its edges' vectors keep
+  // the turn, |edge| (2 sin 0.3)³ ≈ 2.5 px a frame on its 12 px edges, beside white noise's
+  // √40 σ (w from them alone: 1.22 px at σ 0.5, 2.15 at σ 1: checked); their lengths do not.
+  for (double sigma : {0.5, 1.0}) {
+    synth::ChainSceneOptions o = synth::chain_options(1, 100, sigma);
+    o.root_turn = 0.6 * (o.frames - 1);
+    Case c{synth::make_chain(o), {}, {}};
+    c.tri = triangulate(first_frame(c.scene.tracks));
+    c.filter = filter_triangles(c.scene.tracks, c.tri, FilterOptions{});
+    PartsResult r = given_parts(c.scene.tracks, c.tri, c.scene.part_of_point);
+    const MotionResult m = group_by_motion(c.scene.tracks, c.tri, c.filter, MotionOptions{}, 1, &r);
+    EXPECT_NEAR(m.white, 2 * sigma, 0.03 * 2 * sigma) << sigma;
+    EXPECT_NEAR(m.noise, 2 * sigma, 0.1 * 2 * sigma) << sigma;
+  }
+}
+
 TEST(Motion, NoiseScaleOfAPartAcrossAHingeIsItsMainLinksNoise) {
   // One part over a link and a third of the next one's points (the rest in no part): its
   // least-squares fit follows neither, and the median residual under it measures the hinge's

@@ -48,8 +48,13 @@
 //    residual) and split in two where each half's median residual under its own motion is
 //    within merge_scale times the local noise — the median over the triangles of the residual
 //    of their three points under their own rigid fit, which few hinges inflate — and the two
-//    motions' excess d (step 1) is more than merge_scale times that median: the halves would not
-//    merge. The halves are offered again. Not where one affine subspace of dimension 3 explains
+//    motions' excess d (step 1) is more than merge_scale · min(r, √(e² + 1.5 w² / h)), r the
+//    larger half's median residual, e² = r² − w² and w, h as in step 1b: the halves would not
+//    merge. At r alone (step 1's test) two rigid links whose hinge turns by less than their
+//    noise stayed one part, though their pieces move apart by far more than white noise moves
+//    two pieces of one body (the finger at a quarter of its swing without elastic noise: one
+//    part for three, 46.8 % misclassified; a 4-link chain at 0.1 rad: s 1.4 px on links of
+//    0.95). The halves are offered again. Not where one affine subspace of dimension 3 explains
 //    the part's points within half the local noise: planar tracker noise leaves an affine fit
 //    about 1/√2 of the triangles' residual (the rigid fit carries the frame-0 noise too), so a
 //    part that the subspace explains much better than that is a body turning in depth, whose
@@ -90,9 +95,11 @@
 //    parts with step 1's test (and 2b's grouping) at each pair's size,
 //        d ≤ merge_scale · min(s, √(e² + 1.5 w² / h)),   h = n_A n_B / (n_A + n_B).
 //    w is the residual that white tracker noise leaves a point under a rigid fit from frame 0
-//    (2σ, σ per coordinate), measured from the third differences in time of the Delaunay edges'
-//    vectors (a body's translation, nearly all its rotation and an elastic field smooth in time
-//    drop out of them); e² = max(s, s′)² − w² is the rest, s′ the scale measured on the parts the
+//    (2σ, σ per coordinate), measured from the third differences in time of the Delaunay edges
+//    (a body's translation and an elastic field smooth in time drop out of them): the smaller of
+//    the scale of their vectors' and of their lengths' (on edges at least 3 w long), for the
+//    vectors keep a fast turn (a Box2D chain's distal links: 0.78 px without noise) and a
+//    length varies less than the noise on an edge as short as the noise; e² = max(s, s′)² − w² is the rest, s′ the scale measured on the parts the
 //    first rounds found (the links' scale: the pyramid's small patches of dense tracks fit away
 //    part of an elastic field, and e must be the field between pieces of a link). Under white
 //    noise alone two pieces of one body move apart by about √(1.5 / h) · w (the union's fit has
