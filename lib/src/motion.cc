@@ -144,17 +144,25 @@ int merge_parts(const std::set<std::pair<int, int>>& adjacent, double limit, int
 // (0.455 the median of χ²₁), when the edge is long beside the noise: a length is a norm, and on
 // an edge as short as the noise it varies less (an edge of 3σ takes about 1 % off w, one of σ
 // much more). Each estimate is too high where its own cause is, never too low, so w² is the
-// smaller: of the vectors', and of the lengths' over the edges whose median length is at least
+// smaller: of the vectors', and of the lengths' over the edges whose mean length is at least
 // 3 times the vectors' w (where at least 64 differences are left). At most 64 differences an
 // edge, evenly spaced; those of frames where both ends are seen. 0 with fewer than four frames.
-double white_noise2(const Trajectories& tracks, const Triangulation& tri) {
+double white_noise2(const Trajectories& tracks, const Triangulation& tri, int threads) {
   const int frames = tracks.num_frames;
   if (frames < 4) return 0;
   const int step = std::max(1, (frames - 3) / 64);
-  std::vector<double> by_vector, by_length, lengths;
-  std::vector<std::pair<double, size_t>> edge_ends;  // per edge: its median length, the end of its differences
-  for (const auto& [a, b] : tri.edges) {
-    lengths.clear();
+  const int per_edge = (frames - 4) / step + 1;  // differences an edge has at most
+  const int num_edges = static_cast<int>(tri.edges.size());
+  // Per edge, in slots of per_edge: the squared third differences of its vector and its length;
+  // its count and mean length. Filled in parallel, read in edge order.
+  std::vector<double> by_vector(static_cast<size_t>(num_edges) * per_edge), by_length(by_vector.size());
+  std::vector<int> count(num_edges, 0);
+  std::vector<double> mean_length(num_edges, 0);
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (int e = 0; e < num_edges; ++e) {
+    const auto [a, b] = tri.edges[e];
+    const size_t slot = static_cast<size_t>(e) * per_edge;
+    double sum = 0;
     for (int t = 1; t + 2 < frames; t += step) {
       bool seen = true;
       for (int k = t - 1; k <= t + 2; ++k) seen = seen && tracks.visible(k, a) && tracks.visible(k, b);
@@ -165,24 +173,28 @@ double white_noise2(const Trajectories& tracks, const Triangulation& tri) {
         edge[k] = tracks.at(t - 1 + k, b) - tracks.at(t - 1 + k, a);
         length[k] = edge[k].norm();
       }
-      by_vector.push_back((edge[3] - 3 * edge[2] + 3 * edge[1] - edge[0]).squaredNorm());
       const double third = length[3] - 3 * length[2] + 3 * length[1] - length[0];
-      by_length.push_back(third * third);
-      lengths.push_back(length[1]);
+      by_vector[slot + count[e]] = (edge[3] - 3 * edge[2] + 3 * edge[1] - edge[0]).squaredNorm();
+      by_length[slot + count[e]] = third * third;
+      ++count[e];
+      sum += length[1];
     }
-    edge_ends.emplace_back(lengths.empty() ? 0 : upper_median(lengths), by_length.size());
+    if (count[e] > 0) mean_length[e] = sum / count[e];
   }
-  if (by_vector.empty()) return 0;
-  const double vectors = 4 * upper_median(std::move(by_vector)) / (80 * std::log(2.0));
+  std::vector<double> vectors_q;
+  for (int e = 0; e < num_edges; ++e) {
+    const size_t slot = static_cast<size_t>(e) * per_edge;
+    vectors_q.insert(vectors_q.end(), by_vector.begin() + slot, by_vector.begin() + slot + count[e]);
+  }
+  if (vectors_q.empty()) return 0;
+  const double vectors = 4 * upper_median(std::move(vectors_q)) / (80 * std::log(2.0));
   constexpr double kLongEdge = 3;  // × w
   constexpr double kMedianChi2 = 0.454936;
   std::vector<double> long_edges;
-  size_t start = 0;
-  for (const auto& [length, end] : edge_ends) {
-    if (length * length >= kLongEdge * kLongEdge * vectors) {
-      long_edges.insert(long_edges.end(), by_length.begin() + start, by_length.begin() + end);
-    }
-    start = end;
+  for (int e = 0; e < num_edges; ++e) {
+    if (mean_length[e] * mean_length[e] < kLongEdge * kLongEdge * vectors) continue;
+    const size_t slot = static_cast<size_t>(e) * per_edge;
+    long_edges.insert(long_edges.end(), by_length.begin() + slot, by_length.begin() + slot + count[e]);
   }
   if (long_edges.size() < 64) return vectors;
   return std::min(vectors, 4 * upper_median(std::move(long_edges)) / (40 * kMedianChi2));
@@ -448,7 +460,7 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   }
   if (parts.empty()) return out;
   // w², for step 0b's test and step 1b's (both under the planar model).
-  const double white2 = options.model == MotionModel::kPlanar ? white_noise2(tracks, tri) : 0;
+  const double white2 = options.model == MotionModel::kPlanar ? white_noise2(tracks, tri, threads) : 0;
   out.white = std::sqrt(white2);
   // 0b. Splitting (under the planar model, with rigid_frames), before s is measured on the parts.
   if (options.model == MotionModel::kPlanar && options.rigid_frames) {

@@ -38,12 +38,16 @@ double local_noise(const Trajectories& tracks, const Triangulation& tri, const s
 // motion that explains it better and both are refitted, until no point moves (at most 12
 // times, at the frames `search`); of the three, the division of least total residual at the
 // frames `sample`. `side` is per point of `points` (1: the second motion), d the two motions'
-// excess (step 1), `h` = n_A n_B / (n_A + n_B) and `spread` the larger of the two halves' median
-// residuals under their own fits (corrected for the fits' freedom), at `sample`. Empty `side` when no division
-// leaves each half kLeastHalf points.
+// excess (step 1) and `spread` the larger of the two halves' median residuals under their own
+// fits (corrected for the fits' freedom), both at `sample`. Empty `side` when no division leaves
+// each half kLeastHalf points. Also, of the three cuts as they are, before any point moves, the
+// one whose halves' excess `cut_d` is the most beside white noise's √(1.5 / h) w, with its
+// h = n_A n_B / (n_A + n_B): moving each point to the motion that fits it better picks, under
+// noise alone, the division whose motions differ most, and its d is not white noise's.
 struct Division {
   std::vector<char> side;
-  double d = 0, spread = 0, h = 0;
+  double d = 0, spread = 0;
+  double cut_d = 0, cut_h = 0;
 };
 Division divide_in_two(const Trajectories& tracks, const std::vector<int>& search, const std::vector<int>& sample,
                        Complex origin, const std::vector<int>& points) {
@@ -73,6 +77,13 @@ Division divide_in_two(const Trajectories& tracks, const std::vector<int>& searc
     const double cut = sorted[static_cast<size_t>(quantile * static_cast<double>(n - 1))];
     std::vector<char> side(n);
     for (size_t k = 0; k < n; ++k) side[k] = along[k] > cut;
+    {  // the cut itself, before any point moves
+      const RigidSums a = sums_of(side, 0, sample), b = sums_of(side, 1, sample);
+      if (a.n >= kLeastHalf && b.n >= kLeastHalf) {
+        const double d = excess(a, b, a.residual(), b.residual()), h = a.n * b.n / (a.n + b.n);
+        if (d * d * h > best.cut_d * best.cut_d * best.cut_h) best.cut_d = d, best.cut_h = h;
+      }
+    }
     RigidSums a = sums_of(side, 0, search), b = sums_of(side, 1, search);
     for (int pass = 0; pass < kReassignments && a.n >= kLeastHalf && b.n >= kLeastHalf; ++pass) {
       const Motion ma = motion_of(a), mb = motion_of(b);
@@ -97,7 +108,6 @@ Division divide_in_two(const Trajectories& tracks, const std::vector<int>& searc
     for (size_t k = 0; k < n; ++k) (side[k] ? in_b : in_a).push_back(points[k]);
     best.side = std::move(side);
     best.d = excess(a, b, ra, rb);
-    best.h = a.n * b.n / (a.n + b.n);
     best.spread = std::max(median_residual(tracks, sample, in_a, motion_of(a), origin) * freedom(a),
                            median_residual(tracks, sample, in_b, motion_of(b), origin) * freedom(b));
   }
@@ -114,14 +124,13 @@ double affine_spread(const Trajectories& tracks, const std::vector<int>& points,
   return median_residual(tracks, sample, points, motion_of(sums), origin) * freedom(sums);
 }
 
-// The scale of the split test for a division: step 1b's pair scale (motion.h), with e² and w²
-// measured on the halves (the larger half's spread² = e² + w²), so that the halves part where
-// step 1b's test would not merge them: two rigid links whose hinge turns by less than the
-// part's noise but by more than white noise moves two pieces of one body apart. At most the
-// spread, step 1's own test.
+// The scale of the split test for a division's cut: step 1b's pair scale (motion.h) at the
+// cut's h, with e² and w² measured on the halves (the larger half's spread² = e² + w²), so that
+// two rigid links whose hinge turns by less than the part's noise, but by more than white noise
+// moves two pieces of one body apart, part.
 double split_scale(const Division& v, double white2) {
   const double w2 = std::min(white2, v.spread * v.spread);
-  return MergeScale{v.spread, v.spread * v.spread - w2, w2}.at(v.h);
+  return MergeScale{v.spread, v.spread * v.spread - w2, w2}.at(v.cut_h);
 }
 
 }  // namespace
@@ -154,7 +163,9 @@ int split_parts(const Trajectories& tracks, const Triangulation& tri, double mer
       if (points[w].size() < 8) continue;
       Division division = divide_in_two(tracks, search, sample, origin, points[w]);
       if (division.side.empty() || division.spread > merge_scale * local ||
-          division.d <= merge_scale * split_scale(division, white2) || affine_spread(tracks, points[w], origin) < local / 2) {
+          (division.d <= merge_scale * division.spread &&
+           division.cut_d <= merge_scale * split_scale(division, white2)) ||
+          affine_spread(tracks, points[w], origin) < local / 2) {
         continue;
       }
       divisions[w] = std::move(division);

@@ -47,14 +47,18 @@
 //    point to the motion that explains it better until none moves; the division of least
 //    residual) and split in two where each half's median residual under its own motion is
 //    within merge_scale times the local noise — the median over the triangles of the residual
-//    of their three points under their own rigid fit, which few hinges inflate — and the two
-//    motions' excess d (step 1) is more than merge_scale · min(r, √(e² + 1.5 w² / h)), r the
-//    larger half's median residual, e² = r² − w² and w, h as in step 1b: the halves would not
-//    merge. At r alone (step 1's test) two rigid links whose hinge turns by less than their
-//    noise stayed one part, though their pieces move apart by far more than white noise moves
-//    two pieces of one body (the finger at a quarter of its swing without elastic noise: one
-//    part for three, 46.8 % misclassified; a 4-link chain at 0.1 rad: s 1.4 px on links of
-//    0.95). The halves are offered again. Not where one affine subspace of dimension 3 explains
+//    of their three points under their own rigid fit, which few hinges inflate — and the
+//    halves would not merge: the two motions' excess d (step 1) is more than merge_scale · r, r
+//    the larger half's median residual, or one of the three cuts as it is, before any point
+//    moves, has halves whose excess is more than merge_scale · min(r, √(e² + 1.5 w² / h)) at
+//    its h, e² = r² − w² and w as in step 1b. At r alone two rigid links whose hinge turns by
+//    less than their noise stayed one part, though their pieces move apart by far more than
+//    white noise moves two pieces of one body (the finger at a quarter of its swing without
+//    elastic noise: one part for three, 46.8 % misclassified; a 4-link chain of another
+//    generator at 0.1 rad: s 1.4 px on links of 0.95). The cut, not the division, is judged
+//    at that scale: moving each point to the motion that fits it better picks, under noise
+//    alone, the division whose motions differ most (a 6-link chain of rigid links under white
+//    noise: 16 false splits, 18 parts after step 1b for 6). The halves are offered again. Not where one affine subspace of dimension 3 explains
 //    the part's points within half the local noise: planar tracker noise leaves an affine fit
 //    about 1/√2 of the triangles' residual (the rigid fit carries the frame-0 noise too), so a
 //    part that the subspace explains much better than that is a body turning in depth, whose
