@@ -61,26 +61,6 @@ TEST(Hypotheses, NoHypothesisWithoutEnoughRelativeRotation) {
   EXPECT_FALSE(solve_joint(spin.a, spin.b, 0, 49, 0.4).has_value());
 }
 
-TEST(Hypotheses, APairThatTurnsLittleGetsTheHypothesesOfItsLargestTurns) {
-  // A hinge that swings by at most 0.3 rad: below the paper's ε_a between every two instants,
-  // so no hypothesis. Adaptive, the pair's ε_a is half its largest turn (0.15 rad), and its
-  // hypotheses, from the instants where it turns most, are the hinge.
-  const Hinged h = make_hinged(101, 0, 0.3);  // b turns 0.3 sin(2s): at most 0.3 rad, at s = π/4
-  const std::vector<int> instants = window_boundaries(101, 20);
-  HypothesesOptions paper;
-  paper.adaptive = false;
-  EXPECT_DOUBLE_EQ(pair_min_rotation(h.a, h.b, instants, paper), 0.4);
-  EXPECT_TRUE(pair_hypotheses({h.a, h.b}, 0, 1, instants, 0.4).empty());
-  const double least = pair_min_rotation(h.a, h.b, instants, HypothesesOptions{});
-  EXPECT_NEAR(least, 0.3 / 2, 0.002);  // the instants nearest s = π/4 (0.785 and 0.8)
-  const std::vector<Hypothesis> hyps = pair_hypotheses({h.a, h.b}, 0, 1, instants, least);
-  ASSERT_FALSE(hyps.empty());
-  for (const Hypothesis& x : hyps) EXPECT_LT((x.c_world_t1 - h.joint[x.t1]).norm(), 1e-9);
-  // A turn of 2π is no turn: wrapped, as solve_joint wraps it.
-  const Hinged spin = make_hinged(101, 2 * M_PI, 0);
-  EXPECT_LT(pair_min_rotation(spin.a, spin.b, {0, 100}, HypothesesOptions{}), 1e-9);
-}
-
 TEST(Hypotheses, EveryPairOfPartsAndInstantsInOrder) {
   const Hinged h = make_hinged(101, -0.6, 1.5);
   Part c = h.b;  // a third part: B's copy turning the other way

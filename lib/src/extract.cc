@@ -77,7 +77,6 @@ ExtractOptions ExtractOptions::paper() {
   o.pyramid.alpha = 1.0;
   o.parts.min_triangles = 1;
   o.filter.adaptive = false;
-  o.hypotheses.adaptive = false;
   o.verify.refine = false;
   o.motion.enabled = false;
   o.tree.tree_joints = false;

@@ -13,9 +13,6 @@ const SettingsTable<HypothesesOptions>& hypotheses_settings() {
       member_setting("eps_a", &HypothesesOptions::min_rotation, "rad", {0, M_PI, true, true},
                      "eps_a: least relative rotation of two parts between t1 and t2 for a joint "
                      "hypothesis"),
-      member_setting("adaptive_eps_a", &HypothesesOptions::adaptive, "", {},
-                     "Lower eps_a for a pair of parts to half the largest relative turn it makes "
-                     "between two instants (false: eps_a as given, as the paper does)"),
       member_setting("windows", &HypothesesOptions::num_windows, "", {1, 10000},
                      "W: equal time windows; their W+1 boundaries are the instants t1 < t2"),
   };
@@ -50,21 +47,6 @@ std::optional<Eigen::Vector2d> solve_joint(const Part& a, const Part& b, int t1,
   // R_B − R_A = [[p, −q], [q, p]]; its inverse is [[p, q], [−q, p]] / (p² + q²).
   const double p = r_b(0, 0) - r_a(0, 0), q = r_b(1, 0) - r_a(1, 0);
   return Eigen::Vector2d(p * rhs.x() + q * rhs.y(), -q * rhs.x() + p * rhs.y()) / (p * p + q * q);
-}
-
-double pair_min_rotation(const Part& a, const Part& b, const std::vector<int>& instants,
-                         const HypothesesOptions& options) {
-  if (!options.adaptive) return options.min_rotation;
-  double most = 0;
-  for (size_t j1 = 0; j1 < instants.size(); ++j1) {
-    for (size_t j2 = j1 + 1; j2 < instants.size(); ++j2) {
-      const int t1 = instants[j1], t2 = instants[j2];
-      const double relative = (b.orientation[t2] - b.orientation[t1]) - (a.orientation[t2] - a.orientation[t1]);
-      const double wrapped = std::abs(std::remainder(relative, 2 * M_PI));
-      if (wrapped > most) most = wrapped;  // NaN (a part unseen) is never the most
-    }
-  }
-  return std::min(options.min_rotation, most / 2);
 }
 
 std::vector<std::pair<int, int>> part_pairs(int num_parts) {

@@ -125,8 +125,7 @@ std::vector<Joint> find_joints(const std::vector<Part>& parts, int num_frames,
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
   for (int k = 0; k < num_pairs; ++k) {
     const auto [ia, ib] = pairs[k];
-    const std::vector<Hypothesis> h =
-        pair_hypotheses(parts, ia, ib, instants, pair_min_rotation(parts[ia], parts[ib], instants, hypotheses));
+    const std::vector<Hypothesis> h = pair_hypotheses(parts, ia, ib, instants, hypotheses.min_rotation);
     chosen[k] = kernels::select_joint(parts[ia], rotations[ia], parts[ib], rotations[ib], h.data(),
                                       h.data() + h.size(), instants, verify.max_inaccuracy);
   }

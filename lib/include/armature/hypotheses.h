@@ -11,13 +11,6 @@
 // test) and, so that a relative turn near 2π is not solved either, where the relative turn
 // wrapped to (−π, π] also exceeds ε_a.
 //
-// ε_a is an angle fixed for every sequence, and a joint that never swings by 0.4 rad between two
-// instants got no hypothesis however well its parts were found (the finger at a quarter of the
-// simulator's joint motion: its parts exact, none of its joints). With `adaptive` (not the
-// paper's), a pair's ε_a is at most half the largest relative turn the pair makes between two
-// instants: its hypotheses come from the instants where it turns most, whatever its amplitude;
-// the verification (μ < ε_v) still decides which stand.
-//
 // Instants: the W + 1 boundaries t_j = round(j (F − 1) / W), j = 0..W, of W equal windows, and
 // every pair t1 < t2 of them (one window alone often turns too little).
 #pragma once
@@ -40,14 +33,11 @@ struct HypothesesOptions {
   // W, the number of equal time windows whose boundaries are the candidate instants. Paper: 20.
   // Range [1, 10000].
   int num_windows = 20;
-  // Lower ε_a for a pair of parts to half the largest relative turn it makes between two
-  // instants (see above). The paper: false.
-  bool adaptive = true;
 
   std::string validate() const;
 };
 
-// eps_a, adaptive_eps_a, windows.
+// eps_a, windows.
 const SettingsTable<HypothesesOptions>& hypotheses_settings();
 
 struct Hypothesis {
@@ -65,11 +55,6 @@ std::vector<int> window_boundaries(int num_frames, int num_windows);
 // min_rotation (see above).
 std::optional<Eigen::Vector2d> solve_joint(const Part& a, const Part& b, int t1, int t2,
                                            double min_rotation);
-
-// The ε_a of parts a and b: `options.min_rotation`, or with `options.adaptive` at most half the
-// largest relative turn |θ_B − θ_A| (wrapped to (−π, π]) between two of `instants`.
-double pair_min_rotation(const Part& a, const Part& b, const std::vector<int>& instants,
-                         const HypothesesOptions& options);
 
 // Every pair (a, b), a < b, of `num_parts` parts, in order.
 std::vector<std::pair<int, int>> part_pairs(int num_parts);
