@@ -413,19 +413,25 @@ TEST(Extract, TheKernelsRefinementStandsWhereItsGroupsLieCloserToRigidBodies) {
   EXPECT_EQ(m.grouping.unassigned, 0);
 }
 
+// A simulated scene as the robustness sweep draws it (spacing 1.5 px), σ 0.5 px.
+synth::SynthOptions sweep_scene(const std::string& scene, uint64_t seed, double elastic) {
+  synth::SynthOptions o;
+  o.scene = scene;
+  o.seed = seed;
+  o.features.spacing = 1.5;
+  o.features.sigma = 0.5;
+  o.features.elastic = elastic;
+  return o;
+}
+
 TEST(Extract, ToldMoreGroupsThanTheKernelCanFitTheMergingGroupsThePoints) {
   // A random tree of five links at density 2 (20 points, a sweep of results/methods) told its 5
   // groups under the affine model: the kernel's groups have about four points each, no more than
   // an affine subspace of dimension 4 holds exactly, so its refinement leaves every point without
   // a group (once read out of bounds), and stage 5b groups by merging pieces instead. Every
   // point of the model is one of the scene's, in one part; the same on 1 and 2 threads.
-  synth::SynthOptions o;
-  o.scene = "random";
-  o.seed = 3;
+  synth::SynthOptions o = sweep_scene("random", 3, 1);
   o.features.density = 2;
-  o.features.spacing = 1.5;
-  o.features.sigma = 0.5;
-  o.features.elastic = 1;
   const synth::SynthOutput data = synth::generate(o);
   const int n = data.tracks.num_points();
   ASSERT_EQ(n, 20);
@@ -470,14 +476,9 @@ TEST(Extract, APyramidPartAcrossHingesIsSplitWhereTwoRigidMotionsExplainIt) {
   // noise, and the rounds kept it whole (75 % of the points misclassified, 1 part). Step 0b
   // splits it where two rigid motions explain its halves within the local noise of the
   // triangles, and again, before s is measured: every link is a part of its own.
-  synth::SynthOptions o;
-  o.scene = "chain";
+  synth::SynthOptions o = sweep_scene("chain", 2, 0);
   o.params = {{"links", 4}};
-  o.seed = 2;
   o.simulation.amplitude = 0.25;
-  o.features.spacing = 1.5;
-  o.features.sigma = 0.5;
-  o.features.elastic = 0;
   const synth::SynthOutput data = synth::generate(o);
   const Model model = extract(data.tracks, ExtractOptions{});
   const eval::Metrics m = eval::score(data.truth, model);
@@ -492,13 +493,8 @@ TEST(Extract, APyramidPartAcrossAHingeTurningByLessThanTheNoiseScaleIsSplit) {
   // pyramid's parts across them whole (46.8 % misclassified: checked). Their pieces' excess is
   // still far more than white noise gives two pieces of one body, √(1.5 / h) w, and step 0b
   // splits at step 1b's pair scale: every link a part.
-  synth::SynthOptions o;
-  o.scene = "finger";
-  o.seed = 4;
+  synth::SynthOptions o = sweep_scene("finger", 4, 0);
   o.simulation.amplitude = 0.25;
-  o.features.spacing = 1.5;
-  o.features.sigma = 0.5;
-  o.features.elastic = 0;
   const synth::SynthOutput data = synth::generate(o);
   const Model model = extract(data.tracks, ExtractOptions{});
   const eval::Metrics m = eval::score(data.truth, model);

@@ -145,14 +145,18 @@ int merge_parts(const std::set<std::pair<int, int>>& adjacent, double limit, int
 // an edge as short as the noise it varies less (an edge of 3σ takes about 1 % off w, one of σ
 // much more). Each estimate is too high where its own cause is, never too low, so w² is the
 // smaller: of the vectors', and of the lengths' over the edges whose mean length is at least
-// 3 times the vectors' w (where at least 64 differences are left). At most 64 differences an
-// edge, evenly spaced; those of frames where both ends are seen. 0 with fewer than four frames.
+// 3 times the vectors' w (where at least 64 differences are left). Those of frames where both
+// ends are seen. 0 with fewer than four frames.
 double white_noise2(const Trajectories& tracks, const Triangulation& tri, int threads) {
   const int frames = tracks.num_frames;
   if (frames < 4) return 0;
-  const int step = std::max(1, (frames - 3) / 64);
-  const int per_edge = (frames - 4) / step + 1;  // differences an edge has at most
   const int num_edges = static_cast<int>(tri.edges.size());
+  // At most 64 differences an edge and about 2^18 in all (a median of that many is within a
+  // fraction of a percent; dense tracks have 60000 edges), evenly spaced.
+  constexpr int kMostDifferences = 1 << 18;
+  const int most = std::clamp(kMostDifferences / std::max(num_edges, 1), 4, 64);
+  const int step = std::max(1, (frames - 3) / most);
+  const int per_edge = (frames - 4) / step + 1;  // differences an edge has at most
   // Per edge, in slots of per_edge: the squared third differences of its vector and its length;
   // its count and mean length. Filled in parallel, read in edge order.
   std::vector<double> by_vector(static_cast<size_t>(num_edges) * per_edge), by_length(by_vector.size());
