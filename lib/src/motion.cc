@@ -142,8 +142,8 @@ int merge_parts(const std::set<std::pair<int, int>>& adjacent, double limit, int
 // drops out too, and white noise gives the third difference the variance 20 · 2σ² of the
 // difference of its ends' noise along it, so that the median of its square is 40 · 0.455 σ²
 // (0.455 the median of χ²₁), when the edge is long beside the noise: a length is a norm, and on
-// an edge as short as the noise it varies less (an edge of 3σ takes about 1 % off w, one of σ
-// much more). Each estimate is too high where its own cause is, never too low, so w² is the
+// an edge as short as the noise it varies less (on edges of 3 w, 6σ, it takes 1–2 % off w; on
+// edges of σ, much more). Each estimate is too high where its own cause is, never too low, so w² is the
 // smaller: of the vectors', and of the lengths' over the edges whose mean length is at least
 // 3 times the vectors' w (where at least 64 differences are left). Those of frames where both
 // ends are seen. 0 with fewer than four frames.
