@@ -47,13 +47,13 @@ struct Case {
   FilterResult filter;
 };
 
-Case chain_case(int links, double sigma) {
-  synth::ChainSceneOptions o = synth::chain_options(links, 100, sigma);
+Case chain_case(const synth::ChainSceneOptions& o) {
   Case c{synth::make_chain(o), {}, {}};
   c.tri = triangulate(first_frame(c.scene.tracks));
   c.filter = filter_triangles(c.scene.tracks, c.tri, FilterOptions{});
   return c;
 }
+Case chain_case(int links, double sigma) { return chain_case(synth::chain_options(links, 100, sigma)); }
 
 // Labels of a result's points, by true link: for each true link, the set of found labels.
 std::map<int, std::set<int>> found_labels(const Case& c, const PartsResult& r) {
@@ -104,9 +104,7 @@ TEST(Motion, WhiteNoiseOfAFastTurningLinkIsNotItsTurn) {
   for (double sigma : {0.5, 1.0}) {
     synth::ChainSceneOptions o = synth::chain_options(1, 100, sigma);
     o.root_turn = 0.6 * (o.frames - 1);
-    Case c{synth::make_chain(o), {}, {}};
-    c.tri = triangulate(first_frame(c.scene.tracks));
-    c.filter = filter_triangles(c.scene.tracks, c.tri, FilterOptions{});
+    const Case c = chain_case(o);
     PartsResult r = given_parts(c.scene.tracks, c.tri, c.scene.part_of_point);
     const MotionResult m = group_by_motion(c.scene.tracks, c.tri, c.filter, MotionOptions{}, 1, &r);
     EXPECT_NEAR(m.white, 2 * sigma, 0.03 * 2 * sigma) << sigma;

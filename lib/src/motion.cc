@@ -143,10 +143,10 @@ int merge_parts(const std::set<std::pair<int, int>>& adjacent, double limit, int
 // difference of its ends' noise along it, so that the median of its square is 40 · 0.455 σ²
 // (0.455 the median of χ²₁), when the edge is long beside the noise: a length is a norm, and on
 // an edge as short as the noise it varies less (on edges of 3 w, 6σ, it takes 1–2 % off w; on
-// edges of σ, much more). Each estimate is too high where its own cause is, never too low, so w² is the
-// smaller: of the vectors', and of the lengths' over the edges whose mean length is at least
-// 3 times the vectors' w (where at least 64 differences are left). Those of frames where both
-// ends are seen. 0 with fewer than four frames.
+// edges of σ, much more). Each estimate is too high where its own cause is, never too low, so
+// w² is the smaller: of the vectors', and of the lengths' over the edges whose mean length is
+// at least 3 times the vectors' w (where at least 64 differences are left). Those of frames
+// where both ends are seen. 0 with fewer than four frames.
 double white_noise2(const Trajectories& tracks, const Triangulation& tri, int threads) {
   const int frames = tracks.num_frames;
   if (frames < 4) return 0;
@@ -185,21 +185,23 @@ double white_noise2(const Trajectories& tracks, const Triangulation& tri, int th
     }
     if (count[e] > 0) mean_length[e] = sum / count[e];
   }
-  std::vector<double> vectors_q;
-  for (int e = 0; e < num_edges; ++e) {
-    const size_t slot = static_cast<size_t>(e) * per_edge;
-    vectors_q.insert(vectors_q.end(), by_vector.begin() + slot, by_vector.begin() + slot + count[e]);
-  }
-  if (vectors_q.empty()) return 0;
-  const double vectors = 4 * upper_median(std::move(vectors_q)) / (80 * std::log(2.0));
+  // The differences in `slots` of the edges `keep` takes, in edge order.
+  auto gather = [&](const std::vector<double>& slots, auto keep) {
+    std::vector<double> out;
+    for (int e = 0; e < num_edges; ++e) {
+      const auto first = slots.begin() + static_cast<std::ptrdiff_t>(e) * per_edge;
+      if (keep(e)) out.insert(out.end(), first, first + count[e]);
+    }
+    return out;
+  };
+  std::vector<double> vector_differences = gather(by_vector, [](int) { return true; });
+  if (vector_differences.empty()) return 0;
+  const double vectors = 4 * upper_median(std::move(vector_differences)) / (80 * std::log(2.0));
   constexpr double kLongEdge = 3;  // × w
   constexpr double kMedianChi2 = 0.454936;
-  std::vector<double> long_edges;
-  for (int e = 0; e < num_edges; ++e) {
-    if (mean_length[e] * mean_length[e] < kLongEdge * kLongEdge * vectors) continue;
-    const size_t slot = static_cast<size_t>(e) * per_edge;
-    long_edges.insert(long_edges.end(), by_length.begin() + slot, by_length.begin() + slot + count[e]);
-  }
+  std::vector<double> long_edges = gather(by_length, [&](int e) {
+    return mean_length[e] * mean_length[e] >= kLongEdge * kLongEdge * vectors;
+  });
   if (long_edges.size() < 64) return vectors;
   return std::min(vectors, 4 * upper_median(std::move(long_edges)) / (40 * kMedianChi2));
 }
@@ -463,11 +465,12 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
               &result->part_of_point, &parts);
   }
   if (parts.empty()) return out;
-  // w², for step 0b's test and step 1b's (both under the planar model).
-  const double white2 = options.model == MotionModel::kPlanar ? white_noise2(tracks, tri, threads) : 0;
+  // w², for step 0b's test (with rigid_frames) and step 1b's (not told), both planar.
+  const bool planar = options.model == MotionModel::kPlanar;
+  const double white2 = planar && (options.rigid_frames || told == 0) ? white_noise2(tracks, tri, threads) : 0;
   out.white = std::sqrt(white2);
   // 0b. Splitting (under the planar model, with rigid_frames), before s is measured on the parts.
-  if (options.model == MotionModel::kPlanar && options.rigid_frames) {
+  if (planar && options.rigid_frames) {
     split_parts(tracks, tri, options.merge_scale, white2, origin, result, threads);
   }
 
@@ -590,7 +593,7 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
       // 1b. The rounds again from the pyramid's parts, step 1 at each pair's scale, with e
       // measured on the parts they found (the links' scale: the pyramid's patches of dense
       // tracks fit away part of an elastic field) and, where the first s was the larger, on that.
-      if (options.model == MotionModel::kPlanar) {
+      if (planar) {
         const double found = parts_noise(planar_fits());
         const double top = std::max(out.noise, found);
         const double w2 = std::min(white2, top * top);

@@ -14,8 +14,9 @@ namespace armature::stage5b {
 // triangles of their own rigid fit's residual) and move apart by more than merge_scale times
 // their residual r, or one of the cuts their division started from moves apart by more than
 // merge_scale times step 1b's pair scale (motion.h; e² = r² − w², `white2` = w²), unless one
-// affine subspace explains the part within half the local noise (a body turning in depth). A half keeps the part's object and the triangles whose corners are all
-// its own, and takes the next part id. Returns the number of splits; the same at any `threads`.
+// affine subspace explains the part within half the local noise (a body turning in depth). A
+// half keeps the part's object and the triangles whose corners are all its own, and takes the
+// next part id. Returns the number of splits; the same at any `threads`.
 int split_parts(const Trajectories& tracks, const Triangulation& tri, double merge_scale, double white2, Complex origin,
                 PartsResult* result, int threads);
 
