@@ -502,6 +502,22 @@ TEST(Extract, APyramidPartAcrossAHingeTurningByLessThanTheNoiseScaleIsSplit) {
   EXPECT_LE(m.grouping.misclassification, 0.01);
 }
 
+TEST(Extract, TwoLinksThatStep0bPartedAreNotMergedAgainAtTheirMergedResidual) {
+  // A 4-link chain (seed 1) of rigid links at a tenth of the joints' usual swing: step 0b parts
+  // the pyramid's part over all four at the pair scale, the first rounds merge them two by two at
+  // merge_scale · s, and step 1b took e from those merged parts' residual (1.31 px, w 1.00), at
+  // which it merged them again (2 parts, 50 % misclassified: checked). Measured as step 0b would
+  // split them, e is 0 and every link a part.
+  synth::SynthOptions o = sweep_scene("chain", 1, 0);
+  o.params = {{"links", 4}};
+  o.simulation.amplitude = 0.1;
+  const synth::SynthOutput data = synth::generate(o);
+  const Model model = extract(data.tracks, ExtractOptions{});
+  const eval::Metrics m = eval::score(data.truth, model);
+  EXPECT_EQ(model.parts.size(), 4u);
+  EXPECT_LE(m.grouping.misclassification, 0.01);
+}
+
 TEST(Extract, UnderWhiteTrackerNoisePiecesOfOneBodyAreJudgedAtTheirSize) {
   // The human at σ 2 px (elastic 1, seed 1): tracker noise is most of s (3.4 px), and the test
   // d ≤ merge_scale · s merged links whose hinges turn by less than that (23.9 % misclassified,

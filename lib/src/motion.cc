@@ -206,6 +206,25 @@ double white_noise2(const Trajectories& tracks, const Triangulation& tri, int th
   return std::min(vectors, 4 * upper_median(std::move(long_edges)) / (40 * kMedianChi2));
 }
 
+// Per part, whether it holds two of step 0b's pieces of one pyramid's part, kLeastPiece points
+// of each or more (`piece`: per point, its piece or −1; `root`: per piece, the pyramid's part).
+std::vector<char> holding_pieces(const PartsResult& r, const std::vector<int>& piece, const std::vector<int>& root) {
+  constexpr int kLeastPiece = 4;
+  std::vector<char> holds(r.parts.size(), 0);
+  for (size_t f = 0; f < r.parts.size(); ++f) {
+    std::map<int, int> in_piece;  // points of each piece
+    for (int i : r.parts[f].points) {
+      if (piece[i] >= 0 && r.part_of_point[i] == static_cast<int>(f)) ++in_piece[piece[i]];
+    }
+    std::map<int, int> large;  // pieces of kLeastPiece points or more, by pyramid's part
+    for (const auto& [q, n] : in_piece) {
+      if (n >= kLeastPiece) ++large[root[q]];
+    }
+    for (const auto& [pyramid_part, n] : large) holds[f] = holds[f] || n >= 2;
+  }
+  return holds;
+}
+
 // The points in no part (label −1) grouped as step 1 merges parts, from one point each: two
 // groups that share a triangulation edge merge while one planar rigid motion explains them
 // within `limit` (for two points, about the RMS change of their distance). Unlike the rigid
@@ -470,8 +489,19 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   const double white2 = planar && (options.rigid_frames || told == 0) ? white_noise2(tracks, tri, threads) : 0;
   out.white = std::sqrt(white2);
   // 0b. Splitting (under the planar model, with rigid_frames), before s is measured on the parts.
+  // `piece`: per point, its part after the splitting where that split its pyramid's part (−1
+  // elsewhere), and `root` per such part, the pyramid's part it is a piece of (for step 1b).
+  std::vector<int> piece(tracks.num_points(), -1), root;
   if (planar && options.rigid_frames) {
-    split_parts(tracks, tri, options.merge_scale, white2, origin, result, threads);
+    split_parts(tracks, tri, options.merge_scale, white2, origin, result, threads, {}, &root);
+    std::vector<int> pieces(root.size(), 0);
+    for (int r : root) ++pieces[r];
+    for (size_t q = 0; q < parts.size(); ++q) {
+      if (pieces[root[q]] < 2) continue;
+      for (int i : parts[q].points) {
+        if (result->part_of_point[i] == static_cast<int>(q)) piece[i] = static_cast<int>(q);
+      }
+    }
   }
 
   // The noise scale s: the median residual of the labelled points under their own part's fit,
@@ -593,8 +623,22 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
       // 1b. The rounds again from the pyramid's parts, step 1 at each pair's scale, with e
       // measured on the parts they found (the links' scale: the pyramid's patches of dense
       // tracks fit away part of an elastic field) and, where the first s was the larger, on that.
+      // But a found part that holds two of step 0b's pieces of one pyramid's part
+      // (holding_pieces) is measured as step 0b would split it: the rounds merge at
+      // merge_scale · s, and two links whose hinge turns by less than that, which step 0b parted
+      // at the pair scale, would otherwise set e at the residual of their merged fit, and step
+      // 1b would merge them again at it.
       if (planar) {
-        const double found = parts_noise(planar_fits());
+        const double found = [&] {
+          const std::vector<char> judged = holding_pieces(*result, piece, root);
+          const bool any = std::find(judged.begin(), judged.end(), 1) != judged.end();
+          if (!any) return parts_noise(planar_fits());
+          const PartsResult rounds = *result;
+          split_parts(tracks, tri, options.merge_scale, white2, origin, result, threads, judged);
+          const double noise = parts_noise(planar_fits());
+          *result = rounds;
+          return noise;
+        }();
         const double top = std::max(out.noise, found);
         const double w2 = std::min(white2, top * top);
         merging = MergeScale{out.noise, top * top - w2, w2};

@@ -138,18 +138,24 @@ double split_scale(const Division& v, double white2) {
 // The divisions are searched at kSubspaceFrames frames, as is the local noise, and judged at
 // kDecisionFrames, as merges are.
 int split_parts(const Trajectories& tracks, const Triangulation& tri, double merge_scale, double white2, Complex origin,
-                PartsResult* result, int threads) {
+                PartsResult* result, int threads, const std::vector<char>& judged, std::vector<int>* root) {
+  std::vector<Part>& parts = result->parts;
+  if (root) {
+    root->resize(parts.size());
+    std::iota(root->begin(), root->end(), 0);
+  }
   const std::vector<int> sample = decision_frames(tracks.num_frames, kDecisionFrames);
   const std::vector<int> search = decision_frames(tracks.num_frames, kSubspaceFrames);
   const double local = local_noise(tracks, tri, search, origin, threads);
   if (!(local > 0)) return 0;  // exact data: no scale to judge by
-  std::vector<Part>& parts = result->parts;
   std::vector<int>& label = result->part_of_point;
   int splits = 0;
   // In waves: every part of the wave is judged (in parallel), then those split, in id order,
   // give their two halves to the next wave.
-  std::vector<int> wave(parts.size());
-  std::iota(wave.begin(), wave.end(), 0);
+  std::vector<int> wave;
+  for (int p = 0; p < static_cast<int>(parts.size()); ++p) {
+    if (judged.empty() || judged[p]) wave.push_back(p);
+  }
   while (!wave.empty()) {
     const int size = static_cast<int>(wave.size());
     std::vector<std::vector<int>> points(size);
@@ -200,6 +206,7 @@ int split_parts(const Trajectories& tracks, const Triangulation& tri, double mer
       half.frame_points = half.points;
       const int id = static_cast<int>(parts.size());
       for (int i : half.points) label[i] = id;
+      if (root) root->push_back((*root)[p]);
       parts.push_back(std::move(half));
       next.push_back(p);
       next.push_back(id);

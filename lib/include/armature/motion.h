@@ -105,7 +105,12 @@
 //    vectors keep a fast turn (a Box2D chain's distal links: 0.78 px without noise) and a
 //    length varies less than the noise on an edge as short as the noise; e² = max(s, s′)² − w² is the rest, s′ the scale measured on the parts the
 //    first rounds found (the links' scale: the pyramid's small patches of dense tracks fit away
-//    part of an elastic field, and e must be the field between pieces of a link). Under white
+//    part of an elastic field, and e must be the field between pieces of a link); a found part
+//    that holds two of step 0b's pieces of one pyramid's part (4 points each or more) is
+//    measured for s′ as step 0b splits it (the rounds merge at merge_scale · s, and two rigid
+//    links whose hinge turns by less, which step 0b parted at the pair scale, set e at their
+//    merged fit's residual otherwise: a 4-link chain at a tenth of the simulator's swing, 2 parts
+//    and 50 % misclassified; 4 parts and 0 % so). Under white
 //    noise alone two pieces of one body move apart by about √(1.5 / h) · w (the union's fit has
 //    three freedoms a frame fewer, each taking 2σ², over h points), and d ≤ merge_scale · s does
 //    not see their size: where tracker noise is most of s it merged links whose hinges turn by
