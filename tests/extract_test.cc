@@ -469,6 +469,21 @@ TEST(Extract, ToldTheNumberOfGroupsPointsGoToTheSubspaceThatExplainsThem) {
   expect_told("hopkins155", "two_cranes", 3, 11.0 / 94);
 }
 
+// A scene of rigid links (as the sweeps draw it, no elastic field; a chain of 4 links) at
+// `amplitude` times the joints' usual swing, extracted with the defaults and scored.
+struct RigidLinks {
+  eval::Metrics metrics;
+  size_t found_parts = 0, true_parts = 0;
+};
+RigidLinks rigid_links(const std::string& scene, uint64_t seed, double amplitude) {
+  synth::SynthOptions o = sweep_scene(scene, seed, 0);
+  if (scene == "chain") o.params = {{"links", 4}};
+  o.simulation.amplitude = amplitude;
+  const synth::SynthOutput data = synth::generate(o);
+  const Model model = extract(data.tracks, ExtractOptions{});
+  return {eval::score(data.truth, model), model.parts.size(), data.truth.parts.size()};
+}
+
 TEST(Extract, APyramidPartAcrossHingesIsSplitWhereTwoRigidMotionsExplainIt) {
   // A four-link chain of rigid links (no elastic field) whose joints swing a quarter of their
   // usual amplitude: the hinged links move apart by about six times the tracker's noise, but
@@ -476,15 +491,10 @@ TEST(Extract, APyramidPartAcrossHingesIsSplitWhereTwoRigidMotionsExplainIt) {
   // noise, and the rounds kept it whole (75 % of the points misclassified, 1 part). Step 0b
   // splits it where two rigid motions explain its halves within the local noise of the
   // triangles, and again, before s is measured: every link is a part of its own.
-  synth::SynthOptions o = sweep_scene("chain", 2, 0);
-  o.params = {{"links", 4}};
-  o.simulation.amplitude = 0.25;
-  const synth::SynthOutput data = synth::generate(o);
-  const Model model = extract(data.tracks, ExtractOptions{});
-  const eval::Metrics m = eval::score(data.truth, model);
-  EXPECT_EQ(model.parts.size(), 4u);
-  EXPECT_LE(m.grouping.misclassification, 0.01);
-  EXPECT_EQ(m.joints.matched, 3);
+  const RigidLinks r = rigid_links("chain", 2, 0.25);
+  EXPECT_EQ(r.found_parts, 4u);
+  EXPECT_LE(r.metrics.grouping.misclassification, 0.01);
+  EXPECT_EQ(r.metrics.joints.matched, 3);
 }
 
 TEST(Extract, APyramidPartAcrossAHingeTurningByLessThanTheNoiseScaleIsSplit) {
@@ -493,13 +503,9 @@ TEST(Extract, APyramidPartAcrossAHingeTurningByLessThanTheNoiseScaleIsSplit) {
   // pyramid's parts across them whole (46.8 % misclassified: checked). Their pieces' excess is
   // still far more than white noise gives two pieces of one body, √(1.5 / h) w, and step 0b
   // splits at step 1b's pair scale: every link a part.
-  synth::SynthOptions o = sweep_scene("finger", 4, 0);
-  o.simulation.amplitude = 0.25;
-  const synth::SynthOutput data = synth::generate(o);
-  const Model model = extract(data.tracks, ExtractOptions{});
-  const eval::Metrics m = eval::score(data.truth, model);
-  EXPECT_EQ(model.parts.size(), data.truth.parts.size());
-  EXPECT_LE(m.grouping.misclassification, 0.01);
+  const RigidLinks r = rigid_links("finger", 4, 0.25);
+  EXPECT_EQ(r.found_parts, r.true_parts);
+  EXPECT_LE(r.metrics.grouping.misclassification, 0.01);
 }
 
 TEST(Extract, TwoLinksThatStep0bPartedAreNotMergedAgainAtTheirMergedResidual) {
@@ -508,14 +514,9 @@ TEST(Extract, TwoLinksThatStep0bPartedAreNotMergedAgainAtTheirMergedResidual) {
   // merge_scale · s, and step 1b took e from those merged parts' residual (1.31 px, w 1.00), at
   // which it merged them again (2 parts, 50 % misclassified: checked). Measured as step 0b would
   // split them, e is 0 and every link a part.
-  synth::SynthOptions o = sweep_scene("chain", 1, 0);
-  o.params = {{"links", 4}};
-  o.simulation.amplitude = 0.1;
-  const synth::SynthOutput data = synth::generate(o);
-  const Model model = extract(data.tracks, ExtractOptions{});
-  const eval::Metrics m = eval::score(data.truth, model);
-  EXPECT_EQ(model.parts.size(), 4u);
-  EXPECT_LE(m.grouping.misclassification, 0.01);
+  const RigidLinks r = rigid_links("chain", 1, 0.1);
+  EXPECT_EQ(r.found_parts, 4u);
+  EXPECT_LE(r.metrics.grouping.misclassification, 0.01);
 }
 
 TEST(Extract, UnderWhiteTrackerNoisePiecesOfOneBodyAreJudgedAtTheirSize) {
