@@ -397,7 +397,9 @@ TEST(Motion, ToldFewerPartsTheClosestMotionsMergeAndEveryPointHasAPart) {
     PartsResult told = given_parts(c.scene.tracks, c.tri, c.scene.part_of_point), free = told;
     group_by_motion(c.scene.tracks, c.tri, c.filter, MotionOptions{}, 1, &free);
     ASSERT_EQ(free.parts.size(), 3u);
-    if (wandering) EXPECT_EQ(free.part_of_point[wanderer], -1);
+    if (wandering) {
+      EXPECT_EQ(free.part_of_point[wanderer], -1);
+    }
     group_by_motion(c.scene.tracks, c.tri, c.filter, MotionOptions{}, 1, &told, 1, 2);
     ASSERT_EQ(told.parts.size(), 2u);
     EXPECT_TRUE(told.unassigned.empty());
