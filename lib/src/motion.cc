@@ -207,10 +207,12 @@ double white_noise2(const Trajectories& tracks, const Triangulation& tri, int th
 }
 
 // Per part, whether it holds two of step 0b's pieces of one pyramid's part, kLeastPiece points
-// of each or more (`piece`: per point, its piece or −1; `root`: per piece, the pyramid's part).
+// of each or more (`piece`: per point, its part after step 0b or −1, empty without the step;
+// `root`: per such part, the pyramid's part). A pyramid's part step 0b left whole is one piece.
 std::vector<char> holding_pieces(const PartsResult& r, const std::vector<int>& piece, const std::vector<int>& root) {
   constexpr int kLeastPiece = 4;
   std::vector<char> holds(r.parts.size(), 0);
+  if (piece.empty()) return holds;
   for (size_t f = 0; f < r.parts.size(); ++f) {
     std::map<int, int> in_piece;  // points of each piece
     for (int i : r.parts[f].points) {
@@ -489,19 +491,12 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   const double white2 = planar && (options.rigid_frames || told == 0) ? white_noise2(tracks, tri, threads) : 0;
   out.white = std::sqrt(white2);
   // 0b. Splitting (under the planar model, with rigid_frames), before s is measured on the parts.
-  // `piece`: per point, its part after the splitting where that split its pyramid's part (−1
-  // elsewhere), and `root` per such part, the pyramid's part it is a piece of (for step 1b).
-  std::vector<int> piece(tracks.num_points(), -1), root;
+  // `piece`: per point, its part after the splitting (−1: none), and `root` per such part, the
+  // pyramid's part it is a piece of (for step 1b); both empty without the step.
+  std::vector<int> piece, root;
   if (planar && options.rigid_frames) {
     split_parts(tracks, tri, options.merge_scale, white2, origin, result, threads, {}, &root);
-    std::vector<int> pieces(root.size(), 0);
-    for (int r : root) ++pieces[r];
-    for (size_t q = 0; q < parts.size(); ++q) {
-      if (pieces[root[q]] < 2) continue;
-      for (int i : parts[q].points) {
-        if (result->part_of_point[i] == static_cast<int>(q)) piece[i] = static_cast<int>(q);
-      }
-    }
+    piece = result->part_of_point;
   }
 
   // The noise scale s: the median residual of the labelled points under their own part's fit,
@@ -633,10 +628,10 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
           const std::vector<char> judged = holding_pieces(*result, piece, root);
           const bool any = std::find(judged.begin(), judged.end(), 1) != judged.end();
           if (!any) return parts_noise(planar_fits());
-          const PartsResult rounds = *result;
+          const PartsResult found_parts = *result;
           split_parts(tracks, tri, options.merge_scale, white2, origin, result, threads, judged);
           const double noise = parts_noise(planar_fits());
-          *result = rounds;
+          *result = found_parts;
           return noise;
         }();
         const double top = std::max(out.noise, found);
