@@ -469,14 +469,14 @@ TEST(Extract, ToldTheNumberOfGroupsPointsGoToTheSubspaceThatExplainsThem) {
   expect_told("hopkins155", "two_cranes", 3, 11.0 / 94);
 }
 
-// A scene of rigid links (as the sweeps draw it, no elastic field; a chain of 4 links) at
-// `amplitude` times the joints' usual swing, extracted with the defaults and scored.
+// A scene as the sweeps draw it (a chain of 4 links; by default of rigid links, no elastic
+// field) at `amplitude` times the joints' usual swing, extracted with the defaults and scored.
 struct RigidLinks {
   eval::Metrics metrics;
   size_t found_parts = 0, true_parts = 0;
 };
-RigidLinks rigid_links(const std::string& scene, uint64_t seed, double amplitude) {
-  synth::SynthOptions o = sweep_scene(scene, seed, 0);
+RigidLinks rigid_links(const std::string& scene, uint64_t seed, double amplitude, double elastic = 0) {
+  synth::SynthOptions o = sweep_scene(scene, seed, elastic);
   if (scene == "chain") o.params = {{"links", 4}};
   o.simulation.amplitude = amplitude;
   const synth::SynthOutput data = synth::generate(o);
@@ -516,6 +516,17 @@ TEST(Extract, TwoLinksThatStep0bPartedAreNotMergedAgainAtTheirMergedResidual) {
   // split them, e is 0 and every link a part.
   const RigidLinks r = rigid_links("chain", 1, 0.1);
   EXPECT_EQ(r.found_parts, 4u);
+  EXPECT_LE(r.metrics.grouping.misclassification, 0.01);
+}
+
+TEST(Extract, APyramidPartAcrossAHingeTurningByLessThanTheElasticResidualIsSplitAtTheHinge) {
+  // The human (seed 2, elastic 1) at half the joints' usual swing: the pyramid takes torso and
+  // head as one part (83 points), whose halves move apart by 2.0 times their own residual,
+  // under the 3 of step 0b's test, and the elastic field sets every scale above their turn
+  // (10.9 % misclassified, 9 parts: checked). Their relative motion is a turn about one point
+  // (hinge ratio 0.11, halves of one link 0.4–0.9): the part is split, every link a part.
+  const RigidLinks r = rigid_links("human", 2, 0.5, 1);
+  EXPECT_EQ(r.found_parts, r.true_parts);
   EXPECT_LE(r.metrics.grouping.misclassification, 0.01);
 }
 

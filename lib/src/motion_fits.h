@@ -273,6 +273,40 @@ double excess(const Sums& a, const Sums& b, double ra, double rb) {
   return std::sqrt(std::max(0.0, union_residual(a, b) - ra - rb) / (frames * h));
 }
 
+// How well one fixed point explains two parts' relative motion: a's image of a frame-0 point x
+// at frame t less b's is α_t x + β_t (α_t the difference of their rotations), and a joint c
+// shared from frame 0 on leaves α_t c + β_t. The ratio is the RMS of that at the least-squares
+// c over the RMS of the relative motion of the two parts' own points, at the fits' frames.
+// Two links on a hinge leave only their fits' noise at the joint, far below their relative
+// motion; two pieces of one body, whose relative motion is their fits' noise (or an elastic
+// field's deformation, smooth across the body, not a turn about one point), leave most of it
+// (noise alone: about 0.7 on either side of the pieces' centre). Infinite without relative
+// turning.
+inline double hinge_ratio(const RigidSums& a, const RigidSums& b) {
+  const Motion ma = motion_of(a), mb = motion_of(b);
+  const size_t frames = a.sy.size();
+  std::vector<Complex> alpha(frames), beta(frames);
+  Complex sum_ab;
+  double sum_aa = 0;
+  for (size_t t = 0; t < frames; ++t) {
+    alpha[t] = ma.rotation[t] - mb.rotation[t];
+    beta[t] = (ma.mean_y[t] - ma.rotation[t] * ma.mean_x) - (mb.mean_y[t] - mb.rotation[t] * mb.mean_x);
+    sum_ab += conj(alpha[t]) * beta[t];
+    sum_aa += norm(alpha[t]);
+  }
+  if (!(sum_aa > 0)) return std::numeric_limits<double>::infinity();
+  const Complex c = Complex(0, 0) - sum_ab / sum_aa;
+  const double n = a.n + b.n, q = a.qx + b.qx;
+  const Complex sx = a.sx + b.sx;
+  double joint = 0, motion = 0;
+  for (size_t t = 0; t < frames; ++t) {
+    joint += norm(alpha[t] * c + beta[t]);
+    // Σ_i |α x_i + β|² over both parts' points, from their sums.
+    motion += norm(alpha[t]) * q + 2 * (conj(beta[t]) * alpha[t] * sx).re + n * norm(beta[t]);
+  }
+  return motion > 0 ? std::sqrt(joint * n / motion) : std::numeric_limits<double>::infinity();
+}
+
 // The scale of step 1's test for a pair of parts (motion.h, step 1b). The first rounds test
 // d ≤ merge_scale · s. Under white tracker noise alone (independent over points and frames) two
 // pieces of one body move apart by an excess of about √(1.5 / h) · w, h = n_A n_B / (n_A + n_B)

@@ -15,7 +15,8 @@ namespace armature::stage5b {
 // explain their half within merge_scale times the local noise (the median over the
 // triangles of their own rigid fit's residual) and move apart by more than merge_scale times
 // their residual r, or one of the cuts their division started from moves apart by more than
-// merge_scale times step 1b's pair scale (motion.h; e² = r² − w², `white2` = w²), unless one
+// merge_scale times step 1b's pair scale (motion.h; e² = r² − w², `white2` = w²), or they turn
+// about one joint (hinge_ratio, motion_fits.h) by more than noise would, unless one
 // affine subspace explains the part within half the local noise (a body turning in depth). A
 // half keeps the part's object and the triangles whose corners are all its own, and takes the
 // next part id. Returns the number of splits; the same at any `threads`. With `judged`, only the
