@@ -471,11 +471,11 @@ TEST(Extract, ToldTheNumberOfGroupsPointsGoToTheSubspaceThatExplainsThem) {
 
 // A scene as the sweeps draw it (a chain of 4 links; by default of rigid links, no elastic
 // field) at `amplitude` times the joints' usual swing, extracted with the defaults and scored.
-struct RigidLinks {
+struct SwungScene {
   eval::Metrics metrics;
   size_t found_parts = 0, true_parts = 0;
 };
-RigidLinks rigid_links(const std::string& scene, uint64_t seed, double amplitude, double elastic = 0) {
+SwungScene swung_scene(const std::string& scene, uint64_t seed, double amplitude, double elastic = 0) {
   synth::SynthOptions o = sweep_scene(scene, seed, elastic);
   if (scene == "chain") o.params = {{"links", 4}};
   o.simulation.amplitude = amplitude;
@@ -491,7 +491,7 @@ TEST(Extract, APyramidPartAcrossHingesIsSplitWhereTwoRigidMotionsExplainIt) {
   // noise, and the rounds kept it whole (75 % of the points misclassified, 1 part). Step 0b
   // splits it where two rigid motions explain its halves within the local noise of the
   // triangles, and again, before s is measured: every link is a part of its own.
-  const RigidLinks r = rigid_links("chain", 2, 0.25);
+  const SwungScene r = swung_scene("chain", 2, 0.25);
   EXPECT_EQ(r.found_parts, 4u);
   EXPECT_LE(r.metrics.grouping.misclassification, 0.01);
   EXPECT_EQ(r.metrics.joints.matched, 3);
@@ -503,7 +503,7 @@ TEST(Extract, APyramidPartAcrossAHingeTurningByLessThanTheNoiseScaleIsSplit) {
   // pyramid's parts across them whole (46.8 % misclassified: checked). Their pieces' excess is
   // still far more than white noise gives two pieces of one body, √(1.5 / h) w, and step 0b
   // splits at step 1b's pair scale: every link a part.
-  const RigidLinks r = rigid_links("finger", 4, 0.25);
+  const SwungScene r = swung_scene("finger", 4, 0.25);
   EXPECT_EQ(r.found_parts, r.true_parts);
   EXPECT_LE(r.metrics.grouping.misclassification, 0.01);
 }
@@ -514,7 +514,7 @@ TEST(Extract, TwoLinksThatStep0bPartedAreNotMergedAgainAtTheirMergedResidual) {
   // merge_scale · s, and step 1b took e from those merged parts' residual (1.31 px, w 1.00), at
   // which it merged them again (2 parts, 50 % misclassified: checked). Measured as step 0b would
   // split them, e is 0 and every link a part.
-  const RigidLinks r = rigid_links("chain", 1, 0.1);
+  const SwungScene r = swung_scene("chain", 1, 0.1);
   EXPECT_EQ(r.found_parts, 4u);
   EXPECT_LE(r.metrics.grouping.misclassification, 0.01);
 }
@@ -525,7 +525,7 @@ TEST(Extract, APyramidPartAcrossAHingeTurningByLessThanTheElasticResidualIsSplit
   // under the 3 of step 0b's test, and the elastic field sets every scale above their turn
   // (10.9 % misclassified, 9 parts: checked). Their relative motion is a turn about one point
   // (hinge ratio 0.11, halves of one link 0.4–0.9): the part is split, every link a part.
-  const RigidLinks r = rigid_links("human", 2, 0.5, 1);
+  const SwungScene r = swung_scene("human", 2, 0.5, 1);
   EXPECT_EQ(r.found_parts, r.true_parts);
   EXPECT_LE(r.metrics.grouping.misclassification, 0.01);
 }

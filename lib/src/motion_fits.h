@@ -280,7 +280,7 @@ double excess(const Sums& a, const Sums& b, double ra, double rb) {
 // Two links on a hinge leave only their fits' noise at the joint, far below their relative
 // motion; two pieces of one body, whose relative motion is their fits' noise (or an elastic
 // field's deformation, smooth across the body, not a turn about one point), leave most of it
-// (noise alone: about 0.7 on either side of the pieces' centre). Infinite without relative
+// (0.6–0.9 for halves of a link that noise alone moves apart). Infinite without relative
 // turning.
 inline double hinge_ratio(const RigidSums& a, const RigidSums& b) {
   const Motion ma = motion_of(a), mb = motion_of(b);

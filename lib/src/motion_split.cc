@@ -150,7 +150,8 @@ double split_scale(const Division& v, double white2) {
 // gives the three. An elastic field that bends a link also moves its halves about one point,
 // but by less than that (halves of a finger link: d at 1.3 spread, ratio 0.22).
 bool hinged(const Division& v, double merge_scale) {
-  // Noise alone leaves about 0.7 (hinge_ratio); links on a hinge 0.03–0.3.
+  // Halves of a link that noise alone moves apart leave 0.6–0.9 (hinge_ratio); links on a
+  // hinge 0.03–0.3.
   constexpr double kHinge = 0.25;
   return v.hinge < kHinge && v.d > merge_scale * v.spread / std::sqrt(3.0);
 }
