@@ -548,6 +548,24 @@ TEST(Extract, UnderWhiteTrackerNoisePiecesOfOneBodyAreJudgedAtTheirSize) {
   EXPECT_LE(m.grouping.misclassification, 0.08);
 }
 
+TEST(Extract, LinksThatTurnAboutTheirJointAreNotMergedWhereNoiseHidesTheTurn) {
+  // A random tree (seed 7) at σ 4 px, elastic 1: tracker noise sets s so high that the excess
+  // of hinged links is within merge_scale · s, and the rounds merged them (33.6 % misclassified:
+  // checked). Their relative motion is a turn about one point, which noise is not: merging
+  // stops there, and every link is a part with its joint.
+  synth::SynthOptions o;
+  o.scene = "random";
+  o.seed = 7;
+  o.features.sigma = 4;
+  o.features.elastic = 1;
+  const synth::SynthOutput data = synth::generate(o);
+  const Model model = extract(data.tracks, ExtractOptions{});
+  const eval::Metrics m = eval::score(data.truth, model);
+  EXPECT_EQ(model.parts.size(), data.truth.parts.size());
+  EXPECT_LE(m.grouping.misclassification, 0.05);
+  EXPECT_EQ(m.joints.matched, static_cast<int>(data.truth.joints.size()));
+}
+
 TEST(Extract, ToldTheKernelsGroupingIsOneMoreCandidate) {
   // Hopkins' two_cranes_g13 told two groups: of the nine merging starts' groupings, the one the
   // charged cost keeps mixes the two cranes (42.9 % of the points misclassified). The ordered

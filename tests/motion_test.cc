@@ -333,8 +333,10 @@ TEST(Motion, BodiesTurningInDepthAreOneAffinePartEachAndNotPlanarOnes) {
   // Two rigid 3D point clouds side by side under an orthographic camera, each turning about its
   // own axis in depth: no planar rigid motion explains either, an affine subspace of dimension 3
   // explains each exactly. Given in fragments, the affine model merges each body's and keeps
-  // the bodies apart. The planar model cannot: the turn it does not explain inflates its noise
-  // scale, and on that scale the two bodies are one.
+  // the bodies apart. Under the planar model the turn it does not explain inflates the noise
+  // scale, on which the excess d alone took the two bodies for one (1 part: checked). They stay
+  // apart because their relative motion, a steady turn and a steady drift, is a turn about one
+  // point (the hinge test, which keeps hinged links apart).
   const int frames = 40, per_body = 60;
   synth::Random random(11, 0);
   std::vector<Eigen::Vector3d> cloud;
@@ -368,7 +370,8 @@ TEST(Motion, BodiesTurningInDepthAreOneAffinePartEachAndNotPlanarOnes) {
   PartsResult planar = given_parts(tracks, tri, label);
   const MotionResult p = group_by_motion(tracks, tri, filter, MotionOptions{}, 1, &planar);
   EXPECT_GT(p.noise, 0.1);
-  EXPECT_EQ(planar.parts.size(), 1u);
+  ASSERT_EQ(planar.parts.size(), 2u);
+  for (int i = 0; i < 2 * per_body; ++i) EXPECT_EQ(planar.part_of_point[i], i / per_body) << i;
   // Told two, the planar default's step 2c merges under the affine model, every part having the
   // five points its fit needs: each body whole, the two apart. (The planar model's merge puts a
   // fragment of one body with the other.)

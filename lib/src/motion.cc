@@ -17,6 +17,7 @@
 #include <map>
 #include <numeric>
 #include <set>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -112,7 +113,11 @@ void add_seeds(DisjointSets sets, int frames, int num_objects, int least, std::v
 
 // The merging of step 1 (and 2c) over the candidate pairs `adjacent`. Not told, whether two
 // parts are one body is the question: the excess d, a displacement per point, at most `limit`
-// (merge_scale · s; with a paired `scale`, d / scale.at(h) at most merge_scale). Told the number
+// (merge_scale · s; with a paired `scale`, d / scale.at(h) at most merge_scale), unless, under
+// the planar model, they turn about one joint by more than noise would (hinged, motion_fits.h):
+// where tracker noise or an elastic field sets s above a hinge's turn, d alone merges its
+// links (random trees at σ 4 px, elastic 1, seed 7: 33.6 % misclassified; 2.7 % with the test).
+// Told the number
 // of parts (`keep` > 0), the K parts that explain the points best are: the merge that adds the
 // least to the total residual, d² · n_A n_B / (n_A + n_B) per frame (Ward's criterion), so that
 // a few stray points do not outweigh a body.
@@ -122,11 +127,14 @@ int merge_parts(const std::set<std::pair<int, int>>& adjacent, double limit, int
                 const MergeScale& scale = MergeScale()) {
   const bool paired = keep == 0 && scale.paired();
   if (paired) limit /= scale.s;
-  auto cost = [keep, paired, &scale](const Sums& a, const Sums& b, double ra, double rb) {
+  auto cost = [keep, paired, &scale, limit](const Sums& a, const Sums& b, double ra, double rb) {
     const double d = excess(a, b, ra, rb);
-    if (paired) return d / scale.at(a.n * b.n / (a.n + b.n));
-    if (keep == 0) return d;
-    return d * d * a.n * b.n / (a.n + b.n);
+    if (keep > 0) return d * d * a.n * b.n / (a.n + b.n);
+    const double test = paired ? d / scale.at(a.n * b.n / (a.n + b.n)) : d;
+    if constexpr (std::is_same_v<Sums, RigidSums>) {
+      if (hinged(a, b, test, limit)) return std::numeric_limits<double>::infinity();
+    }
+    return test;
   };
   return merge_greedily(adjacent, limit, keep, sums, residual, merged_into, threads, cost,
                         [](const Sums* s) { return s->residual(); });

@@ -307,6 +307,23 @@ inline double hinge_ratio(const RigidSums& a, const RigidSums& b) {
   return motion > 0 ? std::sqrt(joint * n / motion) : std::numeric_limits<double>::infinity();
 }
 
+// Whether two parts that move apart by an excess d turn about one joint by more than noise
+// would, where a test that reads d alone would take them for one body at d ≤ `limit` (d and
+// limit in the test's units). A hinge leaves its two links one freedom a frame apart (the
+// turn), where two free motions have three: the excess that noise gives the one freedom, at the
+// same odds, is a √3 part of what it gives the three, so d must pass limit / √3. And one fixed
+// point must explain their relative motion: hinge_ratio below kHingeRatio. Links on a hinge
+// measure 0.02–0.3 (most below 0.15), halves of a link that noise alone moves apart 0.6–0.9,
+// but an elastic field that bends a link moves its halves about one point too: 0.22–0.24 on
+// the simulator's links of 30 points or more, which the bound stays below. Each part has
+// kLeastHinged points or more: one of 4 that holds a point of the next link turns with it
+// about their joint (a finger at spacing 7, elastic 0.5, seed 5).
+constexpr double kHingeRatio = 0.15;
+constexpr int kLeastHinged = 8;
+inline bool hinged(const RigidSums& a, const RigidSums& b, double d, double limit) {
+  return a.n >= kLeastHinged && b.n >= kLeastHinged && d > limit / std::sqrt(3.0) && hinge_ratio(a, b) < kHingeRatio;
+}
+
 // The scale of step 1's test for a pair of parts (motion.h, step 1b). The first rounds test
 // d ≤ merge_scale · s. Under white tracker noise alone (independent over points and frames) two
 // pieces of one body move apart by an excess of about √(1.5 / h) · w, h = n_A n_B / (n_A + n_B)

@@ -43,23 +43,18 @@ double local_noise(const Trajectories& tracks, const Triangulation& tri, const s
 // each half kLeastHalf points. Also, of the three cuts as they are, before any point moves, the
 // one whose halves' excess `cut_d` is the most beside white noise's √(1.5 / h) w, with its
 // h = n_A n_B / (n_A + n_B): moving each point to the motion that fits it better picks, under
-// noise alone, the division whose motions differ most, and its d is not white noise's. `hinge`
-// is the halves' hinge_ratio (motion_fits.h) at `sample`, infinite where a half has fewer than
-// kLeastHingeHalf points.
+// noise alone, the division whose motions differ most, and its d is not white noise's.
+// `hinged`: the halves turn about one joint by more than noise would where d ≤ merge_scale ·
+// spread reads them as one body (motion_fits.h), at `sample`.
 struct Division {
   std::vector<char> side;
   double d = 0, spread = 0;
   double cut_d = 0, cut_h = 0;
-  double hinge = std::numeric_limits<double>::infinity();
+  bool hinged = false;
 };
 Division divide_in_two(const Trajectories& tracks, const std::vector<int>& search, const std::vector<int>& sample,
-                       Complex origin, const std::vector<int>& points) {
+                       Complex origin, const std::vector<int>& points, double merge_scale) {
   constexpr int kLeastHalf = 4;
-  // A half of 4 points that holds one point of the next link turns with it, by a quarter of its
-  // turn, about their joint: two halves of one link would pass for a hinge (a finger at
-  // spacing 7, σ 0.5, elastic 0.5, seed 5). With twice as many, one stray point drags less than
-  // the test allows (kHinge).
-  constexpr int kLeastHingeHalf = 2 * kLeastHalf;
   constexpr int kReassignments = 12;
   const size_t n = points.size();
   auto sums_of = [&](const std::vector<char>& side, char which, const std::vector<int>& frames) {
@@ -116,10 +111,9 @@ Division divide_in_two(const Trajectories& tracks, const std::vector<int>& searc
     for (size_t k = 0; k < n; ++k) (side[k] ? in_b : in_a).push_back(points[k]);
     best.side = std::move(side);
     best.d = excess(a, b, ra, rb);
-    best.hinge = std::min(in_a.size(), in_b.size()) >= kLeastHingeHalf ? hinge_ratio(a, b)
-                                                                         : std::numeric_limits<double>::infinity();
     best.spread = std::max(median_residual(tracks, sample, in_a, motion_of(a), origin) * freedom(a),
                            median_residual(tracks, sample, in_b, motion_of(b), origin) * freedom(b));
+    best.hinged = hinged(a, b, best.d, merge_scale * best.spread);
   }
   return best;
 }
@@ -141,19 +135,6 @@ double affine_spread(const Trajectories& tracks, const std::vector<int>& points,
 double split_scale(const Division& v, double white2) {
   const double w2 = std::min(white2, v.spread * v.spread);
   return MergeScale{v.spread, v.spread * v.spread - w2, w2}.at(v.cut_h);
-}
-
-// Whether a division's halves turn about one joint (their hinge ratio below kHinge) by more
-// than noise: their excess d beyond merge_scale · spread / √3. A hinge leaves its two links one
-// freedom a frame apart (the turn), where two free motions have three: the excess that noise
-// gives the one freedom, at the same odds as step 1's test, is a √3 part of the excess that it
-// gives the three. An elastic field that bends a link also moves its halves about one point,
-// but by less than that (halves of a finger link: d at 1.3 spread, ratio 0.22).
-bool hinged(const Division& v, double merge_scale) {
-  // Halves of a link that noise alone moves apart leave 0.6–0.9 (hinge_ratio); links on a
-  // hinge 0.03–0.3.
-  constexpr double kHinge = 0.25;
-  return v.hinge < kHinge && v.d > merge_scale * v.spread / std::sqrt(3.0);
 }
 
 }  // namespace
@@ -190,10 +171,10 @@ int split_parts(const Trajectories& tracks, const Triangulation& tri, double mer
         if (label[i] == p) points[w].push_back(i);
       }
       if (points[w].size() < 8) continue;
-      Division division = divide_in_two(tracks, search, sample, origin, points[w]);
+      Division division = divide_in_two(tracks, search, sample, origin, points[w], merge_scale);
       if (division.side.empty() || division.spread > merge_scale * local ||
           (division.d <= merge_scale * division.spread &&
-           division.cut_d <= merge_scale * split_scale(division, white2) && !hinged(division, merge_scale)) ||
+           division.cut_d <= merge_scale * split_scale(division, white2) && !division.hinged) ||
           affine_spread(tracks, points[w], origin) < local / 2) {
         continue;
       }
