@@ -117,10 +117,9 @@ void add_seeds(DisjointSets sets, int frames, int num_objects, int least, std::v
 // the planar model, they turn about one joint by more than noise would (hinged, motion_fits.h):
 // where tracker noise or an elastic field sets s above a hinge's turn, d alone merges its
 // links (random trees at σ 4 px, elastic 1, seed 7: 33.6 % misclassified; 2.7 % with the test).
-// Told the number
-// of parts (`keep` > 0), the K parts that explain the points best are: the merge that adds the
-// least to the total residual, d² · n_A n_B / (n_A + n_B) per frame (Ward's criterion), so that
-// a few stray points do not outweigh a body.
+// Told the number of parts (`keep` > 0), the K parts that explain the points best are: the
+// merge that adds the least to the total residual, d² · n_A n_B / (n_A + n_B) per frame (Ward's
+// criterion), so that a few stray points do not outweigh a body.
 template <class Sums>
 int merge_parts(const std::set<std::pair<int, int>>& adjacent, double limit, int keep, std::vector<Sums>* sums,
                 std::vector<double>* residual, DisjointSets* merged_into, int threads,

@@ -313,11 +313,11 @@ inline double hinge_ratio(const RigidSums& a, const RigidSums& b) {
 // turn), where two free motions have three: the excess that noise gives the one freedom, at the
 // same odds, is a √3 part of what it gives the three, so d must pass limit / √3. And one fixed
 // point must explain their relative motion: hinge_ratio below kHingeRatio. Links on a hinge
-// measure 0.02–0.3 (most below 0.15), halves of a link that noise alone moves apart 0.6–0.9,
-// but an elastic field that bends a link moves its halves about one point too: 0.22–0.24 on
-// the simulator's links of 30 points or more, which the bound stays below. Each part has
-// kLeastHinged points or more: one of 4 that holds a point of the next link turns with it
-// about their joint (a finger at spacing 7, elastic 0.5, seed 5).
+// measure 0.02–0.3 (the human's torso and head at half the swing 0.08–0.15), halves of a link
+// that noise alone moves apart 0.6–0.9, but an elastic field that bends a link moves its halves
+// about one point too (a finger link of 41 points 0.22, a chain link of 33 points 0.24), which
+// the bound stays below. Each part has kLeastHinged points or more: one of 4 that holds a point
+// of the next link turns with it about their joint (a finger at spacing 7, elastic 0.5, seed 5).
 constexpr double kHingeRatio = 0.15;
 constexpr int kLeastHinged = 8;
 inline bool hinged(const RigidSums& a, const RigidSums& b, double d, double limit) {
