@@ -530,22 +530,37 @@ TEST(Extract, APyramidPartAcrossAHingeTurningByLessThanTheElasticResidualIsSplit
   EXPECT_LE(r.metrics.grouping.misclassification, 0.01);
 }
 
+// A scene as the noise sweep draws it (the simulator's spacing), elastic 1, at tracker noise
+// `sigma`, extracted with the defaults and scored.
+struct NoisyScene {
+  Model model;
+  eval::Metrics metrics;
+  size_t true_parts = 0, true_joints = 0;
+};
+NoisyScene noisy_scene(const std::string& scene, uint64_t seed, double sigma) {
+  synth::SynthOptions o;
+  o.scene = scene;
+  o.seed = seed;
+  o.features.sigma = sigma;
+  o.features.elastic = 1;
+  const synth::SynthOutput data = synth::generate(o);
+  NoisyScene r;
+  r.model = extract(data.tracks, ExtractOptions{});
+  r.metrics = eval::score(data.truth, r.model);
+  r.true_parts = data.truth.parts.size();
+  r.true_joints = data.truth.joints.size();
+  return r;
+}
+
 TEST(Extract, UnderWhiteTrackerNoisePiecesOfOneBodyAreJudgedAtTheirSize) {
   // The human at σ 2 px (elastic 1, seed 1): tracker noise is most of s (3.4 px), and the test
   // d ≤ merge_scale · s merged links whose hinges turn by less than that (23.9 % misclassified,
   // 8 parts for 10: checked). Under white noise two pieces of one body move apart by about
   // √(1.5 / h) w, and step 1b's rounds test each pair at that scale (with the elastic part of s
   // added): every link a part (6.5 %).
-  synth::SynthOptions o;
-  o.scene = "human";
-  o.seed = 1;
-  o.features.sigma = 2;
-  o.features.elastic = 1;
-  const synth::SynthOutput data = synth::generate(o);
-  const Model model = extract(data.tracks, ExtractOptions{});
-  const eval::Metrics m = eval::score(data.truth, model);
-  EXPECT_EQ(model.parts.size(), 10u);
-  EXPECT_LE(m.grouping.misclassification, 0.08);
+  const NoisyScene r = noisy_scene("human", 1, 2);
+  EXPECT_EQ(r.model.parts.size(), 10u);
+  EXPECT_LE(r.metrics.grouping.misclassification, 0.08);
 }
 
 TEST(Extract, LinksThatTurnAboutTheirJointAreNotMergedWhereNoiseHidesTheTurn) {
@@ -553,17 +568,10 @@ TEST(Extract, LinksThatTurnAboutTheirJointAreNotMergedWhereNoiseHidesTheTurn) {
   // of hinged links is within merge_scale · s, and the rounds merged them (33.6 % misclassified:
   // checked). Their relative motion is a turn about one point, which noise is not: merging
   // stops there, and every link is a part with its joint.
-  synth::SynthOptions o;
-  o.scene = "random";
-  o.seed = 7;
-  o.features.sigma = 4;
-  o.features.elastic = 1;
-  const synth::SynthOutput data = synth::generate(o);
-  const Model model = extract(data.tracks, ExtractOptions{});
-  const eval::Metrics m = eval::score(data.truth, model);
-  EXPECT_EQ(model.parts.size(), data.truth.parts.size());
-  EXPECT_LE(m.grouping.misclassification, 0.05);
-  EXPECT_EQ(m.joints.matched, static_cast<int>(data.truth.joints.size()));
+  const NoisyScene r = noisy_scene("random", 7, 4);
+  EXPECT_EQ(r.model.parts.size(), r.true_parts);
+  EXPECT_LE(r.metrics.grouping.misclassification, 0.05);
+  EXPECT_EQ(r.metrics.joints.matched, static_cast<int>(r.true_joints));
 }
 
 TEST(Extract, ToldTheKernelsGroupingIsOneMoreCandidate) {
