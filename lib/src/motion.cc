@@ -131,7 +131,8 @@ int merge_parts(const std::set<std::pair<int, int>>& adjacent, double limit, int
     if (keep > 0) return d * d * a.n * b.n / (a.n + b.n);
     const double test = paired ? d / scale.at(a.n * b.n / (a.n + b.n)) : d;
     if constexpr (std::is_same_v<Sums, RigidSums>) {
-      if (hinged(a, b, test, limit)) return std::numeric_limits<double>::infinity();
+      // Only a pair the test would merge needs the hinge's fit.
+      if (test <= limit && hinged(a, b, test, limit)) return std::numeric_limits<double>::infinity();
     }
     return test;
   };
