@@ -22,10 +22,12 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 
 # ./run.sh test --sanitize: AddressSanitizer and UndefinedBehaviorSanitizer on everything built
-# here; any report fails the test that made it.
+# here; any report fails the test that made it. A report needs line tables only (-g1, after the
+# build type's -g, wins); full debug information makes the sanitized tree three times larger,
+# enough to fill a CI machine's disk.
 option(ARMATURE_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 if(ARMATURE_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 # ./run.sh fuzz: everything instrumented for libFuzzer (clang only), with the same sanitizers, and
