@@ -6,21 +6,30 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <string>
 
 using namespace armature;
 
 namespace {
 
-// One file for the process, rewritten for each input (matio reads only files).
-const std::string& scratch_path() {
-  static const std::string path = [] {
-    char name[] = "/tmp/fuzz-input-XXXXXX.mat";
-    const int fd = mkstemps(name, 4);
-    if (fd < 0) fuzz::fail("cannot create a scratch file in /tmp");
+// One file for the process in the temporary directory, rewritten for each input (matio reads
+// only files) and removed when the process ends.
+struct Scratch {
+  std::string path;
+  Scratch() {
+    std::string name = (std::filesystem::temp_directory_path() / "fuzz-input-XXXXXX.mat").string();
+    const int fd = mkstemps(name.data(), 4);
+    if (fd < 0) fuzz::fail("cannot create a scratch file like " + name);
     close(fd);
-    return std::string(name);
-  }();
-  return path;
+    path = name;
+  }
+  ~Scratch() { std::remove(path.c_str()); }
+};
+const std::string& scratch_path() {
+  static const Scratch scratch;
+  return scratch.path;
 }
 
 }  // namespace
