@@ -113,7 +113,8 @@ Division divide_in_two(const Trajectories& tracks, const std::vector<int>& searc
     best.d = excess(a, b, ra, rb);
     best.spread = std::max(median_residual(tracks, sample, in_a, motion_of(a), origin) * freedom(a),
                            median_residual(tracks, sample, in_b, motion_of(b), origin) * freedom(b));
-    best.hinged = hinged(a, b, best.d, merge_scale * best.spread);
+    // Only a division the excess alone would not split needs the hinge's fit.
+    best.hinged = best.d <= merge_scale * best.spread && hinged(a, b, best.d, merge_scale * best.spread);
   }
   return best;
 }
