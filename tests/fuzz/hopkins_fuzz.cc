@@ -17,13 +17,11 @@ namespace {
 // One file for the process in the temporary directory, rewritten for each input (matio reads
 // only files) and removed when the process ends.
 struct Scratch {
-  std::string path;
+  std::string path = (std::filesystem::temp_directory_path() / "fuzz-input-XXXXXX.mat").string();
   Scratch() {
-    std::string name = (std::filesystem::temp_directory_path() / "fuzz-input-XXXXXX.mat").string();
-    const int fd = mkstemps(name.data(), 4);
-    if (fd < 0) fuzz::fail("cannot create a scratch file like " + name);
+    const int fd = mkstemps(path.data(), 4);
+    if (fd < 0) fuzz::fail("cannot create a scratch file like " + path);
     close(fd);
-    path = name;
   }
   ~Scratch() { std::remove(path.c_str()); }
 };
