@@ -375,6 +375,16 @@ TEST(Extract, ToldTheNumberOfGroupsTheGroupingThatExplainsThePointsBestStands) {
   expect_told("hopkins155", "two_cranes", 3, 0.20);
 }
 
+TEST(Extract, ToldTheKernelsGroupingStandsWhereTheMergingMissedIt) {
+  // The merging is greedy in the planar residual. On Hopkins' two_cranes_g12 told two, the best
+  // merged grouping misclassifies 4.2 % of the points, and the kernel's, which it charges more
+  // under the affine model, leaves less planar residual and stands: 0.0 %. On 1R2RCT_B_g13 the
+  // kernel's grouping stood already, and step 2e, moving one point at a time at the planar
+  // noise, took it from 0.0 to 1.5 %; it runs on merged groupings only.
+  expect_told("hopkins155", "two_cranes_g12", 2, 0.005);
+  expect_told("hopkins155-checkerboard", "1R2RCT_B_g13", 2, 0.005);
+}
+
 // hopkins_model told its number of groups under the affine model, on `threads` threads.
 eval::Metrics affine_told(const std::string& folder, const std::string& name, int groups, int threads, Model* model) {
   ExtractOptions affine;

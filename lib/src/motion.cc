@@ -581,15 +581,17 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
   // among those whose every part it can fit, else the least total residual under the planar one
   // (sparse parts). The default scale goes first and keeps ties. s and the pyramid's parts' fits
   // are the same for every start. With rigid_frames, the ordered residual kernel's grouping
-  // (global, ranked_parts) is one more candidate, judged as they are, but held to what the
-  // merged ones reach: it has K parts and leaves no point out, which the merging of a sparse
-  // scene may not (a link too sparse for a part is no reason to take another grouping), and it
-  // stands only where the merged ones are judged under the affine model (it is an affine
-  // grouping; where a part is too sparse for an affine fit, the planar residual decides among
-  // the merged ones). Under the planar model two hinged planar links span one subspace of
-  // dimension 4 and the kernel's grouping can mix them, but then a merged grouping explains the
-  // points better; where bodies turn in depth the merging can mix them, and the kernel's
-  // grouping, explaining the points better, stands.
+  // (global, ranked_parts) is one more candidate, held to what the merged ones reach: it has K
+  // parts and leaves no point out, which the merging of a sparse scene may not (a link too
+  // sparse for a part is no reason to take another grouping), and it is considered only where
+  // the merged ones are judged under the affine model (it is an affine grouping; where a part
+  // is too sparse for an affine fit, the planar residual decides among the merged ones). It
+  // stands where it explains the points better than the best merged grouping under either
+  // model. Under the planar model two hinged planar links span one subspace of dimension 4 and
+  // the kernel's grouping can mix them, but then the merged grouping explains the points better
+  // under both. Where bodies turn in depth the merging can mix them, and the kernel's grouping
+  // then explains the points better under one model or the other (Hopkins: not always under
+  // the penalised affine residual, whose dimensions a wrong grouping's mixed parts can use).
   constexpr int kToldStarts = 4;
   struct Candidate {
     PartsResult parts;
@@ -702,22 +704,26 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
       if (eligible(c) && (c.affine || !affine) && (!best || cost(c) < cost(*best))) best = &c;
     }
     // The kernel's grouping (K parts, no point left out) where the merged ones reach as much
-    // and are judged under the affine model, when it costs less. (Under the affine model it was
-    // tried first, and failed.)
+    // and are judged under the affine model, when it costs less under that model or under the
+    // planar one: the merging is greedy in the planar residual, so a grouping with less of it is
+    // one the merging missed. (Under the affine model it was tried first, and failed.)
     const bool kernel = options.model == MotionModel::kPlanar && options.rigid_frames && affine &&
                         most == static_cast<size_t>(told) && fewest == 0 &&
                         ranked_parts(tracks, tri, filter, told, origin, result, threads) && affine_able(*result) &&
-                        affine_total() < best->affine_residual;
+                        (affine_total() < best->affine_residual || planar_total() < best->planar);
     if (!kernel) {
       *result = std::move(best->parts);
       out = best->out;
+      // 2e on the merged grouping, whose greedy merges may have left a body's points with
+      // another: the told number of parts stands, so a reassignment that would leave one of
+      // them too few points is not taken. The kernel's grouping is an assignment of every point
+      // already, global where 2e looks at one point at a time, at the planar noise s (on a body
+      // turning in depth, far above its points' distances to its subspace).
+      PartsResult chosen = *result;
+      assign_by_subspace(tracks, SubspaceSetting(tracks, tri, out.noise), options.rigid_frames ? 2 : 1, origin,
+                         result, threads);
+      if (parts.size() < chosen.parts.size()) *result = std::move(chosen);
     }
-    // 2e on the chosen grouping: the told number of parts stands, so a reassignment that would
-    // leave one of them too few points is not taken.
-    PartsResult chosen = *result;
-    assign_by_subspace(tracks, SubspaceSetting(tracks, tri, out.noise), options.rigid_frames ? 2 : 1, origin, result,
-                       threads);
-    if (parts.size() < chosen.parts.size()) *result = std::move(chosen);
   }
 
   // 3. Frames: each part's least-squares rigid motion of its own points (which are those within

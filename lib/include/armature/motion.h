@@ -143,12 +143,15 @@
 //    dimension 4, points are alike as the share of their best-ranked such hypotheses they have
 //    in common, spectral clustering gives K groups and k-subspaces refine them; the refinement
 //    stands unless the spectral groups lie closer to subspaces of dimension 3 (a rigid body's).
-//    It is judged by the same sum, but held to the merged candidates: it stands only where
-//    those with the most parts and fewest points unassigned among the nine have K parts, none
-//    unassigned, and the affine model judges them (where the merging of a sparse scene leaves
-//    fewer parts, or a part too sparse for an affine fit, a missing link is no reason to take
-//    another grouping). Two hinged planar links span one subspace of dimension 4, and the
-//    kernel's grouping of a planar chain can mix them; a merged grouping then costs less. The
+//    It is held to the merged candidates: it is considered only where those with the most parts
+//    and fewest points unassigned among the nine have K parts, none unassigned, and the affine
+//    model judges them (where the merging of a sparse scene leaves fewer parts, or a part too
+//    sparse for an affine fit, a missing link is no reason to take another grouping), and it
+//    stands where it costs less than the chosen one of the nine by the same sum, or leaves less
+//    total planar residual (the merging is greedy in that residual: a grouping with less of it
+//    is one the merging missed). Two hinged planar links span one subspace of dimension 4, and
+//    the kernel's grouping of a planar chain can mix them; a merged grouping then costs less
+//    under both. The
 //    sum is of squares: on a three-link chain told two with one point wandering 20 px a frame,
 //    where that point lands makes the kernel's grouping (merging the hinged pair that moves
 //    apart more) the cheaper.
@@ -168,7 +171,8 @@
 //    lie in one subspace that each spans; two links hinged together span more than either (a
 //    planar link spans 2, the pair up to 4), and so do two bodies moving apart, and stay apart.
 //    The points keep their labels (the pieces' union is the part).
-// 2e. After 2d (not told), and on the grouping 2c chose (told): k-subspaces. Each part of at
+// 2e. After 2d (not told), and on the merged grouping 2c chose (told; not on the kernel's,
+//    an assignment of every point already): k-subspaces. Each part of at
 //    least five points is fitted its affine subspace at the dimension d ≤ 3 of least charged
 //    cost (as in 2c), and each point of such a part goes to the subspace that explains its
 //    trajectory best (least RMS distance over the frames) among its own part's and its Delaunay
