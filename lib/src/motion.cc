@@ -111,6 +111,19 @@ void add_seeds(DisjointSets sets, int frames, int num_objects, int least, std::v
   }
 }
 
+// Whether two labellings (−1: unassigned) group the points alike, whatever their labels.
+bool same_grouping(const std::vector<int>& a, const std::vector<int>& b) {
+  std::map<int, int> a_to_b, b_to_a;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if ((a[i] < 0) != (b[i] < 0)) return false;
+    if (a[i] < 0) continue;
+    if (a_to_b.emplace(a[i], b[i]).first->second != b[i] || b_to_a.emplace(b[i], a[i]).first->second != a[i]) {
+      return false;
+    }
+  }
+  return true;
+}
+
 // The merging of step 1 (and 2c) over the candidate pairs `adjacent`. Not told, whether two
 // parts are one body is the question: the excess d, a displacement per point, at most `limit`
 // (merge_scale · s; with a paired `scale`, d / scale.at(h) at most merge_scale), unless, under
@@ -706,10 +719,12 @@ MotionResult group_by_motion(const Trajectories& tracks, const Triangulation& tr
     // The kernel's grouping (K parts, no point left out) where the merged ones reach as much
     // and are judged under the affine model, when it costs less under that model or under the
     // planar one: the merging is greedy in the planar residual, so a grouping with less of it is
-    // one the merging missed. (Under the affine model it was tried first, and failed.)
+    // one the merging missed; unless it is that grouping, which stays the merged one (and 2e
+    // runs on it). (Under the affine model it was tried first, and failed.)
     const bool kernel = options.model == MotionModel::kPlanar && options.rigid_frames && affine &&
                         most == static_cast<size_t>(told) && fewest == 0 &&
                         ranked_parts(tracks, tri, filter, told, origin, result, threads) && affine_able(*result) &&
+                        !same_grouping(result->part_of_point, best->parts.part_of_point) &&
                         (affine_total() < best->affine_residual || planar_total() < best->planar);
     if (!kernel) {
       *result = std::move(best->parts);
