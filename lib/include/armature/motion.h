@@ -151,10 +151,9 @@
 //    total planar residual (the merging is greedy in that residual: a grouping with less of it
 //    is one the merging missed). Two hinged planar links span one subspace of dimension 4, and
 //    the kernel's grouping of a planar chain can mix them; a merged grouping then costs less
-//    under both. The
-//    sum is of squares: on a three-link chain told two with one point wandering 20 px a frame,
-//    where that point lands makes the kernel's grouping (merging the hinged pair that moves
-//    apart more) the cheaper.
+//    under both. The sum is of squares: on a three-link chain told two with one point wandering
+//    20 px a frame, where that point lands makes the kernel's grouping (merging the hinged pair
+//    that moves apart more) the cheaper.
 //    Under the affine model (`model` kAffine, with rigid_frames), told K, the kernel's grouping
 //    is the grouping, without the merging; then step 3.
 // 2d. Not told, once the rounds end. First, each of the pyramid's parts whose points the rounds
@@ -172,8 +171,8 @@
 //    planar link spans 2, the pair up to 4), and so do two bodies moving apart, and stay apart.
 //    The points keep their labels (the pieces' union is the part).
 // 2e. After 2d (not told), and on the merged grouping 2c chose (told; not on the kernel's,
-//    an assignment of every point already): k-subspaces. Each part of at
-//    least five points is fitted its affine subspace at the dimension d ≤ 3 of least charged
+//    an assignment of every point already): k-subspaces. Each part of at least five points is
+//    fitted its affine subspace at the dimension d ≤ 3 of least charged
 //    cost (as in 2c), and each point of such a part goes to the subspace that explains its
 //    trajectory best (least RMS distance over the frames) among its own part's and its Delaunay
 //    neighbours' parts; the subspaces are refitted and the points reassigned until none moves
