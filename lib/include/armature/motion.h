@@ -172,18 +172,17 @@
 //    The points keep their labels (the pieces' union is the part).
 // 2e. After 2d (not told), and on the merged grouping 2c chose (told; not on the kernel's,
 //    an assignment of every point already): k-subspaces. Each part of at least five points is
-//    fitted its affine subspace at the dimension d ≤ 3 of least charged
-//    cost (as in 2c), and each point of such a part goes to the subspace that explains its
-//    trajectory best (least RMS distance over the frames) among its own part's and its Delaunay
-//    neighbours' parts; the subspaces are refitted and the points reassigned until none moves
-//    (at most 8 times). A planar rigid motion only approximates a body that turns in depth or
+//    fitted its affine subspace at the dimension d ≤ 3 of least charged cost (as in 2c), and
+//    each point of such a part goes to the subspace that explains its trajectory best (least
+//    RMS distance over the frames) among its own part's and its Delaunay neighbours' parts; the
+//    subspaces are refitted and the points reassigned until none moves (at most 8 times). A planar rigid motion only approximates a body that turns in depth or
 //    bends, and near a boundary the wrong one can fit a point better; its subspace describes
 //    the motion as it is. Points of smaller parts stay (a sparse link keeps its own), and so do
 //    the unassigned ones: a subspace has more freedom than a rigid motion, and near a hinge the
 //    neighbouring link's explains them well enough to drag the part's frames. Told, it runs on
-//    the grouping 2c chose (whose assignment fitted each group once, to the points of its merged
-//    parts); should it leave a part too few points to stay, the told number stands and 2c's
-//    grouping with it.
+//    the merged grouping 2c chose (whose assignment fitted each group once, to the points of
+//    its merged parts); should it leave a part too few points to stay, the told number stands
+//    and 2c's grouping with it.
 // 2f. Not told, after 2e: the parts of fewer than five points and the unassigned points join
 //    the nearby part (a Delaunay neighbour's) whose subspace explains them within assign_scale
 //    times the median residual of that part's own points under it (corrected for the fit's
